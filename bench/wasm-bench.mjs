@@ -1,0 +1,104 @@
+// Benchmark of the Node (wasm) build against the native binary.
+//
+//   node bench/wasm-bench.mjs [--n N] [--seed S]
+//
+// Plans N seeded goals (start: identity at the origin, radius 1; goal:
+// orientation uniform on SO(3) by Shoemake's method, position uniform in
+// [-5, 5]²) through pkg/node, timing each call *including* the JS <-> wasm
+// conversion of the request and the maneuver, as a JS caller pays it.
+// Then runs `target/release/plateball bench --n N --seed S` (built by
+// `cargo build --release`; this script builds it if it is missing) and prints
+// both results and the ratio of the medians (wasm / native).
+import { execFileSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { performance } from 'node:perf_hooks';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { parseArgs } from 'node:util';
+import { plan } from '../pkg/node/plateball.js';
+
+const repo = join(dirname(fileURLToPath(import.meta.url)), '..');
+const { values: args } = parseArgs({
+  options: { n: { type: 'string', default: '1000' }, seed: { type: 'string', default: '1' } },
+});
+const n = Number(args.n);
+const seed = BigInt(args.seed);
+if (!Number.isInteger(n) || n < 1) throw new Error(`--n must be a positive integer, got ${args.n}`);
+
+// SplitMix64, as in the crate (src/planner): doubles in [0, 1) from the top 53 bits.
+function splitmix64(s) {
+  let state = BigInt.asUintN(64, s);
+  return () => {
+    state = BigInt.asUintN(64, state + 0x9e3779b97f4a7c15n);
+    let z = state;
+    z = BigInt.asUintN(64, (z ^ (z >> 30n)) * 0xbf58476d1ce4e5b9n);
+    z = BigInt.asUintN(64, (z ^ (z >> 27n)) * 0x94d049bb133111ebn);
+    z ^= z >> 31n;
+    return Number(z >> 11n) / 2 ** 53;
+  };
+}
+
+// Shoemake (1992), "Uniform random rotations": a uniform unit quaternion
+// from three uniform numbers. Returned as [w, x, y, z].
+function uniformQuaternion(rand) {
+  const u1 = rand(), u2 = rand(), u3 = rand();
+  const a = Math.sqrt(1 - u1), b = Math.sqrt(u1);
+  const t2 = 2 * Math.PI * u2, t3 = 2 * Math.PI * u3;
+  return [b * Math.cos(t3), a * Math.sin(t2), a * Math.cos(t2), b * Math.sin(t3)];
+}
+
+function percentile(sorted, p) {
+  // Nearest-rank on sorted samples.
+  const i = Math.min(sorted.length - 1, Math.max(0, Math.ceil((p / 100) * sorted.length) - 1));
+  return sorted[i];
+}
+
+// Same generator, seed and draw order (orientation, then x, y) as the crate's
+// bench_goals(), so both sides plan the same goals.
+const rand = splitmix64(seed);
+const requests = Array.from({ length: n }, () => {
+  const orientation = uniformQuaternion(rand);
+  const position = [10 * rand() - 5, 10 * rand() - 5];
+  return {
+    start: { position: [0, 0], orientation: [1, 0, 0, 0] },
+    goal: { position, orientation },
+    radius: 1,
+  };
+});
+
+// Warm up the JIT and the wasm tier-up on a few requests before timing.
+for (const r of requests.slice(0, Math.min(20, n))) plan(r);
+
+const times = [];
+let failures = 0;
+for (const r of requests) {
+  const t0 = performance.now();
+  try {
+    plan(r);
+  } catch {
+    failures++;
+  }
+  times.push((performance.now() - t0) * 1000);
+}
+times.sort((a, b) => a - b);
+const round = (x) => Math.round(x * 10) / 10;
+const wasm = {
+  n,
+  success_rate: (n - failures) / n,
+  median_us: round(percentile(times, 50)),
+  p95_us: round(percentile(times, 95)),
+  p99_us: round(percentile(times, 99)),
+};
+console.log(JSON.stringify({ wasm }));
+
+// The native benchmark, on the same n and seed.
+const exe = join(repo, 'target', 'release', process.platform === 'win32' ? 'plateball.exe' : 'plateball');
+if (!existsSync(exe)) {
+  console.error('wasm-bench: building the native binary (cargo build --release)');
+  execFileSync('cargo', ['build', '--release', '--bin', 'plateball'], { cwd: repo, stdio: 'inherit' });
+}
+const native = JSON.parse(
+  execFileSync(exe, ['bench', '--n', String(n), '--seed', String(seed)], { encoding: 'utf8' }),
+);
+console.log(JSON.stringify({ native }));
+console.log(JSON.stringify({ ratio_median_wasm_over_native: round((wasm.median_us / native.median_us) * 100) / 100 }));

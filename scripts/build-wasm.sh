@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Build the WebAssembly module twice from one cargo build:
+#   www/pkg/   --target web     for the browser playground (size-optimised)
+#   pkg/node/  --target nodejs  for Node (examples/, tests/node/, bench/)
+# Tools come from scripts/ensure-tools.sh (serve.sh and test-all.sh run it first).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+# Size budget for what the page downloads (bytes).
+MAX_RAW=200000
+MAX_GZIP=80000
+
+target_dir="${CARGO_TARGET_DIR:-target}"
+wasm="$target_dir/wasm32-unknown-unknown/release/plateball.wasm"
+
+echo "build-wasm: cargo build (release, wasm32)"
+cargo build --release --target wasm32-unknown-unknown --lib
+
+echo "build-wasm: wasm-bindgen --target web -> www/pkg"
+rm -rf www/pkg
+wasm-bindgen --target web --out-dir www/pkg "$wasm"
+
+# wasm-opt from npm's binaryen (see ensure-tools.sh for why not Debian's).
+# -Oz: what the page downloads matters more than a few percent of speed.
+wasm_opt=node_modules/.bin/wasm-opt
+if [[ -x $wasm_opt ]]; then
+  echo "build-wasm: wasm-opt -Oz ($($wasm_opt --version))"
+  "$wasm_opt" -Oz www/pkg/plateball_bg.wasm -o www/pkg/plateball_bg.wasm
+else
+  echo "build-wasm: $wasm_opt not found (run scripts/ensure-tools.sh); web build left unoptimised"
+fi
+
+echo "build-wasm: wasm-bindgen --target nodejs -> pkg/node"
+rm -rf pkg/node
+wasm-bindgen --target nodejs --out-dir pkg/node "$wasm"
+# The nodejs target is CommonJS; this marker keeps it CommonJS even under a
+# package.json with "type":"module", so `import { plan } from '../pkg/node/plateball.js'`
+# works from any ES module.
+echo '{ "type": "commonjs" }' >pkg/node/package.json
+
+raw=$(wc -c <www/pkg/plateball_bg.wasm)
+gz=$(gzip -9 -c www/pkg/plateball_bg.wasm | wc -c)
+echo "build-wasm: www/pkg/plateball_bg.wasm: $raw bytes raw, $gz bytes gzipped (budget $MAX_RAW / $MAX_GZIP)"
+if ((raw > MAX_RAW || gz > MAX_GZIP)); then
+  echo "build-wasm: over the size budget" >&2
+  exit 1
+fi

@@ -1,0 +1,192 @@
+//! The feedback-transformed (strictly triangular) sphere system, paper eq. 12,
+//! and the exact flows of its two vector fields, paper eqs. 13–14
+//! (MATH.md §4–5). Everything here is in units of the radius (`r = 1`):
+//! the planner scales positions by `1/r` before and `r` after.
+//!
+//! A chart state is `q = (u, v, ψ, x, y)`:
+//!
+//! * `g₁ = (1, 0, sin v, cos v cos ψ, −cos v sin ψ)`: the contact point runs
+//!   along a latitude circle and the centre along a circular arc;
+//! * `g₂ = (0, 1, 0, −sin ψ, −cos ψ)`: the contact runs along a meridian and
+//!   the centre along a straight line.
+//!
+//! Both flows are exact for every amplitude, across the poles too [C08, C10].
+
+use crate::rolling::{sinc, sinc_prime};
+use nalgebra::Vector2;
+
+/// A chart state `(u, v, ψ, x, y)`, positions in radii.
+pub type State = [f64; 5];
+
+/// Index of each coordinate in a [`State`].
+pub(crate) const U: usize = 0;
+pub(crate) const V: usize = 1;
+pub(crate) const PSI: usize = 2;
+pub(crate) const X: usize = 3;
+pub(crate) const Y: usize = 4;
+
+/// The two control vector fields of the triangular form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// `g₁`: change of longitude `u` (arc of the centre).
+    G1,
+    /// `g₂`: change of latitude `v` (straight line of the centre).
+    G2,
+}
+
+impl Field {
+    /// The field's value at `q`.
+    pub fn at(self, q: &State) -> State {
+        let (sp, cp) = q[PSI].sin_cos();
+        match self {
+            Field::G1 => {
+                let (sv, cv) = q[V].sin_cos();
+                [1.0, 0.0, sv, cv * cp, -cv * sp]
+            }
+            Field::G2 => [0.0, 1.0, 0.0, -sp, -cp],
+        }
+    }
+
+    /// The exact flow `Φ^g_φ(q)` (paper eq. 13 in sinc form, eq. 14).
+    pub fn flow(self, q: &State, phi: f64) -> State {
+        match self {
+            Field::G1 => {
+                let (s, c) = q[V].sin_cos();
+                let sigma = 0.5 * phi * s;
+                let chord = c * phi * sinc(sigma);
+                let (sm, cm) = (q[PSI] + sigma).sin_cos();
+                [q[U] + phi, q[V], q[PSI] + phi * s, q[X] + chord * cm, q[Y] - chord * sm]
+            }
+            Field::G2 => {
+                let (sp, cp) = q[PSI].sin_cos();
+                [q[U], q[V] + phi, q[PSI], q[X] - phi * sp, q[Y] - phi * cp]
+            }
+        }
+    }
+
+    /// Flows `q` by `φ` and carries the Jacobian `jac = ∂q/∂(φ₁…φₙ)` along:
+    /// `jac ← D_q Φ · jac`, then column `col` is set to `g(Φ(q))`
+    /// (MATH.md §5: `∂_φ Φ^g_φ(q) = g(Φ^g_φ(q))`). `D_q Φ` differs from the
+    /// identity only in the ψ, x, y rows, so only those are updated.
+    pub fn flow_with_jacobian<const N: usize>(
+        self,
+        q: &State,
+        phi: f64,
+        jac: &mut [[f64; N]; 5],
+        col: usize,
+    ) -> State {
+        let next = self.flow(q, phi);
+        match self {
+            Field::G1 => {
+                let (s, c) = q[V].sin_cos();
+                let sigma = 0.5 * phi * s;
+                let (e, de) = (sinc(sigma), sinc_prime(sigma));
+                let (sm, cm) = (q[PSI] + sigma).sin_cos();
+                let (dx, dy) = (next[X] - q[X], next[Y] - q[Y]);
+                let half = 0.5 * phi * c * c;
+                let dpsi_dv = phi * c;
+                let dx_dv = phi * (-s * e * cm + half * (de * cm - e * sm));
+                let dy_dv = -phi * (-s * e * sm + half * (de * sm + e * cm));
+                for j in 0..N {
+                    let (jv, jp) = (jac[V][j], jac[PSI][j]);
+                    jac[PSI][j] = jp + dpsi_dv * jv;
+                    jac[X][j] += dy * jp + dx_dv * jv;
+                    jac[Y][j] += -dx * jp + dy_dv * jv;
+                }
+            }
+            Field::G2 => {
+                let (sp, cp) = q[PSI].sin_cos();
+                for j in 0..N {
+                    let jp = jac[PSI][j];
+                    jac[X][j] -= phi * cp * jp;
+                    jac[Y][j] += phi * sp * jp;
+                }
+            }
+        }
+        let g = self.at(&next);
+        for (row, gi) in jac.iter_mut().zip(g) {
+            row[col] = gi;
+        }
+        next
+    }
+
+    /// The world-frame segment that executes this flow from chart state `q`
+    /// with amplitude `δ = φ/T` over duration `T`, for radius `r`
+    /// (MATH.md §5, [C09]): returns the initial centre velocity and the turn
+    /// rate. `g₁` is an arc with `k = −δ sin v`, `g₂` a line.
+    pub fn segment(self, q: &State, phi: f64, duration: f64, r: f64) -> (Vector2<f64>, f64) {
+        let delta = phi / duration;
+        let (sp, cp) = q[PSI].sin_cos();
+        match self {
+            Field::G1 => {
+                let (sv, cv) = q[V].sin_cos();
+                (Vector2::new(cp, -sp) * (r * delta * cv), -delta * sv)
+            }
+            Field::G2 => (Vector2::new(-sp, -cp) * (r * delta), 0.0),
+        }
+    }
+
+    /// Centre path length of this flow from `q` with amplitude `φ`, in radii
+    /// (MATH.md §7b).
+    pub fn length(self, q: &State, phi: f64) -> f64 {
+        match self {
+            Field::G1 => (q[V].cos() * phi).abs(),
+            Field::G2 => phi.abs(),
+        }
+    }
+
+    /// The field used by segment `i` of an alternating sequence that starts
+    /// with `first`.
+    pub fn alternating(first: Field, i: usize) -> Field {
+        match (first, i % 2) {
+            (f, 0) => f,
+            (Field::G1, _) => Field::G2,
+            (Field::G2, _) => Field::G1,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run<const N: usize>(first: Field, q0: &State, phi: &[f64; N]) -> (State, [[f64; N]; 5]) {
+        let mut jac = [[0.0; N]; 5];
+        let mut q = *q0;
+        for (i, &p) in phi.iter().enumerate() {
+            q = Field::alternating(first, i).flow_with_jacobian(&q, p, &mut jac, i);
+        }
+        (q, jac)
+    }
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let q0 = [0.3, -0.4, 1.1, 0.2, -0.7];
+        let phi = [0.7, -1.3, 2.2, 0.4, -0.9, 1e-4, 0.5];
+        let (_, jac) = run(Field::G1, &q0, &phi);
+        let h = 1e-6;
+        for i in 0..7 {
+            let (mut p, mut m) = (phi, phi);
+            p[i] += h;
+            m[i] -= h;
+            let (qp, _) = run(Field::G1, &q0, &p);
+            let (qm, _) = run(Field::G1, &q0, &m);
+            for k in 0..5 {
+                let fd = (qp[k] - qm[k]) / (2.0 * h);
+                assert!((fd - jac[k][i]).abs() < 1e-8, "d q{k}/d phi{i}: {fd} vs {}", jac[k][i]);
+            }
+        }
+    }
+
+    #[test]
+    fn g1_flow_is_smooth_through_the_straight_limit() {
+        // v = 0 makes the arc a straight line: the paper's tan form is 0/0 here.
+        let q = [0.0, 0.0, 0.3, 0.0, 0.0];
+        let a = Field::G1.flow(&q, 1.5);
+        let b = Field::G1.flow(&[0.0, 1e-9, 0.3, 0.0, 0.0], 1.5);
+        for k in 0..5 {
+            assert!((a[k] - b[k]).abs() < 1e-8);
+        }
+        assert!((a[X] - 1.5 * 0.3f64.cos()).abs() < 1e-15);
+    }
+}

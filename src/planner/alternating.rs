@@ -1,0 +1,475 @@
+//! The alternating planner (paper eqs. 12–15, MATH.md §4–5): 2k+1 segments
+//! alternating the `g₁` (arc) and `g₂` (line) flows, whose amplitudes solve
+//! the five boundary equations. Globalised by chart choice, seeds scaled by
+//! the goal size, and a straight transfer roll first for far goals.
+
+use super::lm::{wrap, Problem};
+use super::{Plan, PlanError, PlanRequest, Timing};
+use crate::chart::{pair_chart, Chart, ChartPoint};
+use crate::config::Configuration;
+use crate::flows::{Field, State, PSI, U, V, X, Y};
+use crate::rolling::{Maneuver, Segment};
+use nalgebra::{Matrix3, Matrix5, UnitQuaternion, Vector2, Vector3, Vector5};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The chart an alternating solve ran in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartKind {
+    /// How it was chosen: `"equator"` (start contact on its equator),
+    /// `"adapted"` (start and goal contacts on its equator), `"axis"`
+    /// (the best of the three axis charts) or `"none"` (empty maneuver).
+    pub name: &'static str,
+    /// Body direction of its north pole.
+    pub pole: Vector3<f64>,
+}
+
+/// Goals whose centre lies farther than this (radii) get a straight
+/// transfer roll first, so that the alternating solve stays local.
+const TRANSFER_DISTANCE: f64 = 6.0;
+
+/// Below this size (radii / rad) the goal equals the start: no segments.
+const SAME_CONFIGURATION: f64 = 1e-14;
+
+/// A local boundary-value problem in radii: from `start` at the origin to
+/// `goal` at `offset`.
+#[derive(Debug, Clone, Copy)]
+struct Local {
+    start: Matrix3<f64>,
+    goal: Matrix3<f64>,
+    offset: Vector2<f64>,
+}
+
+/// One solved alternating sequence.
+#[derive(Debug, Clone)]
+struct Candidate {
+    chart: Chart,
+    kind: ChartKind,
+    problem: Problem,
+    phi: Vec<f64>,
+    length: f64,
+}
+
+/// Bookkeeping of the bounded effort.
+#[derive(Debug, Default)]
+struct Effort {
+    iterations: usize,
+    attempts: usize,
+}
+
+pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
+    let r = request.radius;
+    let (start, goal) = (&request.start, &request.goal);
+    let offset = (goal.position - start.position) / r;
+    if offset.norm() < SAME_CONFIGURATION && start.rotation_distance(goal) < SAME_CONFIGURATION {
+        return Ok(empty_plan(request));
+    }
+    let local = Local {
+        start: rotation(&start.orientation),
+        goal: rotation(&goal.orientation),
+        offset,
+    };
+    let mut effort = Effort::default();
+    let mut best: Option<(Option<Segment>, Candidate)> = None;
+    if offset.norm() <= TRANSFER_DISTANCE {
+        best = solve_local(&local, request, &mut effort).map(|c| (None, c));
+    }
+    if best.is_none() {
+        for (segment, rest) in transfers(&local, r) {
+            if let Some(c) = solve_local(&rest, request, &mut effort) {
+                best = Some((Some(segment), c));
+                break;
+            }
+        }
+    }
+    match best {
+        Some((transfer, c)) => finish(request, transfer, c, effort),
+        None => Err(exhausted(request)),
+    }
+}
+
+/// Straight transfer rolls toward the goal, best first: each leaves a
+/// remaining offset `ρ` and is ranked by the rotation still to be done.
+fn transfers(local: &Local, r: f64) -> Vec<(Segment, Local)> {
+    let d = local.offset.norm();
+    let dir = if d > 0.0 { local.offset / d } else { Vector2::x() };
+    let mut out: Vec<(f64, Segment, Local)> = (0..24)
+        .filter_map(|i| {
+            // Remaining distances over one full turn of the ball (2π radii).
+            let rho = 0.5 + 2.0 * PI * i as f64 / 24.0;
+            let len = d - rho;
+            (len > 0.0).then(|| {
+                let axis = Vector3::new(-dir.y, dir.x, 0.0);
+                let turn = *nalgebra::Rotation3::from_scaled_axis(axis * len).matrix();
+                let mid = turn * local.start;
+                let rest = Local {
+                    start: mid,
+                    goal: local.goal,
+                    offset: dir * rho,
+                };
+                let angle = nalgebra::Rotation3::from_matrix_unchecked(mid.transpose() * local.goal).angle();
+                let seg = Segment {
+                    duration: 1.0,
+                    velocity: dir * (len * r),
+                    turn_rate: 0.0,
+                };
+                (angle + 0.3 * rho, seg, rest)
+            })
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.into_iter().map(|(_, s, l)| (s, l)).collect()
+}
+
+/// Solves one local problem: tries charts, segment counts and seeds, and
+/// returns the shortest solution found that keeps its margin from the poles.
+fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<Candidate> {
+    let opts = &request.options;
+    let counts: &[usize] = match opts.segments {
+        Some(5) => &[5],
+        Some(7) => &[7],
+        Some(9) => &[9],
+        _ => &[5, 7],
+    };
+    let mut best: Option<Candidate> = None;
+    for (chart, kind) in charts(local) {
+        let Some(base) = problem(local, &chart, opts.tolerance) else {
+            continue;
+        };
+        for &n in counts {
+            let seeds: Vec<Vec<f64>> = if n == 5 && base.lambda > SMALL_GOAL {
+                grid_seeds5(&base.problem)
+            } else {
+                (0..SEEDS_PER_PROBLEM).map(|a| seed_vector(n, a, opts.seed, base.lambda)).collect()
+            };
+            for seed in seeds {
+                effort.attempts += 1;
+                let solved = match n {
+                    5 => run::<5>(&base.problem, &seed, opts.max_iterations, effort),
+                    7 => run::<7>(&base.problem, &seed, opts.max_iterations, effort),
+                    _ => run::<9>(&base.problem, &seed, opts.max_iterations, effort),
+                };
+                let Some(phi) = solved else { dbg_count(n, 0, kind.name); continue };
+                let knots = base.problem.knots(&phi);
+                if knots.iter().any(|q| q[V].abs() > FRAC_PI_2 - opts.pole_margin) {
+                    dbg_count(n, 1, kind.name);
+                    continue;
+                }
+                dbg_count(n, 2, kind.name);
+                let length = path_length(&base.problem, &phi);
+                let c = Candidate { chart, kind, problem: base.problem.clone(), phi, length };
+                if best.as_ref().is_none_or(|b| c.length < b.length) {
+                    best = Some(c);
+                }
+                break;
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    best
+}
+
+const SEEDS_PER_PROBLEM: usize = 12;
+
+/// Goals smaller than this (homogeneous norm λ) are "small": seeds are
+/// scaled by λ instead of searched on a grid.
+const SMALL_GOAL: f64 = 0.3;
+
+const A_STEPS: usize = 12;
+const T_STEPS: usize = 11;
+
+/// How many of the best grid points become LM seeds.
+const GRID_SEEDS: usize = 4;
+
+/// Seeds for five segments `g₁ g₂ g₁ g₂ g₁` that satisfy the three linear
+/// boundary equations exactly (MATH.md §5: `Σφ_odd = Δu`, `Σφ_even = Δv`,
+/// `Σ φ_odd sin v_i = Δψ`), leaving a 2-parameter family `(a, t)`; the
+/// family is sampled on a grid and the points with the smallest position
+/// residual (plus a little path length) are returned, best first.
+fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
+    let du = wrap(p.target[U] - p.q0[U]);
+    let dv = p.target[V] - p.q0[V];
+    let dpsi = wrap(p.target[PSI] - p.q0[PSI]);
+    let mut scored: Vec<(f64, [f64; 5])> = Vec::with_capacity(128);
+    // Only the middle latitude v₁ = v₀ + a is free; keep it off the poles.
+    let reach = FRAC_PI_2 - 0.15;
+    for i in 0..A_STEPS {
+        let a = -reach + 2.0 * reach * (i as f64 + 0.5) / A_STEPS as f64 - p.q0[V];
+        let s = Vector3::new(p.q0[V].sin(), (p.q0[V] + a).sin(), p.target[V].sin());
+        let ones = Vector3::repeat(1.0);
+        let null = ones.cross(&s);
+        if null.norm() < 1e-3 {
+            continue;
+        }
+        let null = null.normalize();
+        // Minimum-norm solution of [1 1 1; s] φ = [Δu; Δψ]: φ = Aᵀ (A Aᵀ)⁻¹ b.
+        let (g11, g12, g22) = (3.0, s.sum(), s.norm_squared());
+        let det = g11 * g22 - g12 * g12;
+        let y1 = (g22 * du - g12 * dpsi) / det;
+        let y2 = (g11 * dpsi - g12 * du) / det;
+        let base = ones * y1 + s * y2;
+        for j in 0..T_STEPS {
+            let t = 3.0 * (j as f64 / (T_STEPS - 1) as f64 * 2.0 - 1.0);
+            let odd = base + null * t;
+            let phi = [odd[0], a, odd[1], dv - a, odd[2]];
+            let end = p.knots(&phi)[5];
+            let miss = (end[X] - p.target[X]).hypot(end[Y] - p.target[Y]);
+            let length: f64 = phi.iter().map(|x| x.abs()).sum();
+            scored.push((miss + 0.05 * length, phi));
+        }
+    }
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    scored.into_iter().take(GRID_SEEDS).map(|(_, phi)| phi.to_vec()).collect()
+}
+
+fn run<const N: usize>(
+    problem: &Problem,
+    seed: &[f64],
+    max_iterations: usize,
+    effort: &mut Effort,
+) -> Option<Vec<f64>> {
+    let s: [f64; N] = std::array::from_fn(|i| seed[i]);
+    match problem.solve(s, max_iterations) {
+        Ok(sol) => {
+            effort.iterations += sol.iterations;
+            Some(sol.phi.to_vec())
+        }
+        Err(it) => {
+            effort.iterations += it;
+            None
+        }
+    }
+}
+
+/// A problem in one chart plus the goal size λ (homogeneous norm).
+struct Based {
+    problem: Problem,
+    lambda: f64,
+}
+
+/// Sets up the chart problem with residuals weighted in privileged
+/// coordinates of the nilpotent approximation at the start: the goal offset
+/// is expressed in the basis `g₁ … g₅(q₀)` (weights 1, 1, 2, 3, 3) and each
+/// coordinate is divided by `λ^weight`, λ the goal size.
+fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
+    let s = chart.coords(&local.start);
+    let g = chart.coords(&local.goal);
+    let q0 = [s.u, s.v, s.psi, 0.0, 0.0];
+    let target = [g.u, g.v, g.psi, local.offset.x, local.offset.y];
+    let basis = bracket_basis(&q0);
+    let inv = basis.try_inverse()?;
+    let mut delta = Vector5::from_fn(|i, _| target[i] - q0[i]);
+    delta[U] = wrap(delta[U]);
+    delta[PSI] = wrap(delta[PSI]);
+    let c = inv * delta;
+    let lambda = c[0]
+        .abs()
+        .max(c[1].abs())
+        .max(c[2].abs().sqrt())
+        .max(c[3].abs().cbrt())
+        .max(c[4].abs().cbrt());
+    let l = lambda.clamp(1e-300, 1.0);
+    let weights = Matrix5::from_diagonal(&Vector5::new(1.0 / l, 1.0 / l, 1.0 / (l * l), 1.0 / l.powi(3), 1.0 / l.powi(3)));
+    Some(Based {
+        problem: Problem {
+            first: Field::G1,
+            q0,
+            target,
+            scale: weights * inv,
+            max_step: (2.0 * lambda).clamp(1e-6, 1.0),
+            tolerance: tolerance * 1e-3,
+        },
+        lambda,
+    })
+}
+
+/// `[g₁ g₂ g₃ g₄ g₅]` at `q` for the sphere (MATH.md §6, [C16]):
+/// `g₃ = [g₁,g₂] = −cos v ∂ψ`, `g₄`, `g₅` the third-order brackets.
+fn bracket_basis(q: &State) -> Matrix5<f64> {
+    let (sv, cv) = q[V].sin_cos();
+    let (sp, cp) = q[PSI].sin_cos();
+    let g1 = Field::G1.at(q);
+    let g2 = Field::G2.at(q);
+    let g3 = [0.0, 0.0, -cv, 0.0, 0.0];
+    let g4 = [0.0, 0.0, 0.0, -cv * cv * sp, -cv * cv * cp];
+    let g5 = [0.0, 0.0, sv, -cv * cp, cv * sp];
+    Matrix5::from_fn(|r, c| [g1, g2, g3, g4, g5][c][r])
+}
+
+/// Charts to try for a local problem, most promising first.
+fn charts(local: &Local) -> Vec<(Chart, ChartKind)> {
+    let n_s = contact_direction(&local.start);
+    let n_g = contact_direction(&local.goal);
+    let mut out = Vec::with_capacity(4);
+    // Start contact on the equator, pole along the world heading of the goal
+    // offset (so g₂ at the start rolls sideways and g₁ towards the goal).
+    let heading = if local.offset.norm() > 1e-9 {
+        Vector3::new(local.offset.x, local.offset.y, 0.0).normalize()
+    } else {
+        Vector3::x()
+    };
+    for d in [heading, Vector3::new(-heading.y, heading.x, 0.0)] {
+        let pole = local.start.transpose() * d;
+        let chart = Chart::with_pole(pole, n_s);
+        out.push((chart, ChartKind { name: "equator", pole: chart.pole() }));
+    }
+    let cross = n_s.cross(&n_g);
+    if cross.norm() > 1e-3 {
+        let chart = Chart::with_pole(cross, n_s);
+        out.push((chart, ChartKind { name: "adapted", pole: chart.pole() }));
+    }
+    let chart = pair_chart(&n_s, &n_g);
+    out.push((chart, ChartKind { name: "axis", pole: chart.pole() }));
+    out
+}
+
+/// Deterministic seed `attempt` for `n` unknowns, scaled by the goal size.
+fn seed_vector(n: usize, attempt: usize, seed: u64, lambda: f64) -> Vec<f64> {
+    let mut rng = SplitMix64(seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(attempt as u64 + 1)) ^ (n as u64) << 56);
+    let scale = (1.5 * lambda).min(2.0).max(1e-300);
+    (0..n).map(|_| scale * (2.0 * rng.next_f64() - 1.0)).collect()
+}
+
+/// A small, fast, seedable PRNG (Vigna's SplitMix64): deterministic and
+/// needs no OS randomness, so it runs the same on wasm.
+pub(crate) struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn path_length(problem: &Problem, phi: &[f64]) -> f64 {
+    let knots = problem.knots(phi);
+    phi.iter()
+        .enumerate()
+        .map(|(i, &p)| Field::alternating(problem.first, i).length(&knots[i], p))
+        .sum()
+}
+
+fn rotation(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
+    *q.to_rotation_matrix().matrix()
+}
+
+fn contact_direction(r: &Matrix3<f64>) -> Vector3<f64> {
+    -Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)])
+}
+
+/// Turns the chosen candidate into a world-frame maneuver and accepts it only
+/// if executing it reaches the goal within tolerance (chart-free test).
+fn finish(
+    request: &PlanRequest,
+    transfer: Option<Segment>,
+    c: Candidate,
+    effort: Effort,
+) -> Result<Plan, PlanError> {
+    let r = request.radius;
+    let knots = c.problem.knots(&c.phi);
+    let mut segments: Vec<Segment> = transfer.into_iter().collect();
+    for (i, &p) in c.phi.iter().enumerate() {
+        let field = Field::alternating(c.problem.first, i);
+        let duration = match request.options.timing {
+            Timing::Equal => 1.0,
+            Timing::Length => field.length(&knots[i], p).max(1e-12),
+        };
+        let (velocity, turn_rate) = field.segment(&knots[i], p, duration, r);
+        segments.push(Segment { duration, velocity, turn_rate });
+    }
+    if let (Timing::Length, Some(first)) = (request.options.timing, segments.first_mut()) {
+        if transfer.is_some() {
+            let len = first.length() / r;
+            first.velocity /= len;
+            first.duration = len;
+        }
+    }
+    let maneuver = Maneuver { radius: r, start: request.start, segments };
+    let end = maneuver.end();
+    let position_error = end.position_distance(&request.goal) / r;
+    let rotation_error = end.rotation_distance(&request.goal);
+    let tol = request.options.tolerance;
+    if !(position_error <= tol && rotation_error <= tol) {
+        return Err(exhausted(request));
+    }
+    let _ = (ChartPoint { u: 0.0, v: 0.0, psi: 0.0 }, X, Y);
+    Ok(Plan {
+        maneuver,
+        goal: request.goal,
+        planner: "alternating",
+        chart: c.kind,
+        alternating_segments: c.phi.len(),
+        transfer: transfer.is_some(),
+        amplitudes: c.phi,
+        iterations: effort.iterations,
+        attempts: effort.attempts,
+        position_error,
+        rotation_error,
+    })
+}
+
+fn empty_plan(request: &PlanRequest) -> Plan {
+    Plan {
+        maneuver: Maneuver { radius: request.radius, start: request.start, segments: vec![] },
+        goal: request.goal,
+        planner: "alternating",
+        chart: ChartKind { name: "none", pole: Vector3::z() },
+        alternating_segments: 0,
+        transfer: false,
+        amplitudes: vec![],
+        iterations: 0,
+        attempts: 0,
+        position_error: request.start.position_distance(&request.goal) / request.radius,
+        rotation_error: request.start.rotation_distance(&request.goal),
+    }
+}
+
+fn exhausted(request: &PlanRequest) -> PlanError {
+    let flat = |c: &Configuration| {
+        let q = c.orientation_array();
+        [c.position.x, c.position.y, q[0], q[1], q[2], q[3]]
+    };
+    PlanError::Exhausted {
+        start: flat(&request.start),
+        goal: flat(&request.goal),
+        radius: request.radius,
+    }
+}
+
+pub static DBG: [std::sync::atomic::AtomicUsize; 24] = [const { std::sync::atomic::AtomicUsize::new(0) }; 24];
+fn dbg_count(n: usize, what: usize, chart: &str) {
+    let c = match chart { "equator" => 0, "adapted" => 1, _ => 2 };
+    let idx = (if n == 5 { 0 } else { 12 }) + c * 3 + what;
+    DBG[idx].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+}
+
+#[cfg(test)]
+mod probe {
+    use super::*;
+    #[test]
+    fn lm_converges_near_known_solution() {
+        let mut rng = SplitMix64(5);
+        let mut ok = [0usize; 4];
+        let mut its = 0;
+        for _ in 0..200 {
+            let phi: [f64; 5] = std::array::from_fn(|_| 3.0 * (2.0 * rng.next_f64() - 1.0));
+            let q0 = [0.3, 0.2, 0.1, 0.0, 0.0];
+            let mut p = Problem { first: Field::G1, q0, target: q0, scale: Matrix5::identity(), max_step: 1.0, tolerance: 1e-12 };
+            p.target = p.knots(&phi)[5];
+            for (k, noise) in [0.01, 0.1, 0.3, 1.0].iter().enumerate() {
+                let seed: [f64; 5] = std::array::from_fn(|i| phi[i] + noise * (2.0 * rng.next_f64() - 1.0));
+                if let Ok(s) = p.solve(seed, 60) { ok[k] += 1; if k == 1 { its += s.iterations; } }
+            }
+        }
+        println!("ok by noise {:?} its(0.1) {}", ok, its);
+    }
+}

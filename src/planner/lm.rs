@@ -1,0 +1,147 @@
+//! Levenberg–Marquardt on the alternating-flow residual with the exact
+//! Jacobian (MATH.md §5).
+//!
+//! The step is the minimum-norm damped step `δ = −Jᵀ (J Jᵀ + μ I)⁻¹ F`,
+//! which equals the classical `−(JᵀJ + μI)⁻¹ JᵀF` and works unchanged for 5,
+//! 7 or 9 unknowns (only a 5×5 system is ever solved). Steps are capped so
+//! that a seed does not jump to a far solution family.
+
+use crate::flows::{Field, State, PSI, U};
+use nalgebra::{Matrix5, Vector5};
+use std::f64::consts::{PI, TAU};
+
+/// One alternating-flow boundary-value problem in a chart.
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    /// Field of the first segment; the others alternate.
+    pub first: Field,
+    /// Start state (chart coordinates, positions in radii).
+    pub q0: State,
+    /// Goal state; `u` and `ψ` residuals are taken modulo 2π.
+    pub target: State,
+    /// Residual preconditioner `S` (privileged-coordinate weights).
+    pub scale: Matrix5<f64>,
+    /// Largest step norm allowed (same units as φ).
+    pub max_step: f64,
+    /// Convergence threshold on the unscaled residual (max norm).
+    pub tolerance: f64,
+}
+
+/// A converged solution.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Solution<const N: usize> {
+    /// Flow amplitudes `φᵢ`.
+    pub phi: [f64; N],
+    /// Iterations used.
+    pub iterations: usize,
+}
+
+/// Angle wrapped to `(−π, π]`.
+pub(crate) fn wrap(a: f64) -> f64 {
+    let w = a - TAU * (a / TAU).round();
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
+impl Problem {
+    /// The end state of the alternating sequence with amplitudes `phi`.
+    pub fn end(&self, phi: &[f64]) -> State {
+        phi.iter().enumerate().fold(self.q0, |q, (i, &p)| {
+            Field::alternating(self.first, i).flow(&q, p)
+        })
+    }
+
+    /// All knot states `q₀ … q_N`.
+    pub fn knots(&self, phi: &[f64]) -> Vec<State> {
+        let mut out = Vec::with_capacity(phi.len() + 1);
+        out.push(self.q0);
+        for (i, &p) in phi.iter().enumerate() {
+            let q = Field::alternating(self.first, i).flow(out.last().expect("non-empty"), p);
+            out.push(q);
+        }
+        out
+    }
+
+    /// Unscaled residual `q_N − target`, angles wrapped.
+    fn residual(&self, q: &State) -> Vector5<f64> {
+        let mut f = Vector5::from_fn(|i, _| q[i] - self.target[i]);
+        f[U] = wrap(f[U]);
+        f[PSI] = wrap(f[PSI]);
+        f
+    }
+
+    /// Residual and Jacobian at `phi`.
+    fn evaluate<const N: usize>(&self, phi: &[f64; N]) -> (Vector5<f64>, [[f64; N]; 5]) {
+        let mut jac = [[0.0; N]; 5];
+        let mut q = self.q0;
+        for (i, &p) in phi.iter().enumerate() {
+            q = Field::alternating(self.first, i).flow_with_jacobian(&q, p, &mut jac, i);
+        }
+        (self.residual(&q), jac)
+    }
+
+    /// Runs LM from `seed` for at most `max_iterations` iterations.
+    pub fn solve<const N: usize>(
+        &self,
+        seed: [f64; N],
+        max_iterations: usize,
+    ) -> Result<Solution<N>, usize> {
+        let mut phi = seed;
+        let (mut f, mut jac) = self.evaluate(&phi);
+        let mut fs = self.scale * f;
+        let mut cost = fs.norm_squared();
+        let mut mu = 1e-3;
+        let mut rejections = 0;
+        for it in 0..max_iterations {
+            if f.amax() <= self.tolerance {
+                return Ok(Solution { phi, iterations: it });
+            }
+            // Scaled Jacobian S J (5 × N) and the 5 × 5 normal matrix.
+            let js: [[f64; N]; 5] = std::array::from_fn(|r| {
+                std::array::from_fn(|c| (0..5).map(|k| self.scale[(r, k)] * jac[k][c]).sum())
+            });
+            let mut a: Matrix5<f64> = Matrix5::from_fn(|r, c| (0..N).map(|k| js[r][k] * js[c][k]).sum());
+            let damping = mu * (a.trace() / 5.0).max(1e-300);
+            for d in 0..5 {
+                a[(d, d)] += damping;
+            }
+            let Some(chol) = a.cholesky() else {
+                mu *= 10.0;
+                continue;
+            };
+            let y = chol.solve(&fs);
+            let mut step: [f64; N] =
+                std::array::from_fn(|c| -(0..5).map(|r| js[r][c] * y[r]).sum::<f64>());
+            let norm = step.iter().map(|s| s * s).sum::<f64>().sqrt();
+            if !norm.is_finite() {
+                return Err(it);
+            }
+            if norm > self.max_step {
+                step.iter_mut().for_each(|s| *s *= self.max_step / norm);
+            }
+            let trial: [f64; N] = std::array::from_fn(|i| phi[i] + step[i]);
+            let (tf, tj) = self.evaluate(&trial);
+            let tfs = self.scale * tf;
+            let tcost = tfs.norm_squared();
+            if tcost < cost {
+                (phi, f, jac, fs, cost) = (trial, tf, tj, tfs, tcost);
+                mu = (mu / 5.0).max(1e-12);
+                rejections = 0;
+            } else {
+                mu *= 6.0;
+                rejections += 1;
+                if rejections > 6 {
+                    return Err(it + 1);
+                }
+            }
+        }
+        if f.amax() <= self.tolerance {
+            Ok(Solution { phi, iterations: max_iterations })
+        } else {
+            Err(max_iterations)
+        }
+    }
+}

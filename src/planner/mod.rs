@@ -1,0 +1,225 @@
+//! Plan requests, options and errors, and [`plan`], which picks the method.
+
+mod alternating;
+mod lm;
+
+use crate::config::{validate_radius, Configuration, InputError};
+use crate::rolling::Maneuver;
+use thiserror::Error;
+
+pub use alternating::ChartKind;
+pub(crate) use alternating::SplitMix64;
+pub use alternating::DBG;
+
+/// Default end-error tolerance, in radii and radians.
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+/// Default cap on Levenberg–Marquardt iterations per solve.
+pub const DEFAULT_MAX_ITERATIONS: usize = 60;
+/// Farthest a position may lie from the origin, in radii: beyond it double
+/// precision cannot resolve the 1e-9 radii the acceptance test asks for.
+pub const MAX_POSITION_RADII: f64 = 1e6;
+/// Default margin (rad) that knot latitudes keep from the chart poles.
+pub const DEFAULT_POLE_MARGIN: f64 = 0.1;
+
+/// Which planner to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PlannerKind {
+    /// Let the library choose (today: the alternating planner, with the
+    /// segment count chosen per goal).
+    #[default]
+    Auto,
+    /// The alternating g₁/g₂ planner of the paper (eq. 15).
+    Alternating,
+}
+
+/// How segment durations are chosen (rolling is rate-independent, so this
+/// changes only the timing, not the path).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Timing {
+    /// Every segment lasts one time unit (the paper's equal `T`).
+    #[default]
+    Equal,
+    /// Durations proportional to length: the centre moves at one radius per
+    /// time unit.
+    Length,
+}
+
+/// Options of a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOptions {
+    /// Number of alternating segments (5, 7 or 9); `None` lets the planner
+    /// choose. A straight transfer segment may come first in either case.
+    pub segments: Option<usize>,
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Seed of the deterministic restarts.
+    pub seed: u64,
+    /// Largest accepted end error, in radii (position) and rad (rotation).
+    pub tolerance: f64,
+    /// Cap on iterations of one Levenberg–Marquardt solve.
+    pub max_iterations: usize,
+    /// Segment timing.
+    pub timing: Timing,
+    /// Margin (rad) that knot latitudes keep from the chart poles.
+    pub pole_margin: f64,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            segments: None,
+            planner: PlannerKind::Auto,
+            seed: 0,
+            tolerance: DEFAULT_TOLERANCE,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
+            timing: Timing::Equal,
+            pole_margin: DEFAULT_POLE_MARGIN,
+        }
+    }
+}
+
+/// A validated plan request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanRequest {
+    /// Start configuration.
+    pub start: Configuration,
+    /// Goal configuration.
+    pub goal: Configuration,
+    /// Ball radius, world units.
+    pub radius: f64,
+    /// Options.
+    pub options: PlanOptions,
+}
+
+impl PlanRequest {
+    /// A request with default options, radius `radius`.
+    pub fn new(start: Configuration, goal: Configuration, radius: f64) -> Self {
+        Self {
+            start,
+            goal,
+            radius,
+            options: PlanOptions::default(),
+        }
+    }
+}
+
+/// Why a plan could not be made.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PlanError {
+    /// A configuration or the radius is invalid.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// An option is out of range; `option` names it.
+    #[error("{option}: {message}")]
+    BadOption {
+        /// The option's field name, e.g. `segments`.
+        option: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The solver found no maneuver within its bounded effort. On a valid
+    /// goal this is a bug: please report it with the goal printed here.
+    #[error("planner exhausted without a solution (a bug; please report): start {start:?}, goal {goal:?}, radius {radius}")]
+    Exhausted {
+        /// Start as `[x, y, w, qx, qy, qz]`.
+        start: [f64; 6],
+        /// Goal as `[x, y, w, qx, qy, qz]`.
+        goal: [f64; 6],
+        /// Ball radius.
+        radius: f64,
+    },
+}
+
+/// A planned maneuver and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The maneuver, executable in the world frame.
+    pub maneuver: Maneuver,
+    /// The goal it reaches.
+    pub goal: Configuration,
+    /// Name of the planner that produced it.
+    pub planner: &'static str,
+    /// The chart the alternating solve ran in.
+    pub chart: ChartKind,
+    /// Number of alternating segments (0 for an empty maneuver).
+    pub alternating_segments: usize,
+    /// Whether a straight transfer segment comes first.
+    pub transfer: bool,
+    /// Flow amplitudes `φᵢ` of the alternating segments (rad).
+    pub amplitudes: Vec<f64>,
+    /// Levenberg–Marquardt iterations spent, over every attempt.
+    pub iterations: usize,
+    /// Solves attempted.
+    pub attempts: usize,
+    /// End position error measured by world-frame execution, in radii.
+    pub position_error: f64,
+    /// End rotation error measured by world-frame execution, in rad.
+    pub rotation_error: f64,
+}
+
+/// Plans a maneuver from `request.start` to `request.goal`.
+///
+/// Deterministic for a given request. Every returned plan has been executed
+/// through the world-frame segment flows and reaches the goal within
+/// `options.tolerance`.
+pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
+    validate(request)?;
+    alternating::plan(request)
+}
+
+fn validate(request: &PlanRequest) -> Result<(), PlanError> {
+    validate_radius(request.radius)?;
+    for (config, field) in [(&request.start, "start"), (&request.goal, "goal")] {
+        if !config.position.iter().all(|c| c.is_finite()) {
+            return Err(InputError::NonFinite {
+                field: format!("{field}.position"),
+            }
+            .into());
+        }
+        if !config.orientation.coords.iter().all(|c| c.is_finite()) {
+            return Err(InputError::NonFinite {
+                field: format!("{field}.orientation"),
+            }
+            .into());
+        }
+    }
+    let o = &request.options;
+    if let Some(n) = o.segments {
+        if ![5, 7, 9].contains(&n) {
+            return Err(PlanError::BadOption {
+                option: "segments",
+                message: format!("must be 5, 7 or 9, got {n}"),
+            });
+        }
+    }
+    if !(o.tolerance.is_finite() && o.tolerance >= 1e-13 && o.tolerance <= 1e-2) {
+        return Err(PlanError::BadOption {
+            option: "tolerance",
+            message: format!("must be in [1e-13, 1e-2], got {}", o.tolerance),
+        });
+    }
+    if !(1..=10_000).contains(&o.max_iterations) {
+        return Err(PlanError::BadOption {
+            option: "max_iterations",
+            message: format!("must be in 1..=10000, got {}", o.max_iterations),
+        });
+    }
+    if !(o.pole_margin.is_finite() && (0.0..=0.5).contains(&o.pole_margin)) {
+        return Err(PlanError::BadOption {
+            option: "pole_margin",
+            message: format!("must be in [0, 0.5], got {}", o.pole_margin),
+        });
+    }
+    for (config, field) in [(&request.start, "start"), (&request.goal, "goal")] {
+        let far = config.position.amax() / request.radius;
+        if far > MAX_POSITION_RADII {
+            return Err(InputError::OutOfRange {
+                field: format!("{field}.position"),
+                value: far,
+                limit: MAX_POSITION_RADII,
+            }
+            .into());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,254 @@
+// Input: pointer, wheel and keyboard on the 3D view and on the goal-ball
+// widget. Handlers only change the camera in the state or report what the
+// user asked for through `actions` (the element plans and redraws); they
+// never draw and never call the planner.
+
+import { clampCamera, makeView } from './camera.js';
+import { fromAxisAngle, fromTwoVectors, multiply, normalize, normalize3 } from './quat.js';
+import { goalBallView } from './render.js';
+
+const ORBIT_PER_PIXEL = 0.008; // radians of camera turn per pixel dragged
+const ORBIT_PER_KEY = (10 * Math.PI) / 180;
+const ZOOM_PER_WHEEL_UNIT = 0.0015; // wheel deltaY is about 100 per notch
+const ZOOM_PER_KEY = 1.15;
+const TURN_PER_KEY = (15 * Math.PI) / 180;
+const FINE_TURN_PER_KEY = (5 * Math.PI) / 180;
+
+function localPoint(element, event) {
+  const box = element.getBoundingClientRect();
+  return [event.clientX - box.left, event.clientY - box.top];
+}
+
+/**
+ * The 3D view: drag the goal ball to move the goal, drag elsewhere to orbit,
+ * wheel or pinch to zoom. Keys (when focused): arrows move the goal, Shift+arrows
+ * orbit, + and − zoom, Space plays or pauses.
+ * actions: {setGoalPosition(x, y), grabGoal(isGrabbed), togglePlay()}.
+ * Returns a function that removes the listeners.
+ */
+export function attachViewInput(canvas, state, actions) {
+  const pointers = new Map(); // pointerId → last [x, y]
+  let gesture = null; // {kind:'goal', offset} | {kind:'orbit'} | {kind:'pinch', spread, distance}
+
+  const view = () => makeView(state.camera, canvas.clientWidth, canvas.clientHeight);
+
+  function overGoal(x, y) {
+    if (!state.maneuver) return false;
+    const r = state.maneuver.radius;
+    const v = view();
+    const [sx, sy, depth] = v.project([state.goal.position[0], state.goal.position[1], r]);
+    return depth > 0 && Math.hypot(x - sx, y - sy) <= 1.1 * v.pixelRadius(r, depth);
+  }
+
+  /** The ball is dragged in the plane of its centre, so it stays under the pointer. */
+  function planePoint(x, y) {
+    const r = state.maneuver ? state.maneuver.radius : 1;
+    return view().pointOnPlane(x, y, r);
+  }
+
+  function userMovesCamera() {
+    state.aim = null; // the user takes over from any automatic framing
+    clampCamera(state.camera);
+    state.dirty = true;
+  }
+
+  function onPointerDown(e) {
+    if (e.button !== 0 && e.pointerType === 'mouse') return;
+    canvas.setPointerCapture(e.pointerId);
+    const p = localPoint(canvas, e);
+    pointers.set(e.pointerId, p);
+    if (pointers.size === 1) {
+      const hit = overGoal(p[0], p[1]) && planePoint(p[0], p[1]);
+      if (hit) {
+        gesture = { kind: 'goal', offset: [state.goal.position[0] - hit[0], state.goal.position[1] - hit[1]] };
+        actions.grabGoal(true);
+      } else {
+        gesture = { kind: 'orbit' };
+      }
+    } else if (pointers.size === 2) {
+      if (gesture?.kind === 'goal') actions.grabGoal(false);
+      const [a, b] = [...pointers.values()];
+      gesture = { kind: 'pinch', spread: Math.hypot(a[0] - b[0], a[1] - b[1]) || 1, distance: state.camera.distance };
+    }
+    e.preventDefault();
+  }
+
+  function onPointerMove(e) {
+    const p = localPoint(canvas, e);
+    const last = pointers.get(e.pointerId);
+    if (!last) {
+      canvas.style.cursor = overGoal(p[0], p[1]) ? 'grab' : 'default';
+      return;
+    }
+    pointers.set(e.pointerId, p);
+    if (gesture?.kind === 'goal') {
+      const hit = planePoint(p[0], p[1]);
+      if (hit) actions.setGoalPosition(hit[0] + gesture.offset[0], hit[1] + gesture.offset[1]);
+      canvas.style.cursor = 'grabbing';
+    } else if (gesture?.kind === 'orbit') {
+      state.camera.yaw -= (p[0] - last[0]) * ORBIT_PER_PIXEL;
+      state.camera.pitch += (p[1] - last[1]) * ORBIT_PER_PIXEL;
+      userMovesCamera();
+    } else if (gesture?.kind === 'pinch' && pointers.size === 2) {
+      const [a, b] = [...pointers.values()];
+      const spread = Math.hypot(a[0] - b[0], a[1] - b[1]) || 1;
+      state.camera.distance = (gesture.distance * gesture.spread) / spread;
+      userMovesCamera();
+    }
+  }
+
+  function onPointerUp(e) {
+    if (!pointers.delete(e.pointerId)) return;
+    if (gesture?.kind === 'goal') actions.grabGoal(false);
+    // Lifting one finger of a pinch ends the gesture; the other finger does nothing more.
+    gesture = null;
+    canvas.style.cursor = 'default';
+  }
+
+  function onWheel(e) {
+    e.preventDefault(); // zoom the view, not scroll the page
+    state.camera.distance *= Math.exp(e.deltaY * ZOOM_PER_WHEEL_UNIT);
+    userMovesCamera();
+  }
+
+  function onKeyDown(e) {
+    const step = e.shiftKey ? 1 : 0.25; // in radii
+    const v = view();
+    // Goal moves follow the screen: "up" is away from the viewer on the plate.
+    const ahead = normalize3([v.forward[0], v.forward[1], 0]);
+    const side = normalize3([v.right[0], v.right[1], 0]);
+    const moveGoal = (a, s) => {
+      const r = state.maneuver ? state.maneuver.radius : 1;
+      const [x, y] = state.goal.position;
+      actions.setGoalPosition(x + r * (a * ahead[0] + s * side[0]), y + r * (a * ahead[1] + s * side[1]));
+    };
+    const orbit = e.shiftKey;
+    const camera = state.camera;
+    switch (e.key) {
+      case 'ArrowUp':
+        if (orbit) camera.pitch += ORBIT_PER_KEY;
+        else moveGoal(step, 0);
+        break;
+      case 'ArrowDown':
+        if (orbit) camera.pitch -= ORBIT_PER_KEY;
+        else moveGoal(-step, 0);
+        break;
+      case 'ArrowLeft':
+        if (orbit) camera.yaw += ORBIT_PER_KEY;
+        else moveGoal(0, -step);
+        break;
+      case 'ArrowRight':
+        if (orbit) camera.yaw -= ORBIT_PER_KEY;
+        else moveGoal(0, step);
+        break;
+      case '+':
+      case '=':
+        camera.distance /= ZOOM_PER_KEY;
+        break;
+      case '-':
+      case '_':
+        camera.distance *= ZOOM_PER_KEY;
+        break;
+      case ' ':
+        actions.togglePlay();
+        break;
+      default:
+        return;
+    }
+    const isArrow = e.key.startsWith('Arrow');
+    if ((isArrow && orbit) || (!isArrow && e.key !== ' ')) userMovesCamera();
+    e.preventDefault();
+  }
+
+  const listeners = [
+    ['pointerdown', onPointerDown],
+    ['pointermove', onPointerMove],
+    ['pointerup', onPointerUp],
+    ['pointercancel', onPointerUp],
+    ['wheel', onWheel, { passive: false }],
+    ['keydown', onKeyDown],
+  ];
+  for (const [type, fn, opts] of listeners) canvas.addEventListener(type, fn, opts);
+  return () => {
+    for (const [type, fn, opts] of listeners) canvas.removeEventListener(type, fn, opts);
+  };
+}
+
+/**
+ * The goal-ball widget, an arcball: the point of the ball under the pointer
+ * follows the pointer. Keys: arrows turn the ball 15° about the screen's axes
+ * (Shift: 5°), Page Up / Page Down about the line of sight.
+ * actions: {setGoalOrientation(q)}. Returns a function that removes the listeners.
+ */
+export function attachGoalBallInput(canvas, state, actions) {
+  let drag = null; // {pointerId, from: unit vector, orientation at grab}
+
+  /** The world direction of the ball point under (x, y), or the nearest rim point. */
+  function ballPoint(x, y) {
+    const size = canvas.clientWidth;
+    const v = goalBallView(state.camera, size);
+    const [cx, cy, depth] = v.project([0, 0, 0]);
+    const rho = v.pixelRadius(1, depth);
+    let a = (x - cx) / rho;
+    let b = -(y - cy) / rho;
+    const d2 = a * a + b * b;
+    let c = 0;
+    if (d2 <= 1) c = Math.sqrt(1 - d2);
+    else [a, b] = [a / Math.sqrt(d2), b / Math.sqrt(d2)];
+    // Screen right, screen up and towards the viewer, in world coordinates.
+    return normalize3([
+      a * v.right[0] + b * v.up[0] - c * v.forward[0],
+      a * v.right[1] + b * v.up[1] - c * v.forward[1],
+      a * v.right[2] + b * v.up[2] - c * v.forward[2],
+    ]);
+  }
+
+  function onPointerDown(e) {
+    if (e.button !== 0 && e.pointerType === 'mouse') return;
+    canvas.setPointerCapture(e.pointerId);
+    const [x, y] = localPoint(canvas, e);
+    drag = { pointerId: e.pointerId, from: ballPoint(x, y), orientation: state.goal.orientation };
+    e.preventDefault();
+  }
+
+  function onPointerMove(e) {
+    if (!drag || e.pointerId !== drag.pointerId) return;
+    const [x, y] = localPoint(canvas, e);
+    const turn = fromTwoVectors(drag.from, ballPoint(x, y));
+    actions.setGoalOrientation(normalize(multiply(turn, drag.orientation)));
+  }
+
+  function onPointerUp(e) {
+    if (drag && e.pointerId === drag.pointerId) drag = null;
+  }
+
+  function onKeyDown(e) {
+    const v = goalBallView(state.camera, canvas.clientWidth);
+    const angle = e.shiftKey ? FINE_TURN_PER_KEY : TURN_PER_KEY;
+    // Signs chosen so the front of the ball moves the way the arrow points.
+    const turns = {
+      ArrowRight: [v.up, angle],
+      ArrowLeft: [v.up, -angle],
+      ArrowUp: [v.right, -angle],
+      ArrowDown: [v.right, angle],
+      PageUp: [v.forward, -angle],
+      PageDown: [v.forward, angle],
+    };
+    const turn = turns[e.key];
+    if (!turn) return;
+    actions.setGoalOrientation(normalize(multiply(fromAxisAngle(turn[0], turn[1]), state.goal.orientation)));
+    e.preventDefault();
+  }
+
+  const listeners = [
+    ['pointerdown', onPointerDown],
+    ['pointermove', onPointerMove],
+    ['pointerup', onPointerUp],
+    ['pointercancel', onPointerUp],
+    ['keydown', onKeyDown],
+  ];
+  for (const [type, fn] of listeners) canvas.addEventListener(type, fn);
+  return () => {
+    for (const [type, fn] of listeners) canvas.removeEventListener(type, fn);
+  };
+}

@@ -1,0 +1,501 @@
+// Drawing: turns a playground state into pixels on a 2D canvas.
+//
+// There is no depth buffer, so the scene is painted back to front, which is
+// simple here because the eye always looks down on the lower plate:
+//   lower plate, shadows, centre trace, goal marker
+//   → (upper plate, when the eye is below it)
+//   → the two balls, farther one first; each ball is convex, so painting only
+//     its front-facing patches needs no sorting within it
+//   → contact curve on the ball → (upper plate, when the eye is above it).
+// Nothing here changes the state or calls the planner.
+
+import { makeView, NEAR } from './camera.js';
+import { applyMatrix, dot3, normalize3, sub3, toMatrix } from './quat.js';
+import { OCTANT_COLOURS, segmentColour, KIND_COLOUR } from './palette.js';
+import { segmentAt } from './state.js';
+
+const STEP = Math.PI / 12; // 15°: octant borders (multiples of 90°) fall on patch edges
+const POLE_CAP = 'rgb(43,45,66)'; // marks the body +z pole
+const GHOST_ALPHA = 0.42;
+
+/** The unit sphere cut into latitude/longitude patches, in body coordinates. */
+function buildSphereMesh() {
+  const bands = Math.round(Math.PI / STEP);
+  const sectors = 2 * bands;
+  const vertices = [];
+  for (let i = 0; i <= bands; i++) {
+    const lat = -Math.PI / 2 + i * STEP;
+    for (let j = 0; j < sectors; j++) {
+      const lon = j * STEP;
+      vertices.push([Math.cos(lat) * Math.cos(lon), Math.cos(lat) * Math.sin(lon), Math.sin(lat)]);
+    }
+  }
+  const patches = [];
+  for (let i = 0; i < bands; i++) {
+    const lat = -Math.PI / 2 + (i + 0.5) * STEP;
+    for (let j = 0; j < sectors; j++) {
+      const lon = (j + 0.5) * STEP;
+      const normal = [Math.cos(lat) * Math.cos(lon), Math.cos(lat) * Math.sin(lon), Math.sin(lat)];
+      const octant = (normal[0] > 0 ? 1 : 0) + (normal[1] > 0 ? 2 : 0) + (normal[2] > 0 ? 4 : 0);
+      const j1 = (j + 1) % sectors;
+      patches.push({
+        corners: [i * sectors + j, i * sectors + j1, (i + 1) * sectors + j1, (i + 1) * sectors + j],
+        normal,
+        rgb: hexToRgb(i === bands - 1 ? POLE_CAP : OCTANT_COLOURS[octant]),
+      });
+    }
+  }
+  return { vertices, patches };
+}
+
+function hexToRgb(colour) {
+  if (colour.startsWith('rgb')) return colour.match(/\d+/g).map(Number);
+  const n = parseInt(colour.slice(1), 16);
+  return [(n >> 16) & 255, (n >> 8) & 255, n & 255];
+}
+
+const MESH = buildSphereMesh();
+
+/** Keep the part of a camera-space polygon in front of the near plane (Sutherland–Hodgman). */
+function clipNear(points) {
+  const out = [];
+  for (let i = 0; i < points.length; i++) {
+    const a = points[i];
+    const b = points[(i + 1) % points.length];
+    const aIn = a[2] >= NEAR;
+    const bIn = b[2] >= NEAR;
+    if (aIn) out.push(a);
+    if (aIn !== bIn) out.push(lerpToNear(a, b));
+  }
+  return out;
+}
+
+function lerpToNear(a, b) {
+  const s = (NEAR - a[2]) / (b[2] - a[2]);
+  return [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), NEAR];
+}
+
+/** Add a world-space polygon to the current path (clipped at the near plane). */
+function polygonPath(ctx, view, worldPoints) {
+  const clipped = clipNear(worldPoints.map(view.toCamera));
+  if (clipped.length < 3) return;
+  clipped.forEach((c, i) => {
+    const [x, y] = view.cameraToScreen(c);
+    if (i === 0) ctx.moveTo(x, y);
+    else ctx.lineTo(x, y);
+  });
+  ctx.closePath();
+}
+
+/** Add a world-space polyline to the current path, clipping each piece at the near plane. */
+function polylinePath(ctx, view, worldPoints) {
+  let prev = null;
+  let penDown = false;
+  for (const p of worldPoints) {
+    const c = view.toCamera(p);
+    if (prev) {
+      let a = prev;
+      let b = c;
+      if (a[2] < NEAR && b[2] < NEAR) {
+        penDown = false;
+      } else {
+        if (a[2] < NEAR) a = lerpToNear(a, b);
+        if (b[2] < NEAR) b = lerpToNear(b, a);
+        const sa = view.cameraToScreen(a);
+        const sb = view.cameraToScreen(b);
+        if (!penDown) ctx.moveTo(sa[0], sa[1]);
+        ctx.lineTo(sb[0], sb[1]);
+        penDown = b === c;
+      }
+    }
+    prev = c;
+  }
+}
+
+/** A horizontal circle (on a plate) as a world-space polygon. */
+function horizontalCircle(x, y, z, radius, n = 32) {
+  const pts = [];
+  for (let k = 0; k < n; k++) {
+    const a = (2 * Math.PI * k) / n;
+    pts.push([x + radius * Math.cos(a), y + radius * Math.sin(a), z]);
+  }
+  return pts;
+}
+
+/**
+ * Paint a ball: centre c (world), rotation matrix m (body→world), radius r.
+ * The light comes from the viewer's upper left, so shading reads the same
+ * however the camera is turned.
+ */
+function paintBall(ctx, view, c, m, r) {
+  const light = normalize3([
+    -0.45 * view.right[0] + 0.75 * view.up[0] - 0.5 * view.forward[0],
+    -0.45 * view.right[1] + 0.75 * view.up[1] - 0.5 * view.forward[1],
+    -0.45 * view.right[2] + 0.75 * view.up[2] - 0.5 * view.forward[2],
+  ]);
+  const screen = MESH.vertices.map((v) => {
+    const w = applyMatrix(m, v);
+    return view.project([c[0] + r * w[0], c[1] + r * w[1], c[2] + r * w[2]]);
+  });
+  if (screen.some((s) => s[2] < NEAR)) return; // the eye is too close to draw it
+
+  ctx.lineWidth = 0.8;
+  ctx.lineJoin = 'round';
+  for (const patch of MESH.patches) {
+    const n = applyMatrix(m, patch.normal);
+    const p = [c[0] + r * n[0], c[1] + r * n[1], c[2] + r * n[2]];
+    const toEye = normalize3(sub3(view.eye, p));
+    const facing = dot3(n, toEye);
+    if (facing <= 0) continue;
+    const diffuse = Math.max(0, dot3(n, light));
+    const half = normalize3([light[0] + toEye[0], light[1] + toEye[1], light[2] + toEye[2]]);
+    const specular = 0.35 * Math.pow(Math.max(0, dot3(n, half)), 24);
+    const shade = 0.5 + 0.55 * diffuse;
+    const [R, G, B] = patch.rgb.map((k) => Math.min(255, Math.round(k * shade + 255 * specular)));
+    const colour = `rgb(${R},${G},${B})`;
+    ctx.beginPath();
+    patch.corners.forEach((k, i) => {
+      const s = screen[k];
+      if (i === 0) ctx.moveTo(s[0], s[1]);
+      else ctx.lineTo(s[0], s[1]);
+    });
+    ctx.closePath();
+    ctx.fillStyle = colour;
+    ctx.fill();
+    // Stroking with the fill colour closes the hairline seams that
+    // anti-aliasing leaves between neighbouring patches.
+    ctx.strokeStyle = colour;
+    ctx.stroke();
+  }
+}
+
+/** The contact curve (body coordinates) drawn on the ball at its current pose. */
+function paintContactCurve(ctx, view, state, c, m) {
+  const { trace } = state;
+  const body = trace.contact;
+  const n = trace.t.length;
+  const r = state.maneuver.radius;
+  const t = state.t;
+  // Each visible piece of the curve is drawn twice: a white casing so it
+  // reads on every octant colour, then the segment colour on top.
+  const pieces = [];
+  let piece = null;
+  for (let i = 0; i < n; i++) {
+    const d = applyMatrix(m, [body[3 * i] / r, body[3 * i + 1] / r, body[3 * i + 2] / r]);
+    const p = [c[0] + 1.01 * r * d[0], c[1] + 1.01 * r * d[1], c[2] + 1.01 * r * d[2]];
+    const visible = dot3(d, sub3(view.eye, p)) > 0;
+    const seg = trace.segment[i];
+    const past = trace.t[i] <= t;
+    if (!visible) {
+      piece = null;
+      continue;
+    }
+    if (!piece || piece.seg !== seg || piece.past !== past) {
+      piece = { seg, past, points: piece ? [piece.points.at(-1)] : [] };
+      pieces.push(piece);
+    }
+    piece.points.push(view.project(p));
+  }
+  ctx.lineCap = 'round';
+  ctx.lineJoin = 'round';
+  for (const casing of [true, false]) {
+    for (const { seg, past, points } of pieces) {
+      if (points.length < 2) continue;
+      ctx.beginPath();
+      points.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+      const width = past ? 3 : 1.6;
+      ctx.globalAlpha = past ? 1 : 0.75;
+      ctx.lineWidth = casing ? width + 2.5 : width;
+      ctx.strokeStyle = casing ? 'rgba(255,255,255,0.85)' : segmentColour(state.maneuver.segments[seg], seg);
+      ctx.stroke();
+    }
+  }
+  ctx.globalAlpha = 1;
+}
+
+/** Creates the renderer of one playground; it owns the canvases it draws on. */
+export function createRenderer(canvas) {
+  const ctx = canvas.getContext('2d');
+  // The ghost ball is painted opaque here, then copied translucent onto the
+  // main canvas: painting translucent patches directly would darken every seam.
+  const ghostLayer = new OffscreenCanvas(1, 1);
+  const ghostCtx = ghostLayer.getContext('2d');
+  let width = 1;
+  let height = 1;
+  let dpr = 1;
+
+  function resize(cssWidth, cssHeight, pixelRatio) {
+    width = Math.max(1, cssWidth);
+    height = Math.max(1, cssHeight);
+    dpr = pixelRatio;
+    canvas.width = ghostLayer.width = Math.round(width * dpr);
+    canvas.height = ghostLayer.height = Math.round(height * dpr);
+  }
+
+  function render(state) {
+    const view = makeView(state.camera, width, height);
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    const sky = ctx.createLinearGradient(0, 0, 0, height);
+    sky.addColorStop(0, '#fbfcfd');
+    sky.addColorStop(1, '#e4e9ef');
+    ctx.fillStyle = sky;
+    ctx.fillRect(0, 0, width, height);
+    if (!state.maneuver || !state.current) return;
+
+    const r = state.maneuver.radius;
+    const cur = state.current;
+    const centre = [cur.position[0], cur.position[1], r];
+    const goalCentre = [state.goal.position[0], state.goal.position[1], r];
+    const eyeAbovePlate = view.eye[2] > 2 * r;
+
+    paintLowerPlate(ctx, view, state);
+    paintShadow(ctx, view, goalCentre, r, 0.05);
+    paintShadow(ctx, view, centre, r, 0.14);
+    paintTrace(ctx, view, state);
+    paintMarkers(ctx, view, state);
+    if (!eyeAbovePlate) paintUpperPlate(ctx, view, state);
+
+    const balls = [
+      { depth: view.toCamera(goalCentre)[2], paint: () => paintGhost(view, state, goalCentre) },
+      {
+        depth: view.toCamera(centre)[2],
+        paint: () => {
+          const m = toMatrix(cur.orientation);
+          paintBall(ctx, view, centre, m, r);
+          paintContactCurve(ctx, view, state, centre, m);
+        },
+      },
+    ];
+    balls.sort((a, b) => b.depth - a.depth).forEach((b) => b.paint());
+
+    if (eyeAbovePlate) paintUpperPlate(ctx, view, state);
+    paintLegend(ctx, state);
+  }
+
+  function paintGhost(view, state, centre) {
+    const r = state.maneuver.radius;
+    const [sx, sy, depth] = view.project(centre);
+    if (depth < NEAR) return;
+    const pr = view.pixelRadius(r, depth) + 4;
+    // Work on the ghost's bounding box only, in device pixels.
+    const x0 = Math.max(0, Math.floor((sx - pr) * dpr));
+    const y0 = Math.max(0, Math.floor((sy - pr) * dpr));
+    const x1 = Math.min(ghostLayer.width, Math.ceil((sx + pr) * dpr));
+    const y1 = Math.min(ghostLayer.height, Math.ceil((sy + pr) * dpr));
+    if (x1 <= x0 || y1 <= y0) return;
+    ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ghostCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
+    paintBall(ghostCtx, view, centre, toMatrix(state.goal.orientation), r);
+    ctx.save();
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.globalAlpha = GHOST_ALPHA;
+    ctx.drawImage(ghostLayer, x0, y0, x1 - x0, y1 - y0, x0, y0, x1 - x0, y1 - y0);
+    ctx.restore();
+    // A dashed outline says "this is where the ball should end up".
+    ctx.beginPath();
+    ctx.arc(sx, sy, pr - 4, 0, 2 * Math.PI);
+    ctx.setLineDash(state.goalGrabbed ? [] : [5, 4]);
+    ctx.lineWidth = state.goalGrabbed ? 2.5 : 1.5;
+    ctx.strokeStyle = state.goalGrabbed ? '#c2255c' : 'rgba(60,60,80,0.75)';
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+
+  return { resize, render, canvas };
+}
+
+function paintLowerPlate(ctx, view, state) {
+  const r = state.maneuver.radius;
+  // The plate covers the maneuver with a margin, and always the region
+  // around the origin, on whole grid cells of one radius.
+  const { minX, maxX, minY, maxY } = state.extent;
+  const x0 = Math.floor(Math.min(minX, -4 * r) / r - 3) * r;
+  const x1 = Math.ceil(Math.max(maxX, 4 * r) / r + 3) * r;
+  const y0 = Math.floor(Math.min(minY, -4 * r) / r - 3) * r;
+  const y1 = Math.ceil(Math.max(maxY, 4 * r) / r + 3) * r;
+
+  ctx.beginPath();
+  polygonPath(ctx, view, [[x0, y0, 0], [x1, y0, 0], [x1, y1, 0], [x0, y1, 0]]);
+  ctx.fillStyle = '#f3f1ec';
+  ctx.fill();
+
+  ctx.beginPath();
+  for (let x = x0; x <= x1 + 1e-9; x += r) polylinePath(ctx, view, [[x, y0, 0], [x, y1, 0]]);
+  for (let y = y0; y <= y1 + 1e-9; y += r) polylinePath(ctx, view, [[x0, y, 0], [x1, y, 0]]);
+  ctx.lineWidth = 1;
+  ctx.strokeStyle = 'rgba(90,100,120,0.16)';
+  ctx.stroke();
+
+  // The axes through the origin, slightly stronger, to orient the viewer.
+  ctx.beginPath();
+  polylinePath(ctx, view, [[x0, 0, 0], [x1, 0, 0]]);
+  polylinePath(ctx, view, [[0, y0, 0], [0, y1, 0]]);
+  ctx.strokeStyle = 'rgba(90,100,120,0.38)';
+  ctx.stroke();
+}
+
+function paintShadow(ctx, view, centre, r, alpha) {
+  ctx.beginPath();
+  polygonPath(ctx, view, horizontalCircle(centre[0], centre[1], 0, 0.9 * r));
+  ctx.fillStyle = `rgba(20,30,50,${alpha})`;
+  ctx.fill();
+}
+
+/** The centre's path on the lower plate: thick where the ball has been, thin ahead. */
+function paintTrace(ctx, view, state) {
+  const { trace, maneuver, t, current } = state;
+  const pos = trace.position;
+  const n = trace.t.length;
+  const now = segmentAt(state, t);
+  ctx.lineCap = 'round';
+  ctx.lineJoin = 'round';
+  for (let s = 0; s < maneuver.segments.length; s++) {
+    const past = [];
+    const ahead = [];
+    for (let i = 0; i < n; i++) {
+      if (trace.segment[i] !== s) continue;
+      const p = [pos[2 * i], pos[2 * i + 1], 0];
+      if (s < now || (s === now && trace.t[i] <= t)) past.push(p);
+      else ahead.push(p);
+    }
+    // Split exactly at the ball, so the thick part ends under it.
+    if (s === now) {
+      const here = [current.position[0], current.position[1], 0];
+      past.push(here);
+      ahead.unshift(here);
+    }
+    const colour = segmentColour(maneuver.segments[s], s);
+    strokePolyline(ctx, view, ahead, colour, 2, 0.55);
+    strokePolyline(ctx, view, past, colour, 4, 1);
+  }
+
+  // Knots: the plates must stop at every switch between segments.
+  const starts = state.segmentStarts;
+  for (let s = 1; s < starts.length - 1; s++) {
+    const i = trace.segment.indexOf(s);
+    if (i < 0) continue;
+    const [x, y, depth] = view.project([pos[2 * i], pos[2 * i + 1], 0]);
+    if (depth < NEAR) continue;
+    ctx.beginPath();
+    ctx.arc(x, y, 3, 0, 2 * Math.PI);
+    ctx.fillStyle = '#fff';
+    ctx.fill();
+    ctx.lineWidth = 1.5;
+    ctx.strokeStyle = '#495057';
+    ctx.stroke();
+  }
+}
+
+function strokePolyline(ctx, view, points, colour, width, alpha) {
+  if (points.length < 2) return;
+  ctx.beginPath();
+  polylinePath(ctx, view, points);
+  ctx.globalAlpha = alpha;
+  ctx.lineWidth = width;
+  ctx.strokeStyle = colour;
+  ctx.stroke();
+  ctx.globalAlpha = 1;
+}
+
+/** Where the ball started and where it must go, marked on the lower plate. */
+function paintMarkers(ctx, view, state) {
+  const r = state.maneuver.radius;
+  const [sx, sy] = state.start.position;
+  const [gx, gy] = state.goal.position;
+  ctx.beginPath();
+  polygonPath(ctx, view, horizontalCircle(sx, sy, 0, 0.25 * r));
+  ctx.lineWidth = 1.5;
+  ctx.strokeStyle = '#495057';
+  ctx.stroke();
+
+  ctx.beginPath();
+  polygonPath(ctx, view, horizontalCircle(gx, gy, 0, 0.25 * r));
+  polylinePath(ctx, view, [[gx - 0.4 * r, gy, 0], [gx + 0.4 * r, gy, 0]]);
+  polylinePath(ctx, view, [[gx, gy - 0.4 * r, 0], [gx, gy + 0.4 * r, 0]]);
+  ctx.lineWidth = 2;
+  ctx.strokeStyle = '#c2255c';
+  ctx.stroke();
+}
+
+/** The translucent upper plate, with its own grid so its motion shows. */
+function paintUpperPlate(ctx, view, state) {
+  const r = state.maneuver.radius;
+  const z = 2 * r;
+  const [px, py] = state.current.plate;
+  const h = state.plateHalfSize;
+  ctx.beginPath();
+  polygonPath(ctx, view, [[px - h, py - h, z], [px + h, py - h, z], [px + h, py + h, z], [px - h, py + h, z]]);
+  ctx.fillStyle = 'rgba(150,190,230,0.16)';
+  ctx.fill();
+  ctx.lineWidth = 1.5;
+  ctx.strokeStyle = 'rgba(60,100,150,0.55)';
+  ctx.stroke();
+
+  ctx.beginPath();
+  for (let k = -h + r; k < h - 1e-9; k += r) {
+    polylinePath(ctx, view, [[px + k, py - h, z], [px + k, py + h, z]]);
+    polylinePath(ctx, view, [[px - h, py + k, z], [px + h, py + k, z]]);
+  }
+  ctx.lineWidth = 1;
+  ctx.strokeStyle = 'rgba(60,100,150,0.14)';
+  ctx.stroke();
+
+  // The plate point that was above the start: it travels twice as far as the ball.
+  ctx.beginPath();
+  polygonPath(ctx, view, horizontalCircle(px, py, z, 0.2 * r));
+  ctx.lineWidth = 2;
+  ctx.strokeStyle = 'rgba(40,80,140,0.8)';
+  ctx.stroke();
+}
+
+function paintLegend(ctx, state) {
+  const items = [
+    ['arc', KIND_COLOUR.arc],
+    ['line', KIND_COLOUR.line],
+  ];
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.textBaseline = 'middle';
+  let x = 10;
+  const y = 16;
+  for (const [label, colour] of items) {
+    ctx.fillStyle = colour;
+    ctx.fillRect(x, y - 2, 16, 4);
+    ctx.fillStyle = '#343a40';
+    ctx.fillText(label, x + 21, y);
+    x += 26 + ctx.measureText(label).width + 10;
+  }
+  const seg = state.maneuver.segments.length;
+  ctx.fillStyle = '#495057';
+  ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, y);
+}
+
+/** Eye distance that makes a unit ball fill most of the goal-ball widget. */
+const GOAL_BALL_DISTANCE = 3.4;
+
+/**
+ * The goal-ball widget: the goal orientation seen from the main camera's
+ * direction, so turning it here matches what the 3D view shows.
+ */
+export function createGoalBallRenderer(canvas) {
+  const ctx = canvas.getContext('2d');
+  let size = 1;
+  let dpr = 1;
+  return {
+    resize(cssSize, pixelRatio) {
+      size = Math.max(1, cssSize);
+      dpr = pixelRatio;
+      canvas.width = canvas.height = Math.round(size * dpr);
+    },
+    render(state) {
+      const view = goalBallView(state.camera, size);
+      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      ctx.clearRect(0, 0, size, size);
+      paintBall(ctx, view, [0, 0, 0], toMatrix(state.goal.orientation), 1);
+    },
+  };
+}
+
+/** The view used by the goal-ball widget (shared with its arcball input). */
+export function goalBallView(camera, size) {
+  return makeView({ yaw: camera.yaw, pitch: camera.pitch, distance: GOAL_BALL_DISTANCE, target: [0, 0, 0] }, size, size);
+}

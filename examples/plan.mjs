@@ -9,8 +9,8 @@
 //     input, is one request;
 //   - a line that fails (bad JSON, bad request, no plan) writes
 //     {"error": "...", "line": n, "id": ...} instead (n counts from 1; id is
-//     copied when the line parsed as an object with an "id"), and the
-//     remaining lines are still planned;
+//     copied when the line parsed as an object with an "id", else null), and
+//     the remaining lines are still planned;
 //   - the exit status is 1 if any line failed, else 0.
 //
 // Build the Node package first: bash scripts/build-wasm.sh (writes pkg/node/).
@@ -19,21 +19,22 @@
 // synchronously on import.
 import { plan } from '../pkg/node/plateball.js';
 
-/** Split the input into [lineNumber, text] requests, following the rules above. */
-function requests(input) {
-  const lines = input.split('\n').map((l) => l.replace(/\r$/, ''));
-  const nonBlank = lines.flatMap((text, i) => (text.trim() === '' ? [] : [[i + 1, text]]));
-  // Several lines that together are one JSON value: a pretty-printed request.
-  // (Several one-line requests never parse as one value, so this is unambiguous.)
-  if (nonBlank.length > 1) {
-    try {
-      JSON.parse(input);
-      return [[nonBlank[0][0], input]];
-    } catch {
-      // Not a single value: fall through to one request per line.
-    }
+/** Split the input into [lineNumber, text] records, following the rules above. */
+function records(input) {
+  if (input.trim() === '') return [];
+  // The whole input is one JSON value (e.g. a pretty-printed request): one
+  // record, reported as line 1. Several one-line requests never parse as one
+  // value, so this is unambiguous.
+  try {
+    JSON.parse(input);
+    return [[1, input]];
+  } catch {
+    // Not a single value: one record per non-blank line.
   }
-  return nonBlank;
+  return input
+    .split('\n')
+    .map((text, i) => [i + 1, text.replace(/\r$/, '')])
+    .filter(([, text]) => text.trim() !== '');
 }
 
 /** Plan one request given as JSON text; returns the output object. */
@@ -42,11 +43,12 @@ function planOne(text, line) {
   try {
     request = JSON.parse(text);
   } catch (e) {
-    return { error: `invalid JSON: ${e.message}`, line };
+    return { error: `invalid JSON: ${e.message}`, line, id: null };
   }
-  // Copy the id into error records so callers can match them up.
+  // Copy the id into error records so callers can match them up
+  // (null when there is none, as the CLI writes it).
   const isObject = request !== null && typeof request === 'object' && !Array.isArray(request);
-  const id = isObject ? request.id : undefined;
+  const id = isObject && request.id !== undefined ? request.id : null;
   try {
     // plan() takes the parsed object and returns a plain JS object; on bad
     // input it throws an Error whose message is the planner's.
@@ -63,10 +65,9 @@ for await (const chunk of process.stdin) input += chunk;
 
 let failed = 0;
 const out = [];
-for (const [line, text] of requests(input)) {
+for (const [line, text] of records(input)) {
   const result = planOne(text, line);
   if ('error' in result) failed++;
-  // JSON.stringify drops an undefined id, like the CLI omits a missing one.
   out.push(JSON.stringify(result));
 }
 if (out.length > 0) process.stdout.write(out.join('\n') + '\n');

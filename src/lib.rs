@@ -29,17 +29,25 @@
 //! ```
 
 mod chart;
+mod check;
 mod config;
 mod flows;
+mod format;
 mod goals;
 mod planner;
 mod rolling;
+#[cfg(target_arch = "wasm32")]
+mod wasm;
 
 pub use chart::{axis_charts, pair_chart, Chart, ChartPoint};
+pub use check::{integrate_rk4, DEFAULT_RK4_STEP};
 pub use config::{
     unit_quaternion, validate_radius, Configuration, InputError, QUATERNION_NORM_TOLERANCE,
 };
 pub use flows::{Field, State};
+pub use format::{
+    ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, RequestDoc, SegmentDoc, MANEUVER_FORMAT,
+};
 pub use goals::{bench_goals, random_orientation};
 pub use planner::{
     plan, ChartKind, DBG, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,

@@ -105,12 +105,12 @@ pub struct Maneuver {
 impl Maneuver {
     /// Total duration (segment durations add up).
     pub fn duration(&self) -> f64 {
-        self.segments.iter().map(|s| s.duration).sum()
+        self.segments.iter().fold(0.0, |acc, s| acc + s.duration)
     }
 
     /// Centre path length, world units.
     pub fn path_length(&self) -> f64 {
-        self.segments.iter().map(Segment::length).sum()
+        self.segments.iter().fold(0.0, |acc, s| acc + s.length())
     }
 
     /// Upper-plate travel: twice the centre's path (MATH.md §1).

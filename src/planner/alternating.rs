@@ -74,7 +74,7 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
         best = solve_local(&local, request, &mut effort).map(|c| (None, c));
     }
     if best.is_none() {
-        for (segment, rest) in transfers(&local, r) {
+        for (segment, rest) in transfers(&local, r).into_iter().chain(detours(&local, r)) {
             if let Some(c) = solve_local(&rest, request, &mut effort) {
                 best = Some((Some(segment), c));
                 break;
@@ -120,6 +120,22 @@ fn transfers(local: &Local, r: f64) -> Vec<(Segment, Local)> {
     out.into_iter().map(|(_, s, l)| (s, l)).collect()
 }
 
+/// Last-resort transfers for goals the local solve missed: short rolls in
+/// eight directions, each of which turns the problem into a generic one.
+fn detours(local: &Local, r: f64) -> Vec<(Segment, Local)> {
+    let mut out = Vec::new();
+    for len in [1.0, 2.0] {
+        for k in 0..8 {
+            let dir = Vector2::new((k as f64 * PI / 4.0).cos(), (k as f64 * PI / 4.0).sin());
+            let axis = Vector3::new(-dir.y, dir.x, 0.0);
+            let mid = *nalgebra::Rotation3::from_scaled_axis(axis * len).matrix() * local.start;
+            let rest = Local { start: mid, goal: local.goal, offset: local.offset - dir * len };
+            out.push((Segment { duration: 1.0, velocity: dir * (len * r), turn_rate: 0.0 }, rest));
+        }
+    }
+    out
+}
+
 /// Solves one local problem: tries charts, segment counts and seeds, and
 /// returns the shortest solution found that keeps its margin from the poles.
 fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<Candidate> {
@@ -163,12 +179,20 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
                 break;
             }
         }
-        if best.is_some() {
+        if best.as_ref().is_some_and(|b| b.length < good_enough(local)) {
             break;
         }
     }
     best
 }
+
+/// A solution this short ends the search: the straight distance plus a
+/// few radii is about what the rotation costs on top of a direct roll.
+fn good_enough(local: &Local) -> f64 {
+    local.offset.norm() + GOOD_EXCESS
+}
+
+const GOOD_EXCESS: f64 = 6.0;
 
 const SEEDS_PER_PROBLEM: usize = 12;
 

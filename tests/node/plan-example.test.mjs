@@ -24,11 +24,11 @@ const INPUT = [
 
 const EXPECTED = [
   { line: 1, ok: true, id: 'a' },
-  { line: 3, ok: false },
+  { line: 3, ok: false, id: null },
   { line: 4, ok: false, id: 7 },
   { line: 6, ok: true, id: 'b' },
   { line: 7, ok: false, id: { k: 1 } },
-  { line: 8, ok: false },
+  { line: 8, ok: false, id: null },
   { line: 9, ok: true },
 ];
 
@@ -46,6 +46,7 @@ test('examples/plan.mjs: one output per non-blank line, errors inline, exit 1', 
       assert.ok(o.error.length > 0);
       assert.equal(o.line, want.line, `output ${i}: line`);
     }
+    // Maneuvers carry an id only when the request had one; errors always do.
     assert.deepEqual(o.id, want.id, `output ${i}: id`);
   });
 });
@@ -68,15 +69,22 @@ test('examples/plan.mjs: a pretty-printed request spanning lines is one request'
   assertClose(r.out[0].goal.position, [1, 1], 1e-12, 'goal');
 });
 
-// Compares numbers to 1e-9 and everything else exactly, skipping timing.
+// Fields that legitimately differ between the two builds: wall time, and the
+// solver's iteration count (wasm's libm rounds sin/cos differently from the
+// native one in the last bit, which can change how many Levenberg-Marquardt
+// steps a solve takes; the solution itself agrees to ~1e-10).
+const IGNORED = new Set(['solve_time_us', 'iterations']);
+
+// Compares numbers to 1e-9 (relative above 1) and everything else exactly.
 function assertSameJson(a, b, path) {
   if (typeof a === 'number' && typeof b === 'number') {
-    assert.ok(Math.abs(a - b) <= 1e-9, `${path}: ${a} vs ${b}`);
+    const tol = 1e-9 * Math.max(1, Math.abs(a), Math.abs(b));
+    assert.ok(Math.abs(a - b) <= tol, `${path}: ${a} vs ${b}`);
   } else if (Array.isArray(a) && Array.isArray(b)) {
     assert.equal(a.length, b.length, `${path}: length`);
     a.forEach((x, i) => assertSameJson(x, b[i], `${path}[${i}]`));
   } else if (a && b && typeof a === 'object' && typeof b === 'object') {
-    const keys = (o) => Object.keys(o).filter((k) => k !== 'solve_time_us').sort();
+    const keys = (o) => Object.keys(o).filter((k) => !IGNORED.has(k)).sort();
     assert.deepEqual(keys(a), keys(b), `${path}: keys`);
     for (const k of keys(a)) assertSameJson(a[k], b[k], `${path}.${k}`);
   } else {

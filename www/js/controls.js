@@ -12,6 +12,14 @@ import { fromAxisAngle, toAxisAngle } from './quat.js';
 import { PLANNERS, SEGMENT_COUNTS, segmentAt } from './state.js';
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4];
+
+// Icons as inline SVG: symbol fonts for ▶ or ⏭ are missing on many systems.
+const svg = (path) => `<svg viewBox="0 0 16 16" width="14" height="14" aria-hidden="true"><path fill="currentColor" d="${path}"/></svg>`;
+const ICONS = {
+  play: svg('M4 2.5v11l9-5.5z'),
+  pause: svg('M3.5 2.5h3v11h-3zM9.5 2.5h3v11h-3z'),
+  next: svg('M2.5 2.5v11l8-5.5zM11 2.5h2.5v11H11z'),
+};
 const DEG = Math.PI / 180;
 
 /** Tiny element builder: h('button', {class: 'play'}, 'Play'). */
@@ -46,7 +54,7 @@ export function createControls(container, mode, actions) {
     refs.summary = h('p', { class: 'summary' });
     container.append(refs.summary);
   }
-  refs.status = h('p', { class: 'status', role: 'status' });
+  refs.status = h('p', { class: 'status', role: 'status', hidden: '' });
   container.append(refs.status);
 
   const shown = new Map(); // last value written to each DOM property, to skip no-op writes
@@ -67,7 +75,7 @@ export function createControls(container, mode, actions) {
 
     if (refs.play) {
       write(refs.playLabel, 'textContent', state.playing ? 'Pause' : 'Play');
-      write(refs.playIcon, 'textContent', state.playing ? '❚❚' : '▶');
+      write(refs.playIcon, 'innerHTML', state.playing ? ICONS.pause : ICONS.play);
       if (timelineFor !== m) {
         buildTimeline(h, refs.blocks, m);
         refs.scrub.max = String(m.duration);
@@ -135,13 +143,13 @@ export function createControls(container, mode, actions) {
 }
 
 function playbackSection(h, refs, actions, mode) {
-  refs.playIcon = h('span', { 'aria-hidden': 'true', class: 'icon' }, '▶');
+  refs.playIcon = h('span', { 'aria-hidden': 'true', class: 'icon' });
   refs.playLabel = h('span', {}, 'Play');
   refs.play = h('button', { class: 'play', type: 'button', onclick: actions.togglePlay }, refs.playIcon, refs.playLabel);
   const next = h(
     'button',
     { class: 'next', type: 'button', 'aria-label': 'Step to the next segment', onclick: actions.nextSegment },
-    h('span', { 'aria-hidden': 'true', class: 'icon' }, '⏭'),
+    icon(h, 'next'),
     h('span', { class: 'wide-only' }, 'Next segment'),
   );
   const buttons = h('div', { class: 'buttons' }, refs.play, next);
@@ -175,6 +183,12 @@ function playbackSection(h, refs, actions, mode) {
     h('div', { class: 'timeline' }, refs.blocks, refs.scrub),
     refs.time,
   );
+}
+
+function icon(h, name) {
+  const span = h('span', { 'aria-hidden': 'true', class: 'icon' });
+  span.innerHTML = ICONS[name];
+  return span;
 }
 
 function buildTimeline(h, blocks, m) {

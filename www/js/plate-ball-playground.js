@@ -72,9 +72,12 @@ class PlateBallPlayground extends HTMLElement {
     super();
     const shadow = this.attachShadow({ mode: 'open' });
     // The panel stays invisible until its stylesheet has loaded, so it never
-    // flashes unstyled.
+    // flashes unstyled. The host is the size container of the layout rules.
     shadow.innerHTML = `
-      <style>:host { display: block; } .pb:not(.styled) { visibility: hidden; }</style>
+      <style>
+        :host { display: block; container-type: inline-size; }
+        .pb:not(.styled) { visibility: hidden; }
+      </style>
       <link rel="stylesheet" href="${STYLESHEET}">
       <div class="pb">
         <div class="stage"><canvas class="view" tabindex="0" role="application"

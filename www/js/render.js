@@ -255,28 +255,50 @@ export function createRenderer(canvas) {
     paintMarkers(ctx, view, state);
     if (!eyeAbovePlate) paintUpperPlate(ctx, view, state);
 
-    const balls = [
-      { depth: view.toCamera(goalCentre)[2], paint: () => paintGhost(view, state, goalCentre) },
-      {
-        depth: view.toCamera(centre)[2],
-        paint: () => {
-          const m = toMatrix(cur.orientation);
-          paintBall(ctx, view, centre, m, r);
-          paintContactCurve(ctx, view, state, centre, m);
-        },
-      },
-    ];
-    balls.sort((a, b) => b.depth - a.depth).forEach((b) => b.paint());
+    const m = toMatrix(cur.orientation);
+    const paintActualBall = () => {
+      paintBall(ctx, view, centre, m, r);
+      paintContactCurve(ctx, view, state, centre, m);
+    };
+    const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * r;
+    if (apart) {
+      // Two separate spheres of equal size: the farther one is painted first.
+      const ghostFirst = view.toCamera(goalCentre)[2] > view.toCamera(centre)[2];
+      if (ghostFirst) paintGhost(view, state, goalCentre, true);
+      paintActualBall();
+      if (!ghostFirst) paintGhost(view, state, goalCentre, true);
+    } else {
+      // Overlapping (e.g. a goal in place, or the end of the maneuver): a
+      // translucent ghost over the ball would blend two orientations into
+      // one confusing picture, so the ball hides the ghost's body and only
+      // the ghost's outline is drawn over it.
+      paintGhost(view, state, goalCentre, true);
+      paintActualBall();
+      paintGhost(view, state, goalCentre, false);
+    }
 
     if (eyeAbovePlate) paintUpperPlate(ctx, view, state);
     paintLegend(ctx, state);
   }
 
-  function paintGhost(view, state, centre) {
+  /** The goal as a ghost ball: its translucent body (withBody) and a dashed outline. */
+  function paintGhost(view, state, centre, withBody) {
     const r = state.maneuver.radius;
     const [sx, sy, depth] = view.project(centre);
     if (depth < NEAR) return;
     const pr = view.pixelRadius(r, depth) + 4;
+    if (withBody) paintGhostBody(view, state, centre, sx, sy, pr);
+    ctx.beginPath();
+    ctx.arc(sx, sy, pr - 4, 0, 2 * Math.PI);
+    ctx.setLineDash(state.goalGrabbed ? [] : [5, 4]);
+    ctx.lineWidth = state.goalGrabbed ? 2.5 : 1.5;
+    ctx.strokeStyle = state.goalGrabbed ? '#c2255c' : 'rgba(60,60,80,0.75)';
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+
+  function paintGhostBody(view, state, centre, sx, sy, pr) {
+    const r = state.maneuver.radius;
     // Work on the ghost's bounding box only, in device pixels.
     const x0 = Math.max(0, Math.floor((sx - pr) * dpr));
     const y0 = Math.max(0, Math.floor((sy - pr) * dpr));
@@ -291,14 +313,6 @@ export function createRenderer(canvas) {
     ctx.globalAlpha = GHOST_ALPHA;
     ctx.drawImage(ghostLayer, x0, y0, x1 - x0, y1 - y0, x0, y0, x1 - x0, y1 - y0);
     ctx.restore();
-    // A dashed outline says "this is where the ball should end up".
-    ctx.beginPath();
-    ctx.arc(sx, sy, pr - 4, 0, 2 * Math.PI);
-    ctx.setLineDash(state.goalGrabbed ? [] : [5, 4]);
-    ctx.lineWidth = state.goalGrabbed ? 2.5 : 1.5;
-    ctx.strokeStyle = state.goalGrabbed ? '#c2255c' : 'rgba(60,60,80,0.75)';
-    ctx.stroke();
-    ctx.setLineDash([]);
   }
 
   return { resize, render, canvas };

@@ -1,0 +1,66 @@
+//! An independent check of maneuvers: classical RK4 on the quaternion ODE
+//! `q̇ = ½ (0, ω) ⊗ q`, `ω = e_z × v(t) / r`, `v(t) = Rot(k t) v₀`, and on
+//! `ċ = v(t)` (MATH.md §1). It shares no code with the closed-form flows or
+//! the planner, so it catches errors in either.
+
+use crate::config::Configuration;
+use crate::rolling::Maneuver;
+use nalgebra::{Quaternion, UnitQuaternion, Vector2};
+
+/// Default RK4 step, in radians of ball rotation.
+pub const DEFAULT_RK4_STEP: f64 = 2e-3;
+
+/// The end configuration of `maneuver`, integrated by RK4 with steps of at
+/// most `step` radians of ball rotation (and at most `step` rad of turning).
+pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
+    let r = maneuver.radius;
+    let mut c = maneuver.start.position;
+    let mut q = *maneuver.start.orientation.quaternion();
+    for s in &maneuver.segments {
+        let angle = s.velocity.norm() * s.duration / r + (s.turn_rate * s.duration).abs();
+        let n = ((angle / step).ceil() as usize).clamp(1, 50_000_000);
+        let h = s.duration / n as f64;
+        let vel = |t: f64| {
+            let (sn, cs) = (s.turn_rate * t).sin_cos();
+            Vector2::new(cs * s.velocity.x - sn * s.velocity.y, sn * s.velocity.x + cs * s.velocity.y)
+        };
+        // q̇ = ½ (0, ω) ⊗ q with ω = (−v_y, v_x, 0)/r.
+        let qdot = |t: f64, q: &Quaternion<f64>| {
+            let v = vel(t);
+            Quaternion::new(0.0, -v.y / r, v.x / r, 0.0) * *q * 0.5
+        };
+        for i in 0..n {
+            let t = i as f64 * h;
+            let k1 = qdot(t, &q);
+            let k2 = qdot(t + h / 2.0, &(q + k1 * (h / 2.0)));
+            let k3 = qdot(t + h / 2.0, &(q + k2 * (h / 2.0)));
+            let k4 = qdot(t + h, &(q + k3 * h));
+            q += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+            q = q.normalize();
+            c += (vel(t) + vel(t + h / 2.0) * 4.0 + vel(t + h)) * (h / 6.0);
+        }
+    }
+    Configuration {
+        position: c,
+        orientation: UnitQuaternion::new_normalize(q),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rolling::Segment;
+
+    #[test]
+    fn rk4_agrees_with_closed_form_on_an_arc() {
+        let m = Maneuver {
+            radius: 0.8,
+            start: Configuration::identity(),
+            segments: vec![Segment { duration: 2.0, velocity: Vector2::new(0.3, -1.1), turn_rate: 0.9 }],
+        };
+        let exact = m.end();
+        let rk = integrate_rk4(&m, DEFAULT_RK4_STEP);
+        assert!(exact.position_distance(&rk) < 1e-11);
+        assert!(exact.rotation_distance(&rk) < 1e-11);
+    }
+}

@@ -1,0 +1,34 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+use nalgebra::{UnitQuaternion, Vector2, Vector3};
+use plateball::{integrate_rk4, plan, Configuration, Plan, PlanRequest};
+
+/// Plans, then checks the end by world-frame execution and by RK4.
+pub fn plan_and_verify(request: &PlanRequest) -> Plan {
+    let p = plan(request).unwrap_or_else(|e| panic!("{e}"));
+    let r = request.radius;
+    let end = p.maneuver.end();
+    let pos = end.position_distance(&request.goal) / r;
+    let rot = end.rotation_distance(&request.goal);
+    assert!(pos <= 1e-9 && rot <= 1e-9, "end error {pos:e} radii, {rot:e} rad");
+    if p.maneuver.path_length() / r < 500.0 {
+        let rk = integrate_rk4(&p.maneuver, 5e-3);
+        assert!(rk.position_distance(&request.goal) / r <= 1e-8, "rk4 position");
+        assert!(rk.rotation_distance(&request.goal) <= 1e-8, "rk4 rotation");
+    }
+    p
+}
+
+pub fn config(x: f64, y: f64, axis: Vector3<f64>, angle: f64) -> Configuration {
+    let orientation = if axis.norm() > 0.0 {
+        UnitQuaternion::from_scaled_axis(axis.normalize() * angle)
+    } else {
+        UnitQuaternion::identity()
+    };
+    Configuration { position: Vector2::new(x, y), orientation }
+}
+
+pub fn from_identity(goal: Configuration, radius: f64) -> PlanRequest {
+    PlanRequest::new(Configuration::identity(), goal, radius)
+}

@@ -1,0 +1,126 @@
+// Shared setup of the browser tests: a static server for www/ on a free
+// port, Debian's Chromium driven by playwright-core, and pages that record
+// every console error, uncaught exception and failed request.
+//
+// The wasm must have been built first (scripts/build-wasm.sh → www/pkg/).
+
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+export const WWW = process.env.DEV_WWW || path.resolve(here, '../../www');
+export const OUT = path.join(here, 'out');
+
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+
+/**
+ * Start the server and the browser. Returns {baseUrl, context, close()}.
+ * A fresh user-data dir per run keeps runs independent of each other.
+ */
+export async function startBrowser() {
+  if (!fs.existsSync(path.join(WWW, 'pkg', 'plateball.js'))) {
+    throw new Error('www/pkg/plateball.js is missing: run scripts/build-wasm.sh first');
+  }
+  fs.mkdirSync(OUT, { recursive: true });
+  const server = await startServer({ root: WWW, port: 0, quiet: true });
+  const baseUrl = `http://127.0.0.1:${server.address().port}/`;
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'plateball-e2e-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport: { width: 1280, height: 900 },
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+      '--disable-quic',
+    ],
+  });
+  return {
+    baseUrl,
+    context,
+    async close() {
+      await context.close();
+      await new Promise((resolve) => server.close(resolve));
+      fs.rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/**
+ * Open `url` in a new page. `problems` collects console errors, page errors
+ * and failed requests; a test asserts it is empty at the end.
+ */
+export async function openPage(context, url, { viewport } = {}) {
+  const page = await context.newPage();
+  if (viewport) await page.setViewportSize(viewport);
+  const problems = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') problems.push(`console error: ${msg.text()}`);
+  });
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText}`));
+  page.on('response', (res) => {
+    if (res.status() >= 400) problems.push(`HTTP ${res.status()}: ${res.url()}`);
+  });
+  await page.goto(url);
+  return { page, problems };
+}
+
+/** Wait until every playground on the page has loaded the wasm and planned. */
+export async function playgroundsReady(page) {
+  await page.evaluate(async () => {
+    await customElements.whenDefined('plate-ball-playground');
+    await Promise.all([...document.querySelectorAll('plate-ball-playground')].map((el) => el.ready));
+  });
+}
+
+/**
+ * Start listening for the next `type` event of the playground matched by
+ * `selector`; returns a handle whose detail() resolves with the event detail.
+ */
+export async function nextEvent(page, selector, type) {
+  const handle = await page.evaluateHandle(
+    ([sel, t]) =>
+      new Promise((resolve) => {
+        document.querySelector(sel).addEventListener(t, (e) => resolve(e.detail), { once: true });
+      }),
+    [selector, type],
+  );
+  return { detail: () => handle.jsonValue() };
+}
+
+/** Screen position (page pixels) of the goal ball's centre in a playground's view. */
+export async function goalOnScreen(page, selector) {
+  return page.evaluate(async (sel) => {
+    const { makeView } = await import('/js/camera.js');
+    const el = document.querySelector(sel);
+    const canvas = el.shadowRoot.querySelector('canvas.view');
+    const box = canvas.getBoundingClientRect();
+    const view = makeView(el.camera, canvas.clientWidth, canvas.clientHeight);
+    const [x, y] = view.project([el.goal.position[0], el.goal.position[1], el.maneuver.radius]);
+    return { x: box.left + x, y: box.top + y };
+  }, selector);
+}
+
+/** Largest difference between two configurations; orientations up to sign. */
+export function configurationError(a, b) {
+  const dp = Math.hypot(a.position[0] - b.position[0], a.position[1] - b.position[1]);
+  const dot = a.orientation.reduce((s, x, i) => s + x * b.orientation[i], 0);
+  const sign = dot < 0 ? -1 : 1;
+  const dq = Math.max(...a.orientation.map((x, i) => Math.abs(x - sign * b.orientation[i])));
+  return Math.max(dp, dq);
+}
+
+export function percentile(values, p) {
+  const sorted = [...values].sort((x, y) => x - y);
+  return sorted[Math.min(sorted.length - 1, Math.floor((p / 100) * sorted.length))];
+}

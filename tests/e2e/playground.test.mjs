@@ -1,0 +1,161 @@
+// The playground page (index.html) in a real browser: drag the goal with the
+// mouse, play the maneuver to its end, and check the ball lands on the goal.
+// Also measures frame times during a live re-planning drag.
+
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+import {
+  configurationError,
+  goalOnScreen,
+  nextEvent,
+  OUT,
+  openPage,
+  percentile,
+  playgroundsReady,
+  startBrowser,
+} from './helpers.mjs';
+
+const EL = 'plate-ball-playground';
+let browser;
+
+before(async () => {
+  browser = await startBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+});
+
+/** Make sure playback is paused, whatever autoplay did. */
+async function pause(page) {
+  await page.evaluate((sel) => document.querySelector(sel).pause(), EL);
+}
+
+test('drag the goal, play, and end exactly on the goal', async () => {
+  const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
+  await playgroundsReady(page);
+  await pause(page);
+  const before = await page.evaluate((sel) => document.querySelector(sel).goal, EL);
+
+  // Drag the ghost ball with real mouse events, in small steps like a hand.
+  const from = await goalOnScreen(page, EL);
+  await page.evaluate((sel) => {
+    window.planCount = 0;
+    document.querySelector(sel).addEventListener('plateball-plan', () => window.planCount++);
+  }, EL);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(from.x - 120, from.y + 40, { steps: 15 });
+  await page.mouse.up();
+
+  const goal = await page.evaluate((sel) => document.querySelector(sel).goal, EL);
+  const planCount = await page.evaluate(() => window.planCount);
+  assert.ok(configurationError(goal, before) > 0.5, 'the drag moved the goal');
+  assert.deepEqual(goal.orientation, before.orientation, 'dragging moves the goal, it does not turn it');
+  assert.ok(planCount >= 10, `re-planned live during the drag (${planCount} plans)`);
+
+  // Play at 4× and wait for the end of the maneuver.
+  await page.selectOption(`${EL} select.speed`, '4');
+  const end = await nextEvent(page, EL, 'plateball-end');
+  const play = page.locator(`${EL} button.play`);
+  assert.equal((await play.textContent()).trim(), 'Play');
+  await play.click();
+  const shown = await end.detail();
+  assert.ok(configurationError(shown, goal) < 1e-6, `end ${JSON.stringify(shown)} vs goal ${JSON.stringify(goal)}`);
+
+  await page.screenshot({ path: path.join(OUT, 'index-end.png'), fullPage: true });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('frame times while dragging with live re-planning, and time to first frame', async () => {
+  const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
+  // Time to the first frame that shows a plan: wasm load + first plan + draw.
+  const firstFrame = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const el = document.querySelector('plate-ball-playground');
+        el.ready.then(() => requestAnimationFrame(() => resolve(performance.now())));
+      }),
+  );
+  await playgroundsReady(page);
+  await pause(page);
+
+  const from = await goalOnScreen(page, EL);
+  await page.evaluate(() => {
+    window.frameTimes = [];
+    window.recording = true;
+    const tick = (t) => {
+      window.frameTimes.push(t);
+      if (window.recording) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  // About two seconds of dragging in a circle, one move per display frame.
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  const started = Date.now();
+  for (let i = 0; Date.now() - started < 2000; i++) {
+    const a = i / 20;
+    await page.mouse.move(from.x + 90 * Math.sin(a), from.y + 40 * (1 - Math.cos(a)));
+    await page.waitForTimeout(16);
+  }
+  await page.mouse.up();
+  const times = await page.evaluate(() => {
+    window.recording = false;
+    return window.frameTimes;
+  });
+
+  const deltas = times.slice(1).map((t, i) => t - times[i]);
+  assert.ok(deltas.length > 20, `frames were rendered during the drag (${deltas.length})`);
+  console.log(
+    `frames during 2 s drag: ${deltas.length}, frame p50 ${percentile(deltas, 50).toFixed(1)} ms, ` +
+      `p95 ${percentile(deltas, 95).toFixed(1)} ms; first frame ${firstFrame.toFixed(0)} ms after navigation start`,
+  );
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a non-finite goal is reported and the element keeps working', async () => {
+  const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
+  await playgroundsReady(page);
+  await pause(page);
+
+  const result = await page.evaluate((sel) => {
+    const el = document.querySelector(sel);
+    const before = { goal: el.goal, maneuver: el.maneuver };
+    let error = null;
+    el.addEventListener('plateball-error', (e) => (error = e.detail), { once: true });
+    el.goal = { position: [Number.NaN, 1], orientation: [1, 0, 0, 0] };
+    return {
+      error,
+      keptGoal: JSON.stringify(el.goal) === JSON.stringify(before.goal),
+      keptPlan: el.maneuver === before.maneuver,
+      status: el.shadowRoot.querySelector('.status').textContent,
+    };
+  }, EL);
+  assert.ok(result.error && typeof result.error.message === 'string' && result.error.message.length > 0, 'error event');
+  assert.ok(result.keptGoal, 'the goal is the last good one');
+  assert.ok(result.keptPlan, 'the last good plan is kept');
+  assert.match(result.status, /Cannot plan/);
+
+  // Still works: a good goal plans and plays to its end.
+  const goal = { position: [-1.5, 2], orientation: [Math.SQRT1_2, Math.SQRT1_2, 0, 0] };
+  const end = await nextEvent(page, EL, 'plateball-end');
+  await page.evaluate(
+    ([sel, g]) => {
+      const el = document.querySelector(sel);
+      el.goal = g;
+      el.seek(el.maneuver.duration * 0.9);
+      el.play();
+    },
+    [EL, goal],
+  );
+  const shown = await end.detail();
+  assert.ok(configurationError(shown, goal) < 1e-6);
+  const status = await page.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelector('.status').hidden, EL);
+  assert.ok(status, 'the error message is gone after a good plan');
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -30,7 +30,9 @@ pub struct Chart {
 impl Chart {
     /// The standard chart, poles at body `±e_z`.
     pub fn standard() -> Self {
-        Self { q: Matrix3::identity() }
+        Self {
+            q: Matrix3::identity(),
+        }
     }
 
     /// The chart whose north pole is the body direction `pole` (normalised
@@ -40,7 +42,11 @@ impl Chart {
         let p = pole.normalize();
         let mut a = reference - p * reference.dot(&p);
         if a.norm() < 1e-6 {
-            let other = if p.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+            let other = if p.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
             a = other - p * other.dot(&p);
         }
         let a = a.normalize();
@@ -81,9 +87,15 @@ impl Chart {
         let (sp, cp) = p.psi.sin_cos();
         // Rows of Bᵀ are e_u, e_v, n (body); W(ψ) mixes the first two.
         let bt = Matrix3::new(
-            -su, cu, 0.0, //
-            -sv * cu, -sv * su, cv, //
-            cv * cu, cv * su, sv,
+            -su,
+            cu,
+            0.0, //
+            -sv * cu,
+            -sv * su,
+            cv, //
+            cv * cu,
+            cv * su,
+            sv,
         );
         let w = Matrix3::new(cp, -sp, 0.0, -sp, -cp, 0.0, 0.0, 0.0, -1.0);
         w * bt * self.q.transpose()
@@ -163,8 +175,16 @@ mod tests {
     fn equivalent_coordinates_give_the_same_rotation() {
         use std::f64::consts::PI;
         let c = Chart::with_pole(Vector3::new(1.0, 2.0, 3.0), Vector3::x());
-        let p = ChartPoint { u: 0.4, v: 0.3, psi: -1.2 };
-        let flipped = ChartPoint { u: p.u + PI, v: PI - p.v, psi: p.psi + PI };
+        let p = ChartPoint {
+            u: 0.4,
+            v: 0.3,
+            psi: -1.2,
+        };
+        let flipped = ChartPoint {
+            u: p.u + PI,
+            v: PI - p.v,
+            psi: p.psi + PI,
+        };
         assert_relative_eq!(c.rotation(&p), c.rotation(&flipped), epsilon = 1e-14);
     }
 

@@ -22,7 +22,10 @@ pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
         let h = s.duration / n as f64;
         let vel = |t: f64| {
             let (sn, cs) = (s.turn_rate * t).sin_cos();
-            Vector2::new(cs * s.velocity.x - sn * s.velocity.y, sn * s.velocity.x + cs * s.velocity.y)
+            Vector2::new(
+                cs * s.velocity.x - sn * s.velocity.y,
+                sn * s.velocity.x + cs * s.velocity.y,
+            )
         };
         // q̇ = ½ (0, ω) ⊗ q with ω = (−v_y, v_x, 0)/r.
         let qdot = |t: f64, q: &Quaternion<f64>| {
@@ -56,7 +59,11 @@ mod tests {
         let m = Maneuver {
             radius: 0.8,
             start: Configuration::identity(),
-            segments: vec![Segment { duration: 2.0, velocity: Vector2::new(0.3, -1.1), turn_rate: 0.9 }],
+            segments: vec![Segment {
+                duration: 2.0,
+                velocity: Vector2::new(0.3, -1.1),
+                turn_rate: 0.9,
+            }],
         };
         let exact = m.end();
         let rk = integrate_rk4(&m, DEFAULT_RK4_STEP);

@@ -55,7 +55,13 @@ impl Field {
                 let sigma = 0.5 * phi * s;
                 let chord = c * phi * sinc(sigma);
                 let (sm, cm) = (q[PSI] + sigma).sin_cos();
-                [q[U] + phi, q[V], q[PSI] + phi * s, q[X] + chord * cm, q[Y] - chord * sm]
+                [
+                    q[U] + phi,
+                    q[V],
+                    q[PSI] + phi * s,
+                    q[X] + chord * cm,
+                    q[Y] - chord * sm,
+                ]
             }
             Field::G2 => {
                 let (sp, cp) = q[PSI].sin_cos();
@@ -173,7 +179,11 @@ mod tests {
             let (qm, _) = run(Field::G1, &q0, &m);
             for k in 0..5 {
                 let fd = (qp[k] - qm[k]) / (2.0 * h);
-                assert!((fd - jac[k][i]).abs() < 1e-8, "d q{k}/d phi{i}: {fd} vs {}", jac[k][i]);
+                assert!(
+                    (fd - jac[k][i]).abs() < 1e-8,
+                    "d q{k}/d phi{i}: {fd} vs {}",
+                    jac[k][i]
+                );
             }
         }
     }

@@ -114,12 +114,22 @@ impl RequestDoc {
         options.planner = match self.planner.as_deref() {
             None | Some("auto") => PlannerKind::Auto,
             Some("alternating") => PlannerKind::Alternating,
-            Some(other) => return Err(field("planner", format!("must be \"auto\" or \"alternating\", got {other:?}"))),
+            Some(other) => {
+                return Err(field(
+                    "planner",
+                    format!("must be \"auto\" or \"alternating\", got {other:?}"),
+                ))
+            }
         };
         options.timing = match self.timing.as_deref() {
             None | Some("equal") => Timing::Equal,
             Some("length") => Timing::Length,
-            Some(other) => return Err(field("timing", format!("must be \"equal\" or \"length\", got {other:?}"))),
+            Some(other) => {
+                return Err(field(
+                    "timing",
+                    format!("must be \"equal\" or \"length\", got {other:?}"),
+                ))
+            }
         };
         if let Some(seed) = self.seed {
             options.seed = seed;
@@ -278,7 +288,10 @@ impl ManeuverDoc {
     /// Validates into an executable [`Maneuver`].
     pub fn to_maneuver(&self) -> Result<Maneuver, FormatError> {
         if self.format != MANEUVER_FORMAT {
-            return Err(field("format", format!("expected {MANEUVER_FORMAT:?}, got {:?}", self.format)));
+            return Err(field(
+                "format",
+                format!("expected {MANEUVER_FORMAT:?}, got {:?}", self.format),
+            ));
         }
         let radius = validate_radius(self.radius)?;
         let start = self.start.to_configuration("start")?;
@@ -292,7 +305,10 @@ impl ManeuverDoc {
             .map(|(i, s)| {
                 let name = |f: &str| format!("segments[{i}].{f}");
                 if !(s.duration.is_finite() && s.duration > 0.0) {
-                    return Err(field(&name("duration"), format!("must be a finite number > 0, got {}", s.duration)));
+                    return Err(field(
+                        &name("duration"),
+                        format!("must be a finite number > 0, got {}", s.duration),
+                    ));
                 }
                 if !s.velocity.iter().all(|v| v.is_finite()) {
                     return Err(field(&name("velocity"), "must be finite".into()));
@@ -307,7 +323,11 @@ impl ManeuverDoc {
                 })
             })
             .collect::<Result<_, _>>()?;
-        Ok(Maneuver { radius, start, segments })
+        Ok(Maneuver {
+            radius,
+            start,
+            segments,
+        })
     }
 }
 
@@ -358,21 +378,42 @@ mod tests {
     #[test]
     fn bad_values_are_named() {
         let text = REQ.replace("[0,0,0,1]", "[0,0,0,2]");
-        let e = RequestDoc::from_json(&text).unwrap().to_request().unwrap_err().to_string();
+        let e = RequestDoc::from_json(&text)
+            .unwrap()
+            .to_request()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("goal.orientation"), "{e}");
         let text = REQ.replace("}}", "},\"planner\":\"fast\"}");
-        let e = RequestDoc::from_json(&text).unwrap().to_request().unwrap_err().to_string();
+        let e = RequestDoc::from_json(&text)
+            .unwrap()
+            .to_request()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("planner"), "{e}");
-        assert!(RequestDoc::from_json(&REQ.replace("}}", "},\"radius\":-1}")).unwrap().to_request().is_err());
+        assert!(
+            RequestDoc::from_json(&REQ.replace("}}", "},\"radius\":-1}"))
+                .unwrap()
+                .to_request()
+                .is_err()
+        );
     }
 
     #[test]
     fn maneuver_validation_names_the_segment() {
         let text = r#"{"format":"plateball-maneuver/1","radius":1,"start":{"position":[0,0],"orientation":[1,0,0,0]},
             "segments":[{"duration":1,"velocity":[1,0],"turn_rate":0},{"duration":0,"velocity":[1,0],"turn_rate":0}]}"#;
-        let e = ManeuverDoc::from_json(text).unwrap().to_maneuver().unwrap_err().to_string();
+        let e = ManeuverDoc::from_json(text)
+            .unwrap()
+            .to_maneuver()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("segments[1].duration"), "{e}");
-        let e = ManeuverDoc::from_json(&text.replace("/1", "/2")).unwrap().to_maneuver().unwrap_err().to_string();
+        let e = ManeuverDoc::from_json(&text.replace("/1", "/2"))
+            .unwrap()
+            .to_maneuver()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("format"), "{e}");
     }
 }

@@ -21,7 +21,10 @@ pub fn bench_goals(n: usize, seed: u64) -> Vec<Configuration> {
         .map(|_| {
             let orientation = random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64());
             let position = Vector2::new(10.0 * rng.next_f64() - 5.0, 10.0 * rng.next_f64() - 5.0);
-            Configuration { position, orientation }
+            Configuration {
+                position,
+                orientation,
+            }
         })
         .collect()
 }

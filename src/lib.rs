@@ -46,11 +46,12 @@ pub use config::{
 };
 pub use flows::{Field, State};
 pub use format::{
-    ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, RequestDoc, SegmentDoc, MANEUVER_FORMAT,
+    ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, RequestDoc, SegmentDoc,
+    MANEUVER_FORMAT,
 };
 pub use goals::{bench_goals, random_orientation};
 pub use planner::{
-    plan, ChartKind, DBG, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
+    plan, ChartKind, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
     DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_POSITION_RADII,
 };
 pub use rolling::{sinc, sinc_prime, Maneuver, RollingState, Segment};

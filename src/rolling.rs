@@ -132,9 +132,9 @@ impl Maneuver {
 
     /// The configuration at the end of the last segment.
     pub fn end(&self) -> Configuration {
-        self.segments.iter().fold(self.start, |c, s| {
-            s.advance(&c, self.radius, s.duration)
-        })
+        self.segments
+            .iter()
+            .fold(self.start, |c, s| s.advance(&c, self.radius, s.duration))
     }
 
     /// The state at maneuver time `t`, clamped to `[0, duration]`.
@@ -204,7 +204,11 @@ mod tests {
             }],
         };
         let end = m.end();
-        assert_relative_eq!(end.position.x, 2.0 * std::f64::consts::PI * 0.7, epsilon = 1e-12);
+        assert_relative_eq!(
+            end.position.x,
+            2.0 * std::f64::consts::PI * 0.7,
+            epsilon = 1e-12
+        );
         assert!(end.orientation.angle_to(&m.start.orientation) < 1e-12);
         assert_relative_eq!(m.plate_travel(), 2.0 * m.path_length());
     }
@@ -212,7 +216,11 @@ mod tests {
     #[test]
     fn rolling_in_x_turns_about_world_y() {
         // v = (1,0), r = 1: ω = e_z × v = (0, 1, 0).
-        let s = Segment { duration: 0.5, velocity: Vector2::new(1.0, 0.0), turn_rate: 0.0 };
+        let s = Segment {
+            duration: 0.5,
+            velocity: Vector2::new(1.0, 0.0),
+            turn_rate: 0.0,
+        };
         let c = s.advance(&Configuration::identity(), 1.0, 0.5);
         let expected = UnitQuaternion::from_scaled_axis(Vector3::y() * 0.5);
         assert!(c.orientation.angle_to(&expected) < 1e-15);
@@ -224,8 +232,16 @@ mod tests {
             radius: 1.0,
             start: Configuration::identity(),
             segments: vec![
-                Segment { duration: 1.0, velocity: Vector2::new(1.0, 0.5), turn_rate: 0.3 },
-                Segment { duration: 2.0, velocity: Vector2::new(-0.2, 0.5), turn_rate: 0.0 },
+                Segment {
+                    duration: 1.0,
+                    velocity: Vector2::new(1.0, 0.5),
+                    turn_rate: 0.3,
+                },
+                Segment {
+                    duration: 2.0,
+                    velocity: Vector2::new(-0.2, 0.5),
+                    turn_rate: 0.0,
+                },
             ],
         };
         let end = m.end();
@@ -240,10 +256,12 @@ mod tests {
 
     #[test]
     fn sinc_series_branches_are_continuous() {
-        for x in [1e-2, 0.1] {
-            assert_relative_eq!(sinc(x * (1.0 - 1e-12)), x.sin() / x, epsilon = 1e-15);
+        // Just inside each series branch the series must match the closed form.
+        for x in [1e-2f64 * (1.0 - 1e-9), 0.1 * (1.0 - 1e-9)] {
+            assert_relative_eq!(sinc(x), x.sin() / x, epsilon = 1e-15);
             let exact = (x * x.cos() - x.sin()) / (x * x);
-            assert_relative_eq!(sinc_prime(x * (1.0 - 1e-12)), exact, epsilon = 1e-13);
+            assert_relative_eq!(sinc_prime(x), exact, epsilon = 1e-13);
         }
     }
+
 }

@@ -89,14 +89,33 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
         .iter()
         .flat_map(|s| [s.configuration.position.x, s.configuration.position.y])
         .collect();
-    let contact: Vec<f64> = states.iter().flat_map(|s| [s.contact.x, s.contact.y, s.contact.z]).collect();
+    let contact: Vec<f64> = states
+        .iter()
+        .flat_map(|s| [s.contact.x, s.contact.y, s.contact.z])
+        .collect();
     let segment: Vec<u32> = states.iter().map(|s| s.segment as u32).collect();
     let out = js_sys::Object::new();
-    let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
+    let set =
+        |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
     set("t", &js_sys::Float64Array::from(t.as_slice()).into())
-        .and_then(|_| set("position", &js_sys::Float64Array::from(position.as_slice()).into()))
-        .and_then(|_| set("contact", &js_sys::Float64Array::from(contact.as_slice()).into()))
-        .and_then(|_| set("segment", &js_sys::Uint32Array::from(segment.as_slice()).into()))
+        .and_then(|_| {
+            set(
+                "position",
+                &js_sys::Float64Array::from(position.as_slice()).into(),
+            )
+        })
+        .and_then(|_| {
+            set(
+                "contact",
+                &js_sys::Float64Array::from(contact.as_slice()).into(),
+            )
+        })
+        .and_then(|_| {
+            set(
+                "segment",
+                &js_sys::Uint32Array::from(segment.as_slice()).into(),
+            )
+        })
         .map_err(|_| JsError::new("trace: could not build the result object"))?;
     Ok(out.into())
 }

@@ -19,7 +19,15 @@ fn seeded_random_goals_all_succeed() {
 
 #[test]
 fn near_identity_goals() {
-    for (i, axis) in [Vector3::x(), Vector3::y(), Vector3::z(), Vector3::new(1.0, -2.0, 0.5)].into_iter().enumerate() {
+    for (i, axis) in [
+        Vector3::x(),
+        Vector3::y(),
+        Vector3::z(),
+        Vector3::new(1.0, -2.0, 0.5),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let goal = config(3e-7 * i as f64, -4e-7, axis, 8e-7);
         plan_and_verify(&from_identity(goal, 1.0));
     }
@@ -51,15 +59,28 @@ fn contact_point_at_each_axis_chart_pole() {
 #[test]
 fn two_hundred_radii_away() {
     for (x, y) in [(200.0, 0.0), (-141.0, 141.9), (0.0, -200.0)] {
-        let p = plan_and_verify(&from_identity(config(x, y, Vector3::new(0.3, 0.4, 1.0), 2.0), 1.0));
+        let p = plan_and_verify(&from_identity(
+            config(x, y, Vector3::new(0.3, 0.4, 1.0), 2.0),
+            1.0,
+        ));
         assert!(p.transfer);
-        assert!(p.maneuver.path_length() <= 200.0 + 30.0, "path {}", p.maneuver.path_length());
+        assert!(
+            p.maneuver.path_length() <= 200.0 + 30.0,
+            "path {}",
+            p.maneuver.path_length()
+        );
     }
 }
 
 #[test]
 fn half_turns() {
-    for axis in [Vector3::x(), Vector3::y(), Vector3::z(), Vector3::new(1.0, 1.0, 0.0), Vector3::new(1.0, -1.0, 1.0)] {
+    for axis in [
+        Vector3::x(),
+        Vector3::y(),
+        Vector3::z(),
+        Vector3::new(1.0, 1.0, 0.0),
+        Vector3::new(1.0, -1.0, 1.0),
+    ] {
         plan_and_verify(&from_identity(config(0.5, 0.5, axis, PI), 1.0));
         plan_and_verify(&from_identity(config(0.0, 0.0, axis, PI), 1.0));
     }
@@ -69,7 +90,10 @@ fn half_turns() {
 fn small_and_large_radii() {
     for r in [0.05, 3.7] {
         for goal in bench_goals(10, 3) {
-            let goal = Configuration { position: goal.position * r, ..goal };
+            let goal = Configuration {
+                position: goal.position * r,
+                ..goal
+            };
             plan_and_verify(&from_identity(goal, r));
         }
     }
@@ -79,7 +103,10 @@ fn small_and_large_radii() {
 fn start_not_at_the_identity() {
     let start = config(10.0, -3.0, Vector3::new(0.2, -0.9, 0.4), 2.2);
     for goal in bench_goals(10, 11) {
-        let goal = Configuration { position: goal.position + start.position, ..goal };
+        let goal = Configuration {
+            position: goal.position + start.position,
+            ..goal
+        };
         plan_and_verify(&PlanRequest::new(start, goal, 1.0));
     }
 }
@@ -112,12 +139,24 @@ fn results_are_deterministic() {
 
 #[test]
 fn invalid_requests_are_errors_not_panics() {
-    let goal = Configuration { position: Vector2::new(f64::NAN, 0.0), orientation: UnitQuaternion::identity() };
-    assert!(matches!(plan(&from_identity(goal, 1.0)), Err(PlanError::Input(_))));
+    let goal = Configuration {
+        position: Vector2::new(f64::NAN, 0.0),
+        orientation: UnitQuaternion::identity(),
+    };
+    assert!(matches!(
+        plan(&from_identity(goal, 1.0)),
+        Err(PlanError::Input(_))
+    ));
     assert!(plan(&from_identity(Configuration::identity(), 0.0)).is_err());
     let mut r = from_identity(config(1.0, 0.0, Vector3::z(), 1.0), 1.0);
     r.options.segments = Some(6);
-    assert!(matches!(plan(&r), Err(PlanError::BadOption { option: "segments", .. })));
+    assert!(matches!(
+        plan(&r),
+        Err(PlanError::BadOption {
+            option: "segments",
+            ..
+        })
+    ));
     let far = config(1e7, 0.0, Vector3::z(), 1.0);
     assert!(plan(&from_identity(far, 1.0)).is_err());
 }

@@ -75,15 +75,17 @@ fn cmd_plan() -> io::Result<bool> {
     let mut out = BufWriter::new(io::stdout().lock());
     let mut all_ok = true;
     for (line, record) in records(&text) {
-        let planned = RequestDoc::from_json(record).map_err(|e| e.to_string()).and_then(|doc| {
-            let request = doc.to_request().map_err(|e| e.to_string())?;
-            let started = Instant::now();
-            let p = plan(&request).map_err(|e| e.to_string())?;
-            let micros = started.elapsed().as_secs_f64() * 1e6;
-            let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
-            m.solve_time_us = Some(micros);
-            Ok(m)
-        });
+        let planned = RequestDoc::from_json(record)
+            .map_err(|e| e.to_string())
+            .and_then(|doc| {
+                let request = doc.to_request().map_err(|e| e.to_string())?;
+                let started = Instant::now();
+                let p = plan(&request).map_err(|e| e.to_string())?;
+                let micros = started.elapsed().as_secs_f64() * 1e6;
+                let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
+                m.solve_time_us = Some(micros);
+                Ok(m)
+            });
         // Serialise the document itself so fields keep the format's order.
         let text = match planned {
             Ok(m) => serde_json::to_string(&m).map_err(io::Error::other)?,
@@ -150,7 +152,9 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut seed = 1u64;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
-        let value = it.next().ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
+        let value = it
+            .next()
+            .ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
         let bad = |_| io::Error::other(format!("{flag}: not a whole number: {value}"));
         match flag.as_str() {
             "--n" => n = value.parse().map_err(bad)?,

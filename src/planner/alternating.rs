@@ -5,7 +5,7 @@
 
 use super::lm::{wrap, Problem};
 use super::{Plan, PlanError, PlanRequest, Timing};
-use crate::chart::{pair_chart, Chart, ChartPoint};
+use crate::chart::{pair_chart, Chart};
 use crate::config::Configuration;
 use crate::flows::{Field, State, PSI, U, V, X, Y};
 use crate::rolling::{Maneuver, Segment};
@@ -42,7 +42,6 @@ struct Local {
 /// One solved alternating sequence.
 #[derive(Debug, Clone)]
 struct Candidate {
-    chart: Chart,
     kind: ChartKind,
     problem: Problem,
     phi: Vec<f64>,
@@ -91,7 +90,11 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
 /// remaining offset `ρ` and is ranked by the rotation still to be done.
 fn transfers(local: &Local, r: f64) -> Vec<(Segment, Local)> {
     let d = local.offset.norm();
-    let dir = if d > 0.0 { local.offset / d } else { Vector2::x() };
+    let dir = if d > 0.0 {
+        local.offset / d
+    } else {
+        Vector2::x()
+    };
     let mut out: Vec<(f64, Segment, Local)> = (0..24)
         .filter_map(|i| {
             // Remaining distances over one full turn of the ball (2π radii).
@@ -106,7 +109,9 @@ fn transfers(local: &Local, r: f64) -> Vec<(Segment, Local)> {
                     goal: local.goal,
                     offset: dir * rho,
                 };
-                let angle = nalgebra::Rotation3::from_matrix_unchecked(mid.transpose() * local.goal).angle();
+                let angle =
+                    nalgebra::Rotation3::from_matrix_unchecked(mid.transpose() * local.goal)
+                        .angle();
                 let seg = Segment {
                     duration: 1.0,
                     velocity: dir * (len * r),
@@ -129,8 +134,19 @@ fn detours(local: &Local, r: f64) -> Vec<(Segment, Local)> {
             let dir = Vector2::new((k as f64 * PI / 4.0).cos(), (k as f64 * PI / 4.0).sin());
             let axis = Vector3::new(-dir.y, dir.x, 0.0);
             let mid = *nalgebra::Rotation3::from_scaled_axis(axis * len).matrix() * local.start;
-            let rest = Local { start: mid, goal: local.goal, offset: local.offset - dir * len };
-            out.push((Segment { duration: 1.0, velocity: dir * (len * r), turn_rate: 0.0 }, rest));
+            let rest = Local {
+                start: mid,
+                goal: local.goal,
+                offset: local.offset - dir * len,
+            };
+            out.push((
+                Segment {
+                    duration: 1.0,
+                    velocity: dir * (len * r),
+                    turn_rate: 0.0,
+                },
+                rest,
+            ));
         }
     }
     out
@@ -155,7 +171,9 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
             let seeds: Vec<Vec<f64>> = if n == 5 && base.lambda > SMALL_GOAL {
                 grid_seeds5(&base.problem)
             } else {
-                (0..SEEDS_PER_PROBLEM).map(|a| seed_vector(n, a, opts.seed, base.lambda)).collect()
+                (0..SEEDS_PER_PROBLEM)
+                    .map(|a| seed_vector(n, a, opts.seed, base.lambda))
+                    .collect()
             };
             for seed in seeds {
                 effort.attempts += 1;
@@ -164,15 +182,22 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
                     7 => run::<7>(&base.problem, &seed, opts.max_iterations, effort),
                     _ => run::<9>(&base.problem, &seed, opts.max_iterations, effort),
                 };
-                let Some(phi) = solved else { dbg_count(n, 0, kind.name); continue };
+                let Some(phi) = solved else { continue };
+                // Knot latitudes bound |v| along the path (it is linear in g₂).
                 let knots = base.problem.knots(&phi);
-                if knots.iter().any(|q| q[V].abs() > FRAC_PI_2 - opts.pole_margin) {
-                    dbg_count(n, 1, kind.name);
+                if knots
+                    .iter()
+                    .any(|q| q[V].abs() > FRAC_PI_2 - opts.pole_margin)
+                {
                     continue;
                 }
-                dbg_count(n, 2, kind.name);
                 let length = path_length(&base.problem, &phi);
-                let c = Candidate { chart, kind, problem: base.problem.clone(), phi, length };
+                let c = Candidate {
+                    kind,
+                    problem: base.problem.clone(),
+                    phi,
+                    length,
+                };
                 if best.as_ref().is_none_or(|b| c.length < b.length) {
                     best = Some(c);
                 }
@@ -192,7 +217,7 @@ fn good_enough(local: &Local) -> f64 {
     local.offset.norm() + GOOD_EXCESS
 }
 
-const GOOD_EXCESS: f64 = 6.0;
+const GOOD_EXCESS: f64 = 8.0;
 
 const SEEDS_PER_PROBLEM: usize = 12;
 
@@ -244,7 +269,11 @@ fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
         }
     }
     scored.sort_by(|a, b| a.0.total_cmp(&b.0));
-    scored.into_iter().take(GRID_SEEDS).map(|(_, phi)| phi.to_vec()).collect()
+    scored
+        .into_iter()
+        .take(GRID_SEEDS)
+        .map(|(_, phi)| phi.to_vec())
+        .collect()
 }
 
 fn run<const N: usize>(
@@ -294,7 +323,13 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
         .max(c[3].abs().cbrt())
         .max(c[4].abs().cbrt());
     let l = lambda.clamp(1e-300, 1.0);
-    let weights = Matrix5::from_diagonal(&Vector5::new(1.0 / l, 1.0 / l, 1.0 / (l * l), 1.0 / l.powi(3), 1.0 / l.powi(3)));
+    let weights = Matrix5::from_diagonal(&Vector5::new(
+        1.0 / l,
+        1.0 / l,
+        1.0 / (l * l),
+        1.0 / l.powi(3),
+        1.0 / l.powi(3),
+    ));
     Some(Based {
         problem: Problem {
             first: Field::G1,
@@ -336,23 +371,45 @@ fn charts(local: &Local) -> Vec<(Chart, ChartKind)> {
     for d in [heading, Vector3::new(-heading.y, heading.x, 0.0)] {
         let pole = local.start.transpose() * d;
         let chart = Chart::with_pole(pole, n_s);
-        out.push((chart, ChartKind { name: "equator", pole: chart.pole() }));
+        out.push((
+            chart,
+            ChartKind {
+                name: "equator",
+                pole: chart.pole(),
+            },
+        ));
     }
     let cross = n_s.cross(&n_g);
     if cross.norm() > 1e-3 {
         let chart = Chart::with_pole(cross, n_s);
-        out.push((chart, ChartKind { name: "adapted", pole: chart.pole() }));
+        out.push((
+            chart,
+            ChartKind {
+                name: "adapted",
+                pole: chart.pole(),
+            },
+        ));
     }
     let chart = pair_chart(&n_s, &n_g);
-    out.push((chart, ChartKind { name: "axis", pole: chart.pole() }));
+    out.push((
+        chart,
+        ChartKind {
+            name: "axis",
+            pole: chart.pole(),
+        },
+    ));
     out
 }
 
 /// Deterministic seed `attempt` for `n` unknowns, scaled by the goal size.
 fn seed_vector(n: usize, attempt: usize, seed: u64, lambda: f64) -> Vec<f64> {
-    let mut rng = SplitMix64(seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(attempt as u64 + 1)) ^ (n as u64) << 56);
+    let mut rng = SplitMix64(
+        seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(attempt as u64 + 1)) ^ (n as u64) << 56,
+    );
     let scale = (1.5 * lambda).min(2.0).max(1e-300);
-    (0..n).map(|_| scale * (2.0 * rng.next_f64() - 1.0)).collect()
+    (0..n)
+        .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
+        .collect()
 }
 
 /// A small, fast, seedable PRNG (Vigna's SplitMix64): deterministic and
@@ -408,7 +465,11 @@ fn finish(
             Timing::Length => field.length(&knots[i], p).max(1e-12),
         };
         let (velocity, turn_rate) = field.segment(&knots[i], p, duration, r);
-        segments.push(Segment { duration, velocity, turn_rate });
+        segments.push(Segment {
+            duration,
+            velocity,
+            turn_rate,
+        });
     }
     if let (Timing::Length, Some(first)) = (request.options.timing, segments.first_mut()) {
         if transfer.is_some() {
@@ -417,7 +478,11 @@ fn finish(
             first.duration = len;
         }
     }
-    let maneuver = Maneuver { radius: r, start: request.start, segments };
+    let maneuver = Maneuver {
+        radius: r,
+        start: request.start,
+        segments,
+    };
     let end = maneuver.end();
     let position_error = end.position_distance(&request.goal) / r;
     let rotation_error = end.rotation_distance(&request.goal);
@@ -425,7 +490,6 @@ fn finish(
     if !(position_error <= tol && rotation_error <= tol) {
         return Err(exhausted(request));
     }
-    let _ = (ChartPoint { u: 0.0, v: 0.0, psi: 0.0 }, X, Y);
     Ok(Plan {
         maneuver,
         goal: request.goal,
@@ -443,10 +507,17 @@ fn finish(
 
 fn empty_plan(request: &PlanRequest) -> Plan {
     Plan {
-        maneuver: Maneuver { radius: request.radius, start: request.start, segments: vec![] },
+        maneuver: Maneuver {
+            radius: request.radius,
+            start: request.start,
+            segments: vec![],
+        },
         goal: request.goal,
         planner: "alternating",
-        chart: ChartKind { name: "none", pole: Vector3::z() },
+        chart: ChartKind {
+            name: "none",
+            pole: Vector3::z(),
+        },
         alternating_segments: 0,
         transfer: false,
         amplitudes: vec![],
@@ -469,31 +540,46 @@ fn exhausted(request: &PlanRequest) -> PlanError {
     }
 }
 
-pub static DBG: [std::sync::atomic::AtomicUsize; 24] = [const { std::sync::atomic::AtomicUsize::new(0) }; 24];
-fn dbg_count(n: usize, what: usize, chart: &str) {
-    let c = match chart { "equator" => 0, "adapted" => 1, _ => 2 };
-    let idx = (if n == 5 { 0 } else { 12 }) + c * 3 + what;
-    DBG[idx].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-}
-
 #[cfg(test)]
-mod probe {
+mod tests {
     use super::*;
+
+    /// LM with the exact Jacobian converges from seeds near a known root
+    /// (MATH.md §5, [C12]); this catches Jacobian or step errors.
     #[test]
-    fn lm_converges_near_known_solution() {
+    fn lm_converges_from_nearby_seeds() {
         let mut rng = SplitMix64(5);
-        let mut ok = [0usize; 4];
-        let mut its = 0;
-        for _ in 0..200 {
+        let (mut ok, mut iterations) = (0, 0);
+        for _ in 0..100 {
             let phi: [f64; 5] = std::array::from_fn(|_| 3.0 * (2.0 * rng.next_f64() - 1.0));
             let q0 = [0.3, 0.2, 0.1, 0.0, 0.0];
-            let mut p = Problem { first: Field::G1, q0, target: q0, scale: Matrix5::identity(), max_step: 1.0, tolerance: 1e-12 };
+            let mut p = Problem {
+                first: Field::G1,
+                q0,
+                target: q0,
+                scale: Matrix5::identity(),
+                max_step: 1.0,
+                tolerance: 1e-12,
+            };
             p.target = p.knots(&phi)[5];
-            for (k, noise) in [0.01, 0.1, 0.3, 1.0].iter().enumerate() {
-                let seed: [f64; 5] = std::array::from_fn(|i| phi[i] + noise * (2.0 * rng.next_f64() - 1.0));
-                if let Ok(s) = p.solve(seed, 60) { ok[k] += 1; if k == 1 { its += s.iterations; } }
+            let seed: [f64; 5] =
+                std::array::from_fn(|i| phi[i] + 0.05 * (2.0 * rng.next_f64() - 1.0));
+            if let Ok(s) = p.solve(seed, 60) {
+                ok += 1;
+                iterations += s.iterations;
             }
         }
-        println!("ok by noise {:?} its(0.1) {}", ok, its);
+        assert!(ok >= 98, "{ok} of 100 converged");
+        assert!(
+            iterations <= 8 * ok,
+            "{iterations} iterations for {ok} solves"
+        );
+    }
+
+    #[test]
+    fn wrap_is_into_the_half_open_interval() {
+        assert_eq!(wrap(PI), PI);
+        assert!((wrap(-PI) - PI).abs() < 1e-15);
+        assert!((wrap(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
     }
 }

@@ -10,6 +10,11 @@ use crate::flows::{Field, State, PSI, U};
 use nalgebra::{Matrix5, Vector5};
 use std::f64::consts::{PI, TAU};
 
+/// Iterations over which progress is measured to detect a stall.
+const STALL_WINDOW: usize = 4;
+/// A run whose cost fell by less than this factor over the window stalls.
+const STALL_RATIO: f64 = 0.6;
+
 /// One alternating-flow boundary-value problem in a chart.
 #[derive(Debug, Clone)]
 pub(crate) struct Problem {
@@ -47,13 +52,6 @@ pub(crate) fn wrap(a: f64) -> f64 {
 }
 
 impl Problem {
-    /// The end state of the alternating sequence with amplitudes `phi`.
-    pub fn end(&self, phi: &[f64]) -> State {
-        phi.iter().enumerate().fold(self.q0, |q, (i, &p)| {
-            Field::alternating(self.first, i).flow(&q, p)
-        })
-    }
-
     /// All knot states `q₀ … q_N`.
     pub fn knots(&self, phi: &[f64]) -> Vec<State> {
         let mut out = Vec::with_capacity(phi.len() + 1);
@@ -95,15 +93,27 @@ impl Problem {
         let mut cost = fs.norm_squared();
         let mut mu = 1e-3;
         let mut rejections = 0;
+        // Cost a few iterations back: LM converges quadratically once near a
+        // root, so slow progress far from one means a local minimum.
+        let mut history = [f64::INFINITY; STALL_WINDOW];
         for it in 0..max_iterations {
             if f.amax() <= self.tolerance {
-                return Ok(Solution { phi, iterations: it });
+                return Ok(Solution {
+                    phi,
+                    iterations: it,
+                });
             }
+            let slot = it % STALL_WINDOW;
+            if it >= STALL_WINDOW && cost > STALL_RATIO * history[slot] && f.amax() > 1e-6 {
+                return Err(it);
+            }
+            history[slot] = cost;
             // Scaled Jacobian S J (5 × N) and the 5 × 5 normal matrix.
             let js: [[f64; N]; 5] = std::array::from_fn(|r| {
                 std::array::from_fn(|c| (0..5).map(|k| self.scale[(r, k)] * jac[k][c]).sum())
             });
-            let mut a: Matrix5<f64> = Matrix5::from_fn(|r, c| (0..N).map(|k| js[r][k] * js[c][k]).sum());
+            let mut a: Matrix5<f64> =
+                Matrix5::from_fn(|r, c| (0..N).map(|k| js[r][k] * js[c][k]).sum());
             let damping = mu * (a.trace() / 5.0).max(1e-300);
             for d in 0..5 {
                 a[(d, d)] += damping;
@@ -139,7 +149,10 @@ impl Problem {
             }
         }
         if f.amax() <= self.tolerance {
-            Ok(Solution { phi, iterations: max_iterations })
+            Ok(Solution {
+                phi,
+                iterations: max_iterations,
+            })
         } else {
             Err(max_iterations)
         }

@@ -9,7 +9,6 @@ use thiserror::Error;
 
 pub use alternating::ChartKind;
 pub(crate) use alternating::SplitMix64;
-pub use alternating::DBG;
 
 /// Default end-error tolerance, in radii and radians.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;

@@ -11,10 +11,16 @@ pub fn plan_and_verify(request: &PlanRequest) -> Plan {
     let end = p.maneuver.end();
     let pos = end.position_distance(&request.goal) / r;
     let rot = end.rotation_distance(&request.goal);
-    assert!(pos <= 1e-9 && rot <= 1e-9, "end error {pos:e} radii, {rot:e} rad");
+    assert!(
+        pos <= 1e-9 && rot <= 1e-9,
+        "end error {pos:e} radii, {rot:e} rad"
+    );
     if p.maneuver.path_length() / r < 500.0 {
         let rk = integrate_rk4(&p.maneuver, 5e-3);
-        assert!(rk.position_distance(&request.goal) / r <= 1e-8, "rk4 position");
+        assert!(
+            rk.position_distance(&request.goal) / r <= 1e-8,
+            "rk4 position"
+        );
         assert!(rk.rotation_distance(&request.goal) <= 1e-8, "rk4 rotation");
     }
     p
@@ -26,7 +32,10 @@ pub fn config(x: f64, y: f64, axis: Vector3<f64>, angle: f64) -> Configuration {
     } else {
         UnitQuaternion::identity()
     };
-    Configuration { position: Vector2::new(x, y), orientation }
+    Configuration {
+        position: Vector2::new(x, y),
+        orientation,
+    }
 }
 
 pub fn from_identity(goal: Configuration, radius: f64) -> PlanRequest {

@@ -5,6 +5,7 @@
 //! field, and extra fields written by other tools are ignored.
 
 use crate::config::{validate_radius, Configuration, InputError};
+use crate::flows::Field;
 use crate::planner::{Plan, PlanOptions, PlanRequest, PlannerKind, Timing};
 use crate::rolling::{Maneuver, Segment};
 use nalgebra::Vector2;
@@ -158,7 +159,8 @@ pub struct SegmentDoc {
     pub velocity: [f64; 2],
     /// Turn rate of the velocity, rad per time unit, counter-clockwise.
     pub turn_rate: f64,
-    /// `"arc"` (g₁), `"line"` (g₂) or `"transfer"` (straight transfer roll).
+    /// `"arc"` (a g₁ flow; straight when its latitude is 0), `"line"` (g₂)
+    /// or `"transfer"` (straight transfer roll).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<String>,
     /// Flow amplitude `φᵢ / Tᵢ` (rad per time unit).
@@ -241,8 +243,12 @@ impl ManeuverDoc {
                 let (kind, amplitude) = if i < first_alternating {
                     ("transfer", s.length() / m.radius / s.duration)
                 } else {
-                    let kind = if s.is_line() { "line" } else { "arc" };
-                    (kind, plan.amplitudes[i - first_alternating] / s.duration)
+                    let j = i - first_alternating;
+                    let kind = match Field::alternating(plan.first_field, j) {
+                        Field::G1 => "arc",
+                        Field::G2 => "line",
+                    };
+                    (kind, plan.amplitudes[j] / s.duration)
                 };
                 SegmentDoc {
                     duration: s.duration,

@@ -263,5 +263,4 @@ mod tests {
             assert_relative_eq!(sinc_prime(x), exact, epsilon = 1e-13);
         }
     }
-
 }

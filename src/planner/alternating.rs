@@ -73,10 +73,24 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
         best = solve_local(&local, request, &mut effort).map(|c| (None, c));
     }
     if best.is_none() {
+        // Keep the shortest of the first few transfer plans; stop early once
+        // one is within a few radii of the straight distance.
+        let d = offset.norm();
+        let mut found = 0;
+        let mut best_total = f64::INFINITY;
         for (segment, rest) in transfers(&local, r).into_iter().chain(detours(&local, r)) {
             if let Some(c) = solve_local(&rest, request, &mut effort) {
-                best = Some((Some(segment), c));
-                break;
+                found += 1;
+                let total = segment.length() / r + c.length;
+                if total < best_total {
+                    best_total = total;
+                    best = Some((Some(segment), c));
+                }
+                if best_total <= d + GOOD_EXCESS
+                    || (found >= TRANSFER_TRIES && best_total <= d + MAX_EXCESS)
+                {
+                    break;
+                }
             }
         }
     }
@@ -218,6 +232,13 @@ fn good_enough(local: &Local) -> f64 {
 }
 
 const GOOD_EXCESS: f64 = 8.0;
+
+/// Transfer plans compared before the shortest is taken.
+const TRANSFER_TRIES: usize = 3;
+
+/// Longest accepted excess of a transfer plan over the straight distance
+/// while other transfers remain to be tried (issue 2: at most 30 radii).
+const MAX_EXCESS: f64 = 25.0;
 
 const SEEDS_PER_PROBLEM: usize = 12;
 
@@ -497,6 +518,7 @@ fn finish(
         chart: c.kind,
         alternating_segments: c.phi.len(),
         transfer: transfer.is_some(),
+        first_field: c.problem.first,
         amplitudes: c.phi,
         iterations: effort.iterations,
         attempts: effort.attempts,
@@ -521,6 +543,7 @@ fn empty_plan(request: &PlanRequest) -> Plan {
         alternating_segments: 0,
         transfer: false,
         amplitudes: vec![],
+        first_field: Field::G1,
         iterations: 0,
         attempts: 0,
         position_error: request.start.position_distance(&request.goal) / request.radius,

@@ -146,6 +146,8 @@ pub struct Plan {
     pub transfer: bool,
     /// Flow amplitudes `φᵢ` of the alternating segments (rad).
     pub amplitudes: Vec<f64>,
+    /// Field of the first alternating segment; the others alternate.
+    pub first_field: crate::flows::Field,
     /// Levenberg–Marquardt iterations spent, over every attempt.
     pub iterations: usize,
     /// Solves attempted.

@@ -47,10 +47,9 @@ function uniformQuaternion(rand) {
   return [b * Math.cos(t3), a * Math.sin(t2), a * Math.cos(t2), b * Math.sin(t3)];
 }
 
-function percentile(sorted, p) {
-  // Nearest-rank on sorted samples.
-  const i = Math.min(sorted.length - 1, Math.max(0, Math.ceil((p / 100) * sorted.length) - 1));
-  return sorted[i];
+// Same percentile rule as `plateball bench`: the sample at round((n-1)·q).
+function percentile(sorted, q) {
+  return sorted[Math.round((sorted.length - 1) * q)];
 }
 
 // Same generator, seed and draw order (orientation, then x, y) as the crate's
@@ -81,24 +80,31 @@ for (const r of requests) {
   times.push((performance.now() - t0) * 1000);
 }
 times.sort((a, b) => a - b);
-const round = (x) => Math.round(x * 10) / 10;
+const round = (x, digits = 1) => Math.round(x * 10 ** digits) / 10 ** digits;
 const wasm = {
   n,
+  median_us: round(percentile(times, 0.5)),
+  p95_us: round(percentile(times, 0.95)),
+  p99_us: round(percentile(times, 0.99)),
   success_rate: (n - failures) / n,
-  median_us: round(percentile(times, 50)),
-  p95_us: round(percentile(times, 95)),
-  p99_us: round(percentile(times, 99)),
 };
-console.log(JSON.stringify({ wasm }));
+console.log(JSON.stringify({ build: 'wasm', ...wasm }));
 
-// The native benchmark, on the same n and seed.
-const exe = join(repo, 'target', 'release', process.platform === 'win32' ? 'plateball.exe' : 'plateball');
+// The native benchmark, on the same n and seed (so the same goals).
+const targetDir = process.env.CARGO_TARGET_DIR || join(repo, 'target');
+const exe = join(targetDir, 'release', process.platform === 'win32' ? 'plateball.exe' : 'plateball');
 if (!existsSync(exe)) {
   console.error('wasm-bench: building the native binary (cargo build --release)');
   execFileSync('cargo', ['build', '--release', '--bin', 'plateball'], { cwd: repo, stdio: 'inherit' });
 }
-const native = JSON.parse(
-  execFileSync(exe, ['bench', '--n', String(n), '--seed', String(seed)], { encoding: 'utf8' }),
-);
-console.log(JSON.stringify({ native }));
-console.log(JSON.stringify({ ratio_median_wasm_over_native: round((wasm.median_us / native.median_us) * 100) / 100 }));
+// `plateball bench` exits 1 when a goal failed but still prints its report.
+let report;
+try {
+  report = execFileSync(exe, ['bench', '--n', String(n), '--seed', String(seed)], { encoding: 'utf8' });
+} catch (e) {
+  if (!e.stdout) throw e;
+  report = e.stdout;
+}
+const native = JSON.parse(report);
+console.log(JSON.stringify({ build: 'native', ...native }));
+console.log(JSON.stringify({ median_ratio_wasm_over_native: round(wasm.median_us / native.median_us, 2) }));

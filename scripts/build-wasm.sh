@@ -22,7 +22,9 @@ rm -rf www/pkg
 wasm-bindgen --target web --out-dir www/pkg "$wasm"
 
 # wasm-opt from npm's binaryen (see ensure-tools.sh for why not Debian's).
-# -Oz: what the page downloads matters more than a few percent of speed.
+# -Oz: what the page downloads matters most; -O3 was measured no faster than
+# -Oz or than no wasm-opt at all (bench/wasm-bench.mjs, within noise), so the
+# Node build is left as wasm-bindgen writes it.
 wasm_opt=node_modules/.bin/wasm-opt
 if [[ -x $wasm_opt ]]; then
   echo "build-wasm: wasm-opt -Oz ($($wasm_opt --version))"
@@ -42,7 +44,9 @@ echo '{ "type": "commonjs" }' >pkg/node/package.json
 raw=$(wc -c <www/pkg/plateball_bg.wasm)
 gz=$(gzip -9 -c www/pkg/plateball_bg.wasm | wc -c)
 echo "build-wasm: www/pkg/plateball_bg.wasm: $raw bytes raw, $gz bytes gzipped (budget $MAX_RAW / $MAX_GZIP)"
+# Over budget: a warning for local builds (serve.sh must still serve), a
+# failure under WASM_SIZE_STRICT=1, which test-all.sh (and so CI) sets.
 if ((raw > MAX_RAW || gz > MAX_GZIP)); then
-  echo "build-wasm: over the size budget" >&2
-  exit 1
+  echo "build-wasm: OVER the size budget" >&2
+  [[ "${WASM_SIZE_STRICT:-0}" == 1 ]] && exit 1
 fi

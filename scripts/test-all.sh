@@ -24,14 +24,15 @@ stage() {
 }
 
 stage "tools" bash scripts/ensure-tools.sh --test
-stage "cargo fmt" cargo fmt --all -- --check
+stage "cargo fmt" cargo fmt --all -- --check --color never
 stage "cargo clippy" cargo clippy --all-targets -- -D warnings
 stage "cargo doc" env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 stage "cargo test (native)" cargo test
 # wasm-bindgen-test-runner runs the #[wasm_bindgen_test]s under Node.
 stage "cargo test (wasm32, node)" env CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --target wasm32-unknown-unknown
-stage "build wasm" bash scripts/build-wasm.sh
+# WASM_SIZE_STRICT: the size budget of the page's wasm is a failure here.
+stage "build wasm" env WASM_SIZE_STRICT=1 bash scripts/build-wasm.sh
 # bench/ and the CLI comparison in tests/node use the native release binary.
 stage "cargo build --release" cargo build --release --bin plateball
 stage "node tests (pkg/node, examples)" node --test tests/node/

@@ -3,6 +3,7 @@
 //! the five boundary equations. Globalised by chart choice, seeds scaled by
 //! the goal size, and a straight transfer roll first for far goals.
 
+use super::canonical;
 use super::lm::{wrap, Problem};
 use super::{Plan, PlanError, PlanRequest, Timing};
 use crate::chart::{pair_chart, Chart};
@@ -10,7 +11,7 @@ use crate::config::Configuration;
 use crate::flows::{Field, State, PSI, U, V, X, Y};
 use crate::rolling::{Maneuver, Segment};
 use nalgebra::{Matrix3, Matrix5, UnitQuaternion, Vector2, Vector3, Vector5};
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The chart an alternating solve ran in.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +47,9 @@ struct Candidate {
     problem: Problem,
     phi: Vec<f64>,
     length: f64,
+    /// Turn (rad, CCW) from the problem's frame to the world's: the
+    /// canonical problem is solved with its offset along `+x`.
+    heading: f64,
 }
 
 /// Bookkeeping of the bounded effort.
@@ -69,16 +73,19 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     };
     let mut effort = Effort::default();
     let mut best: Option<(Option<Segment>, Candidate)> = None;
-    if offset.norm() <= TRANSFER_DISTANCE {
+    if matches!(request.options.segments, None | Some(canonical::N)) {
+        best = reduced(&local, request, &mut effort);
+    }
+    if best.is_none() && offset.norm() <= TRANSFER_DISTANCE {
         best = solve_local(&local, request, &mut effort).map(|c| (None, c));
     }
-    if best.is_none() {
+    if best.is_none() && offset.norm() > TRANSFER_DISTANCE {
         // Keep the shortest of the first few transfer plans; stop early once
         // one is within a few radii of the straight distance.
         let d = offset.norm();
         let mut found = 0;
         let mut best_total = f64::INFINITY;
-        for (segment, rest) in transfers(&local, r).into_iter().chain(detours(&local, r)) {
+        for (segment, rest) in transfers(&local, r) {
             if let Some(c) = solve_local(&rest, request, &mut effort) {
                 found += 1;
                 let total = segment.length() / r + c.length;
@@ -94,10 +101,83 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
             }
         }
     }
+    if best.is_none() {
+        for (segment, rest) in detours(&local, r) {
+            if let Some(c) = solve_local(&rest, request, &mut effort) {
+                best = Some((Some(segment), c));
+                break;
+            }
+        }
+    }
     match best {
         Some((transfer, c)) => finish(request, transfer, c, effort),
         None => Err(exhausted(request)),
     }
+}
+
+/// The reduced plan (see `canonical`): a straight contact roll that brings
+/// the contact point on the ball to the goal's, then the seven-segment
+/// canonical maneuver for the spin `β` and offset `ρ` that remain, turned
+/// into the world. The contact roll can go either way round the ball
+/// (lengths `α` and `α − 2π`); the shorter whole plan is kept.
+fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<(Option<Segment>, Candidate)> {
+    let r = request.radius;
+    // w = R_s R_gᵀ e_z must be rolled onto e_z: about the horizontal axis
+    // a ∥ w × e_z, by the angle between them; rolling along d = a × e_z.
+    let w = local.start * (local.goal.transpose() * Vector3::z());
+    let axis = w.cross(&Vector3::z());
+    let alpha = axis.norm().atan2(w.z);
+    let d = if axis.norm() > 1e-12 {
+        let a = axis.normalize();
+        Vector2::new(a.y, -a.x)
+    } else if local.offset.norm() > 1e-12 {
+        // α is 0 or π: any horizontal axis works; roll towards the goal.
+        local.offset.normalize()
+    } else {
+        Vector2::x()
+    };
+    let table = canonical::SeedTable::shared();
+    let mut best: Option<(f64, Option<Segment>, Candidate)> = None;
+    let rolls: &[f64] = if alpha < 1e-15 { &[0.0] } else { &[alpha, alpha - TAU] };
+    for &length in rolls {
+        let turn = nalgebra::Rotation3::from_scaled_axis(Vector3::new(-d.y, d.x, 0.0) * length);
+        let after = *turn.matrix() * local.start;
+        let spin = local.goal * after.transpose();
+        let beta = spin[(1, 0)].atan2(spin[(0, 0)]);
+        let rest = local.offset - d * length;
+        let rho = rest.norm();
+        if !canonical::in_range(beta, rho) {
+            continue;
+        }
+        // The canonical offset lies SKEW from the g₁ heading: turn by that.
+        let heading = if rho > 1e-300 { rest.y.atan2(rest.x) } else { 0.0 } - canonical::SKEW;
+        let problem = canonical::problem(beta, rho, request.options.tolerance * 1e-3);
+        for seed in table.seeds(beta, rho) {
+            effort.attempts += 1;
+            let Some(phi) = run::<{ canonical::N }>(&problem, &seed, request.options.max_iterations, effort) else {
+                continue;
+            };
+            if near_pole(&problem, &phi, request.options.pole_margin) {
+                continue;
+            }
+            let total = length.abs() + path_length(&problem, &phi);
+            if best.as_ref().is_none_or(|b| total < b.0) {
+                let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
+                let pole = after.transpose() * frame.matrix() * canonical_chart().pole();
+                let transfer = (length != 0.0).then(|| Segment { duration: 1.0, velocity: d * (length * r), turn_rate: 0.0 });
+                let kind = ChartKind { name: "canonical", pole };
+                best = Some((total, transfer, Candidate { kind, problem: problem.clone(), phi, length: total, heading }));
+            }
+            break;
+        }
+    }
+    best.map(|(_, t, c)| (t, c))
+}
+
+/// The chart in which the identity has coordinates `(0, 0, 0)`: its `g₁`
+/// heading at the identity is `+x` (MATH.md §3: `Q = W(0) B(0,0)ᵀ`).
+fn canonical_chart() -> Chart {
+    Chart { q: Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0) }
 }
 
 /// Straight transfer rolls toward the goal, best first: each leaves a
@@ -207,6 +287,7 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
                 }
                 let length = path_length(&base.problem, &phi);
                 let c = Candidate {
+                    heading: 0.0,
                     kind,
                     problem: base.problem.clone(),
                     phi,
@@ -452,6 +533,17 @@ impl SplitMix64 {
     }
 }
 
+/// Whether an arc runs, or the plan ends, within `margin` (rad) of a chart
+/// pole. There the `g₁` field degenerates (it only relabels `u`, MATH.md §3)
+/// and `(u, ψ)` of the end are ill-defined. Latitudes past ±π/2 are fine
+/// (the equivalent point `(u+π, π−v, ψ+π)` lies off the pole), and lines
+/// may cross a pole: only the distance to the pole, `|cos v| ≥ sin margin`,
+/// counts. `v` changes only on lines, so the knots bound it.
+fn near_pole(problem: &Problem, phi: &[f64], margin: f64) -> bool {
+    let bound = margin.sin();
+    problem.knots(phi).iter().any(|q| q[V].cos().abs() < bound)
+}
+
 fn path_length(problem: &Problem, phi: &[f64]) -> f64 {
     let knots = problem.knots(phi);
     phi.iter()
@@ -486,6 +578,7 @@ fn finish(
             Timing::Length => field.length(&knots[i], p).max(1e-12),
         };
         let (velocity, turn_rate) = field.segment(&knots[i], p, duration, r);
+        let velocity = nalgebra::Rotation2::new(c.heading) * velocity;
         segments.push(Segment {
             duration,
             velocity,
@@ -499,6 +592,8 @@ fn finish(
             first.duration = len;
         }
     }
+    // A transfer that precedes a g₁ at the same heading could merge; kept
+    // apart so the alternating part stays 2k+1 segments.
     let maneuver = Maneuver {
         radius: r,
         start: request.start,
@@ -597,6 +692,15 @@ mod tests {
             iterations <= 8 * ok,
             "{iterations} iterations for {ok} solves"
         );
+    }
+
+    #[test]
+    fn canonical_chart_puts_the_identity_at_its_origin() {
+        let p = canonical_chart().coords(&Matrix3::identity());
+        assert!(p.u.abs() < 1e-15 && p.v.abs() < 1e-15 && p.psi.abs() < 1e-15);
+        // Its g₁ heading is +x: a g₁ segment there rolls along +x.
+        let (v, k) = Field::G1.segment(&[0.0; 5], 1.0, 1.0, 1.0);
+        assert!((v - Vector2::x()).norm() < 1e-15 && k == 0.0);
     }
 
     #[test]

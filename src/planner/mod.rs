@@ -1,6 +1,7 @@
 //! Plan requests, options and errors, and [`plan`], which picks the method.
 
 mod alternating;
+mod canonical;
 mod lm;
 
 use crate::config::{validate_radius, Configuration, InputError};

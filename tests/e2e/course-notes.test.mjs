@@ -16,7 +16,7 @@ after(async () => {
   await browser?.close();
 });
 
-test('both embedded playgrounds reach their goals', async () => {
+test('both embedded playgrounds reach their goals', { timeout: 60_000 }, async () => {
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}examples/course-notes.html`);
   await playgroundsReady(page);
   const ids = await page.evaluate(() => [...document.querySelectorAll('plate-ball-playground')].map((el) => el.id));

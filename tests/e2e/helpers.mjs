@@ -86,16 +86,21 @@ export async function playgroundsReady(page) {
 /**
  * Start listening for the next `type` event of the playground matched by
  * `selector`; returns a handle whose detail() resolves with the event detail.
+ * (The promise is parked on window: evaluating it directly would block until
+ * the event fires, before the test could trigger it.)
  */
+let listeners = 0;
 export async function nextEvent(page, selector, type) {
-  const handle = await page.evaluateHandle(
-    ([sel, t]) =>
-      new Promise((resolve) => {
+  const key = `__nextEvent${++listeners}`;
+  await page.evaluate(
+    ([sel, t, k]) => {
+      window[k] = new Promise((resolve) => {
         document.querySelector(sel).addEventListener(t, (e) => resolve(e.detail), { once: true });
-      }),
-    [selector, type],
+      });
+    },
+    [selector, type, key],
   );
-  return { detail: () => handle.jsonValue() };
+  return { detail: () => page.evaluate((k) => window[k], key) };
 }
 
 /** Screen position (page pixels) of the goal ball's centre in a playground's view. */

@@ -34,7 +34,7 @@ function overflowing() {
 }
 
 for (const page of ['index.html', 'examples/course-notes.html', 'embed.html#controls=full']) {
-  test(`${page} fits 360 px`, async () => {
+  test(`${page} fits 360 px`, { timeout: 60_000 }, async () => {
     const { page: p, problems } = await openPage(browser.context, browser.baseUrl + page, {
       viewport: { width: 360, height: 760 },
     });

@@ -32,7 +32,7 @@ async function pause(page) {
   await page.evaluate((sel) => document.querySelector(sel).pause(), EL);
 }
 
-test('drag the goal, play, and end exactly on the goal', async () => {
+test('drag the goal, play, and end exactly on the goal', { timeout: 60_000 }, async () => {
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
   await playgroundsReady(page);
   await pause(page);
@@ -69,7 +69,7 @@ test('drag the goal, play, and end exactly on the goal', async () => {
   await page.close();
 });
 
-test('frame times while dragging with live re-planning, and time to first frame', async () => {
+test('frame times while dragging with live re-planning, and time to first frame', { timeout: 60_000 }, async () => {
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
   // Time to the first frame that shows a plan: wasm load + first plan + draw.
   const firstFrame = await page.evaluate(
@@ -83,7 +83,9 @@ test('frame times while dragging with live re-planning, and time to first frame'
   await pause(page);
 
   const from = await goalOnScreen(page, EL);
-  await page.evaluate(() => {
+  await page.evaluate((sel) => {
+    window.plans = [];
+    document.querySelector(sel).addEventListener('plateball-plan', (e) => window.plans.push(e.detail.solve_time_us));
     window.frameTimes = [];
     window.recording = true;
     const tick = (t) => {
@@ -91,43 +93,49 @@ test('frame times while dragging with live re-planning, and time to first frame'
       if (window.recording) requestAnimationFrame(tick);
     };
     requestAnimationFrame(tick);
-  });
+  }, EL);
   // About two seconds of dragging in a circle, one move per display frame.
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
   const started = Date.now();
-  for (let i = 0; Date.now() - started < 2000; i++) {
-    const a = i / 20;
+  let moves = 0;
+  for (; Date.now() - started < 2000; moves++) {
+    const a = moves / 20;
     await page.mouse.move(from.x + 90 * Math.sin(a), from.y + 40 * (1 - Math.cos(a)));
     await page.waitForTimeout(16);
   }
   await page.mouse.up();
-  const times = await page.evaluate(() => {
+  const { times, plans } = await page.evaluate(() => {
     window.recording = false;
-    return window.frameTimes;
+    return { times: window.frameTimes, plans: window.plans };
   });
 
   const deltas = times.slice(1).map((t, i) => t - times[i]);
   assert.ok(deltas.length > 20, `frames were rendered during the drag (${deltas.length})`);
+  assert.ok(plans.length > 20, `re-planned during the drag (${plans.length} plans)`);
   console.log(
-    `frames during 2 s drag: ${deltas.length}, frame p50 ${percentile(deltas, 50).toFixed(1)} ms, ` +
-      `p95 ${percentile(deltas, 95).toFixed(1)} ms; first frame ${firstFrame.toFixed(0)} ms after navigation start`,
+    `${moves} pointer moves and ${deltas.length} frames during a 2 s drag: frame p50 ${percentile(deltas, 50).toFixed(1)} ms, ` +
+      `p95 ${percentile(deltas, 95).toFixed(1)} ms, max ${Math.max(...deltas).toFixed(1)} ms; ` +
+      `${plans.length} plans, core solve p50 ${percentile(plans, 50).toFixed(0)} µs, p95 ${percentile(plans, 95).toFixed(0)} µs; ` +
+      `first frame ${firstFrame.toFixed(0)} ms after navigation start`,
   );
   assert.deepEqual(problems, []);
   await page.close();
 });
 
-test('a non-finite goal is reported and the element keeps working', async () => {
+test('a non-finite goal is reported and the element keeps working', { timeout: 60_000 }, async () => {
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
   await playgroundsReady(page);
   await pause(page);
 
-  const result = await page.evaluate((sel) => {
+  const result = await page.evaluate(async (sel) => {
     const el = document.querySelector(sel);
     const before = { goal: el.goal, maneuver: el.maneuver };
     let error = null;
     el.addEventListener('plateball-error', (e) => (error = e.detail), { once: true });
     el.goal = { position: [Number.NaN, 1], orientation: [1, 0, 0, 0] };
+    // The status line is drawn with the next frame.
+    await new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)));
     return {
       error,
       keptGoal: JSON.stringify(el.goal) === JSON.stringify(before.goal),

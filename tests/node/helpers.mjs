@@ -6,7 +6,8 @@ import { fileURLToPath } from 'node:url';
 import assert from 'node:assert/strict';
 
 export const repo = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
-export const nativeExe = join(repo, 'target', 'release', 'plateball');
+// The native CLI from `cargo build --release` (honours CARGO_TARGET_DIR like cargo).
+export const nativeExe = join(process.env.CARGO_TARGET_DIR || join(repo, 'target'), 'release', 'plateball');
 
 /** The Node build, with a hint instead of a bare ERR_MODULE_NOT_FOUND. */
 export async function loadPkg() {

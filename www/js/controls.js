@@ -105,7 +105,7 @@ export function createControls(container, mode, actions) {
       write(refs.endError, 'textContent', errorText(m));
       const core = m.solve_time_us > 0 ? ` (core ${m.solve_time_us.toFixed(0)} µs)` : '';
       write(refs.solveTime, 'textContent', `${state.solveMs.toFixed(2)} ms${core}`);
-      write(refs.solver, 'textContent', `${m.planner}, ${m.iterations} iterations, chart ${m.chart}`);
+      write(refs.solver, 'textContent', `${m.planner}, ${m.iterations} iterations, ${chartText(m.chart)}`);
       if (refs.amplitudesFor !== m) {
         refs.amplitudes.replaceChildren(
           ...m.segments.map((s, i) =>
@@ -135,7 +135,7 @@ export function createControls(container, mode, actions) {
       ];
       for (const [input, value] of values) if (input !== focused) write(input, 'value', value);
       write(refs.planner, 'value', state.planner);
-      write(refs.segments, 'value', String(state.segments));
+      write(refs.segments, 'value', state.segments === null ? '' : String(state.segments));
     }
   }
 
@@ -287,14 +287,14 @@ function plannerSection(h, refs, actions) {
   );
   refs.segments = h(
     'select',
-    { class: 'segments', onchange: (e) => actions.setSegments(Number(e.target.value)) },
-    ...SEGMENT_COUNTS.map((n) => h('option', { value: String(n) }, String(n))),
+    { class: 'segments', onchange: (e) => actions.setSegments(e.target.value ? Number(e.target.value) : null) },
+    ...SEGMENT_COUNTS.map((n) => h('option', { value: n === null ? '' : String(n) }, n === null ? 'auto' : String(n))),
   );
   return h(
     'section',
-    { class: 'planner-options row', 'aria-label': 'Planner options' },
-    h('label', {}, 'Planner ', refs.planner),
-    h('label', {}, 'Segments ', refs.segments),
+    { class: 'planner-options', 'aria-label': 'Planner options' },
+    h('label', {}, 'Planner', refs.planner),
+    h('label', {}, 'Alternating segments', refs.segments),
   );
 }
 
@@ -327,6 +327,13 @@ function readoutSection(h, refs) {
 
 function errorText(m) {
   return `${m.end_error.position.toExponential(1)} (position), ${m.end_error.rotation.toExponential(1)} rad`;
+}
+
+/** The contact chart the planner used, e.g. "chart axis, pole (1, 0, 0)". */
+function chartText(chart) {
+  if (!chart || typeof chart !== 'object') return `chart ${chart}`;
+  const pole = Array.isArray(chart.pole) ? `, pole (${chart.pole.map((x) => +x.toFixed(3)).join(', ')})` : '';
+  return `chart ${chart.name}${pole}`;
 }
 
 function signed(x) {

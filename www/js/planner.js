@@ -18,8 +18,9 @@ export function loadPlanner() {
 
 /**
  * Plan a maneuver from `start` to `goal` ({position:[x,y], orientation:[w,x,y,z]}).
- * `options` may hold planner and segments. Returns {maneuver, ms}, where ms is
- * the wall time of the call as the page sees it (boundary crossing included).
+ * `options` may hold planner and segments (null: the planner chooses).
+ * Returns {maneuver, ms}, where ms is the wall time of the call as the page
+ * sees it (boundary crossing included).
  * Throws the core's Error when the goal cannot be planned.
  */
 export function planManeuver(start, goal, options = {}) {

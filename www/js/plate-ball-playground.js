@@ -4,7 +4,7 @@
 //
 // Attributes
 //   start, goal   configuration JSON {"position":[x,y],"orientation":[w,x,y,z]}
-//   planner       "auto" | "alternating"          segments  5 | 7 | 9
+//   planner       "auto" | "alternating"          segments  5 | 7 | 9 (default: per goal)
 //   autoplay      play once the first plan is ready
 //   controls      "full" | "minimal" (default) | "none"
 // Properties and methods
@@ -143,7 +143,7 @@ class PlateBallPlayground extends HTMLElement {
       } else if (name === 'planner') {
         this.#request({ planner: value || 'auto' });
       } else if (name === 'segments') {
-        this.#request({ segments: value ? Number(value) : 5 });
+        this.#request({ segments: value ? Number(value) : null });
       } else if (name === 'controls') {
         this.#buildControls();
       }

@@ -439,10 +439,10 @@ function paintUpperPlate(ctx, view, state) {
   const h = state.plateHalfSize;
   ctx.beginPath();
   polygonPath(ctx, view, [[px - h, py - h, z], [px + h, py - h, z], [px + h, py + h, z], [px - h, py + h, z]]);
-  ctx.fillStyle = 'rgba(150,190,230,0.16)';
+  ctx.fillStyle = 'rgba(150,190,230,0.10)';
   ctx.fill();
   ctx.lineWidth = 1.5;
-  ctx.strokeStyle = 'rgba(60,100,150,0.55)';
+  ctx.strokeStyle = 'rgba(60,100,150,0.45)';
   ctx.stroke();
 
   ctx.beginPath();
@@ -451,14 +451,17 @@ function paintUpperPlate(ctx, view, state) {
     polylinePath(ctx, view, [[px - h, py + k, z], [px + h, py + k, z]]);
   }
   ctx.lineWidth = 1;
-  ctx.strokeStyle = 'rgba(60,100,150,0.14)';
+  ctx.strokeStyle = 'rgba(60,100,150,0.10)';
   ctx.stroke();
 
-  // The plate point that was above the start: it travels twice as far as the ball.
+  // A handle on the plate, at the point that was above the start: it
+  // travels twice as far as the ball.
   ctx.beginPath();
-  polygonPath(ctx, view, horizontalCircle(px, py, z, 0.2 * r));
-  ctx.lineWidth = 2;
-  ctx.strokeStyle = 'rgba(40,80,140,0.8)';
+  polygonPath(ctx, view, horizontalCircle(px, py, z, 0.22 * r));
+  ctx.fillStyle = 'rgba(28,95,168,0.55)';
+  ctx.fill();
+  ctx.lineWidth = 1.5;
+  ctx.strokeStyle = 'rgba(255,255,255,0.9)';
   ctx.stroke();
 }
 

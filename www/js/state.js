@@ -15,7 +15,8 @@ export const DEFAULT_GOAL = Object.freeze({
 });
 
 export const PLANNERS = ['auto', 'alternating'];
-export const SEGMENT_COUNTS = [5, 7, 9];
+/** Alternating segment counts; null lets the planner choose per goal. */
+export const SEGMENT_COUNTS = [null, 5, 7, 9];
 
 /** Maneuver time per second of playback at speed 1×. */
 export const PLAYBACK_RATE = 1;
@@ -28,7 +29,7 @@ export function createState() {
     start: copyConfiguration(DEFAULT_START),
     goal: copyConfiguration(DEFAULT_GOAL),
     planner: 'auto',
-    segments: 5,
+    segments: null,
 
     // The last successful plan and what is derived from it.
     maneuver: null,
@@ -139,7 +140,7 @@ export function setTime(state, t) {
 export function aimAtManeuver(state) {
   const { minX, maxX, minY, maxY } = state.extent;
   const r = state.maneuver ? state.maneuver.radius : 1;
-  const half = Math.hypot(maxX - minX, maxY - minY) / 2 + 1.5 * r;
+  const half = Math.hypot(maxX - minX, maxY - minY) / 2 + r;
   state.aim = {
     target: [(minX + maxX) / 2, (minY + maxY) / 2, r],
     distance: distanceToFit(half),

@@ -1,0 +1,279 @@
+//! The canonical local problem and its seed table.
+//!
+//! Two symmetries reduce every goal to a two-parameter family. Rolling is
+//! right-invariant (`Ṙ = [ω]× R` is unchanged by `R ↦ R Q`), so world
+//! segments that take the identity to `G` take any `R₀` to `G R₀`; and it is
+//! equivariant under turning the plane about the vertical. After one straight
+//! *contact roll* that brings the contact point on the ball to the goal's
+//! (MATH.md §7a: the orientations then differ by a spin `R_z(β)`), what is
+//! left is, up to those symmetries:
+//!
+//! > from the identity at the origin to `R_z(β)` at `(ρ, 0)`.
+//!
+//! In the chart whose origin is the identity with its `g₁` heading along
+//! `+x`, this is `q₀ = 0`, `q_goal = (0, 0, −β, ρ, 0)`. Its size in the
+//! privileged coordinates of the nilpotent approximation (weights 2 for the
+//! spin, 3 for the sideways-free translation) is
+//! `λ = (β² + |ρ|^{4/3})^{1/4}`, and its direction on the unit homogeneous
+//! circle is `θ` with `β = λ² cos θ`, `ρ = λ³ sgn(sin θ)|sin θ|^{3/2}`.
+//! Seven-segment solutions scale as `φ ≈ λ φ̂(θ)` for small goals, so the
+//! table stores `φ̂ = φ/λ` on a `(θ, λ)` grid, built once by continuation;
+//! a query interpolates a seed and Levenberg–Marquardt polishes it.
+
+use super::alternating::SplitMix64;
+use super::lm::Problem;
+use crate::flows::Field;
+use nalgebra::{Matrix5, Vector5};
+use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
+
+/// Unknowns of the canonical solve: seven alternating segments.
+pub(crate) const N: usize = 7;
+
+const THETA_STEPS: usize = 64;
+const LAMBDA_STEPS: usize = 32;
+/// Smallest tabulated size: below it `φ/λ` no longer changes (nilpotent limit).
+const LAMBDA_MIN: f64 = 0.02;
+/// Largest tabulated size: it covers `|ρ| ≤ 14` radii at any spin.
+const LAMBDA_MAX: f64 = 2.6;
+/// Angle (rad, CCW) of the offset from the `g₁` heading in the canonical
+/// problem. Zero would make a pure translation mirror-symmetric about the
+/// heading, and there the seven-segment solutions are degenerate (LM stalls
+/// at every seed); a skew breaks that symmetry.
+pub(crate) const SKEW: f64 = 0.6;
+
+/// Iteration cap of the solves that build the table.
+const BUILD_ITERATIONS: usize = 80;
+
+/// Size and direction `(λ, θ)` of the canonical goal `(β, ρ)`.
+pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
+    let lambda = (beta * beta + rho.abs().powf(4.0 / 3.0)).sqrt().sqrt();
+    if lambda == 0.0 {
+        return (0.0, 0.0);
+    }
+    let c = beta / (lambda * lambda);
+    let s = (rho.abs() / lambda.powi(3)).powf(2.0 / 3.0).copysign(rho);
+    (lambda, s.atan2(c).rem_euclid(TAU))
+}
+
+/// The canonical goal `(β, ρ)` at `(λ, θ)`.
+fn goal_at(lambda: f64, theta: f64) -> (f64, f64) {
+    let (s, c) = theta.sin_cos();
+    (lambda * lambda * c, lambda.powi(3) * s.abs().powf(1.5).copysign(s))
+}
+
+/// The canonical problem for `(β, ρ)` with privileged residual weights.
+pub(crate) fn problem(beta: f64, rho: f64, tolerance: f64) -> Problem {
+    let (lambda, _) = homogeneous(beta, rho);
+    let l = lambda.clamp(1e-12, 1.0);
+    // Privileged coordinates at q₀ = 0 (brackets g₁…g₅ at the origin):
+    // c = (Δu, Δv, −Δψ, −(Δy + Δv), Δu − Δx), weights λ, λ, λ², λ³, λ³.
+    let basis_inverse = Matrix5::new(
+        1.0, 0.0, 0.0, 0.0, 0.0, //
+        0.0, 1.0, 0.0, 0.0, 0.0, //
+        0.0, 0.0, -1.0, 0.0, 0.0, //
+        0.0, -1.0, 0.0, 0.0, -1.0, //
+        1.0, 0.0, 0.0, -1.0, 0.0,
+    );
+    let weights = Matrix5::from_diagonal(&Vector5::new(1.0 / l, 1.0 / l, 1.0 / (l * l), l.powi(-3), l.powi(-3)));
+    Problem {
+        first: Field::G1,
+        q0: [0.0; 5],
+        target: [0.0, 0.0, -beta, rho * SKEW.cos(), rho * SKEW.sin()],
+        scale: weights * basis_inverse,
+        max_step: (0.6 * lambda).clamp(1e-9, 0.6),
+        tolerance,
+    }
+}
+
+/// Path length (radii) of the canonical solution `phi`.
+pub(crate) fn length(p: &Problem, phi: &[f64]) -> f64 {
+    let knots = p.knots(phi);
+    phi.iter()
+        .enumerate()
+        .map(|(i, &x)| Field::alternating(p.first, i).length(&knots[i], x))
+        .sum()
+}
+
+/// `φ/λ` on the `(θ, λ)` grid; `None` where no solution was found.
+pub(crate) struct SeedTable {
+    cells: Vec<Option<[f64; N]>>,
+}
+
+impl SeedTable {
+    fn lambda_at(j: usize) -> f64 {
+        LAMBDA_MIN + (LAMBDA_MAX - LAMBDA_MIN) * j as f64 / (LAMBDA_STEPS - 1) as f64
+    }
+
+    fn theta_at(i: usize) -> f64 {
+        TAU * i as f64 / THETA_STEPS as f64
+    }
+
+    fn get(&self, i: usize, j: usize) -> Option<[f64; N]> {
+        self.cells[(i % THETA_STEPS) * LAMBDA_STEPS + j]
+    }
+
+    /// The shared table, built on first use (tens of milliseconds).
+    pub(crate) fn shared() -> &'static SeedTable {
+        static TABLE: OnceLock<SeedTable> = OnceLock::new();
+        TABLE.get_or_init(SeedTable::build)
+    }
+
+    /// Seeds for `(β, ρ)`, best first: the interpolated one, then the four
+    /// surrounding grid entries.
+    pub(crate) fn seeds(&self, beta: f64, rho: f64) -> Vec<[f64; N]> {
+        let (lambda, theta) = homogeneous(beta, rho);
+        let x = theta / TAU * THETA_STEPS as f64;
+        let i0 = x.floor() as usize % THETA_STEPS;
+        let fx = x - x.floor();
+        let y = ((lambda.max(LAMBDA_MIN) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN) * (LAMBDA_STEPS - 1) as f64)
+            .min((LAMBDA_STEPS - 1) as f64);
+        let j0 = (y.floor() as usize).min(LAMBDA_STEPS - 2);
+        let fy = y - j0 as f64;
+        let corners = [(i0, j0, (1.0 - fx) * (1.0 - fy)), (i0 + 1, j0, fx * (1.0 - fy)), (i0, j0 + 1, (1.0 - fx) * fy), (i0 + 1, j0 + 1, fx * fy)];
+        let found: Vec<([f64; N], f64)> =
+            corners.iter().filter_map(|&(i, j, w)| self.get(i, j).map(|c| (c, w))).collect();
+        let mut out = Vec::with_capacity(5);
+        let consistent = found.len() == 4
+            && found.iter().all(|(a, _)| found.iter().all(|(b, _)| (0..N).all(|k| (a[k] - b[k]).abs() < 0.5)));
+        if consistent {
+            out.push(std::array::from_fn(|k| lambda * found.iter().map(|(c, w)| c[k] * w).sum::<f64>()));
+        }
+        let mut by_weight = found;
+        by_weight.sort_by(|a, b| b.1.total_cmp(&a.1));
+        out.extend(by_weight.iter().map(|(c, _)| std::array::from_fn(|k| lambda * c[k])));
+        out
+    }
+
+    fn build() -> SeedTable {
+        let mut cells = vec![None; THETA_STEPS * LAMBDA_STEPS];
+        let mut rng = SplitMix64(0x5EED_7AB1E);
+        let idx = |i: usize, j: usize| (i % THETA_STEPS) * LAMBDA_STEPS + j;
+        // Innermost ring: multistart, continued round the circle, shortest kept.
+        let lambda = Self::lambda_at(0);
+        let mut previous: Option<[f64; N]> = None;
+        for i in 0..THETA_STEPS {
+            let (beta, rho) = goal_at(lambda, Self::theta_at(i));
+            let p = problem(beta, rho, 1e-13);
+            let mut seeds: Vec<[f64; N]> = previous.iter().map(|s| s.map(|x| x * lambda)).collect();
+            let restarts = if previous.is_some() { 6 } else { 40 };
+            seeds.extend((0..restarts).map(|_| std::array::from_fn(|_| lambda * 1.6 * (2.0 * rng.next_f64() - 1.0))));
+            let best = shortest(&p, &seeds, lambda);
+            cells[idx(i, 0)] = best;
+            previous = best.or(previous);
+        }
+        // Outward in λ along each ray, continuing from the ring inside.
+        for j in 1..LAMBDA_STEPS {
+            let lambda = Self::lambda_at(j);
+            for i in 0..THETA_STEPS {
+                let (beta, rho) = goal_at(lambda, Self::theta_at(i));
+                let p = problem(beta, rho, 1e-13);
+                let inner = [cells[idx(i, j - 1)], cells[idx(i + 1, j - 1)], cells[idx(i + THETA_STEPS - 1, j - 1)]];
+                let seeds: Vec<[f64; N]> = inner.iter().flatten().map(|s| s.map(|x| x * lambda)).collect();
+                let mut best = first_converged(&p, &seeds, lambda);
+                if best.is_none() {
+                    let mut more: Vec<[f64; N]> = Vec::new();
+                    for _ in 0..12 {
+                        more.push(std::array::from_fn(|_| lambda.min(1.5) * 1.6 * (2.0 * rng.next_f64() - 1.0)));
+                    }
+                    best = shortest(&p, &more, lambda);
+                }
+                cells[idx(i, j)] = best;
+            }
+        }
+        SeedTable { cells }
+    }
+}
+
+/// Scaled solution `φ/λ` of the first seed that converges.
+fn first_converged(p: &Problem, seeds: &[[f64; N]], lambda: f64) -> Option<[f64; N]> {
+    seeds.iter().find_map(|&s| p.solve(s, BUILD_ITERATIONS).ok().map(|sol| sol.phi.map(|x| x / lambda)))
+}
+
+/// Scaled solution `φ/λ` of the shortest converged seed.
+fn shortest(p: &Problem, seeds: &[[f64; N]], lambda: f64) -> Option<[f64; N]> {
+    seeds
+        .iter()
+        .filter_map(|&s| p.solve(s, BUILD_ITERATIONS).ok())
+        .map(|sol| (length(p, &sol.phi), sol.phi))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, phi)| phi.map(|x| x / lambda))
+}
+
+/// Whether `(β, ρ)` lies inside the tabulated range.
+pub(crate) fn in_range(beta: f64, rho: f64) -> bool {
+    beta.abs() <= PI + 1e-12 && homogeneous(beta, rho).0 <= LAMBDA_MAX
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn homogeneous_coordinates_invert() {
+        for (beta, rho) in [(0.3, -1.2), (-2.0, 0.0), (0.0, 4.0), (1e-6, 1e-9), (PI, -TAU)] {
+            let (l, t) = homogeneous(beta, rho);
+            let (b, r) = goal_at(l, t);
+            assert!((b - beta).abs() < 1e-12 && (r - rho).abs() < 1e-12, "{beta} {rho}: {b} {r}");
+        }
+    }
+
+    #[test]
+    fn table_covers_the_grid() {
+        let t = SeedTable::shared();
+        let missing = t.cells.iter().filter(|c| c.is_none()).count();
+        assert!(missing * 50 < t.cells.len(), "{missing} of {} cells unsolved", t.cells.len());
+    }
+}
+
+#[cfg(test)]
+mod diag {
+    use super::*;
+    #[test]
+    fn diag_table() {
+        let t = SeedTable::shared();
+        for j in 0..LAMBDA_STEPS {
+            let filled = (0..THETA_STEPS).filter(|&i| t.get(i, j).is_some()).count();
+            let mut jumps = 0;
+            for i in 0..THETA_STEPS {
+                if let (Some(a), Some(b)) = (t.get(i, j), t.get(i + 1, j)) {
+                    if (0..N).any(|k| (a[k] - b[k]).abs() >= 0.5) { jumps += 1; }
+                }
+            }
+            let mut lens = 0.0;
+            for i in 0..THETA_STEPS { if let Some(a) = t.get(i, j) { let l = SeedTable::lambda_at(j); let (b, r) = goal_at(l, SeedTable::theta_at(i)); lens += length(&problem(b, r, 1e-13), &a.map(|x| x * l)) / l; } }
+            println!("j {j} lam {:.2} filled {filled} jumps {jumps} mean len/lam {:.2}", SeedTable::lambda_at(j), lens / filled as f64);
+        }
+        let mut rng = SplitMix64(3);
+        let (mut ok, mut n) = (0, 0);
+        for _ in 0..300 {
+            let beta = PI * (2.0 * rng.next_f64() - 1.0);
+            let rho = TAU * (2.0 * rng.next_f64() - 1.0);
+            if !in_range(beta, rho) { continue; }
+            n += 1;
+            let p = problem(beta, rho, 1e-12);
+            if t.seeds(beta, rho).iter().any(|s| p.solve(*s, 60).is_ok()) { ok += 1; }
+        }
+        println!("query ok {ok}/{n}");
+    }
+}
+#[cfg(test)]
+mod diag2 {
+    use super::*;
+    #[test]
+    fn diag_small() {
+        let mut rng = SplitMix64(9);
+        for th in [PI / 2.0 - 0.1, PI / 2.0 - 0.01, PI / 2.0] {
+            let lam = 0.02;
+            let (b, r) = goal_at(lam, th);
+            let p = problem(b, r, 1e-13);
+            let mut ok = 0;
+            let mut its = vec![];
+            for _ in 0..40 {
+                let seed: [f64; N] = std::array::from_fn(|_| lam * 1.6 * (2.0 * rng.next_f64() - 1.0));
+                match p.solve(seed, 200) { Ok(_) => ok += 1, Err(i) => its.push(i) }
+            }
+            println!("th {th:.3}: ok {ok}/40 fail-its {:?}", &its[..its.len().min(12)]);
+        }
+    }
+}

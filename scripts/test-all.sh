@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run execs this). Stops at the first
 # failing stage and names it; exits non-zero on any failure.
+# KEEP_GOING=1 runs every stage anyway and lists the failed ones at the end
+# (for seeing all problems at once while developing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
@@ -9,6 +11,7 @@ export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 
 start_all=$SECONDS
 timings=()
+failed=()
 
 # stage NAME CMD...: run one command under a header; on failure say which stage.
 stage() {
@@ -16,11 +19,12 @@ stage() {
   shift
   printf '\n==================== %s ====================\n' "$name"
   "$@" || rc=$?
+  timings+=("$(printf '%5ds  %s%s' $((SECONDS - t0)) "$name" "$( ((rc == 0)) || echo '  FAILED')")")
   if ((rc != 0)); then
     printf '\n!!! stage FAILED: %s (exit %d)\n' "$name" "$rc" >&2
-    exit "$rc"
+    [[ "${KEEP_GOING:-0}" == 1 ]] || exit "$rc"
+    failed+=("$name")
   fi
-  timings+=("$(printf '%5ds  %s' $((SECONDS - t0)) "$name")")
 }
 
 stage "tools" bash scripts/ensure-tools.sh --test
@@ -35,9 +39,16 @@ stage "cargo test (wasm32, node)" env CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER
 stage "build wasm" env WASM_SIZE_STRICT=1 bash scripts/build-wasm.sh
 # bench/ and the CLI comparison in tests/node use the native release binary.
 stage "cargo build --release" cargo build --release --bin plateball
-stage "node tests (pkg/node, examples)" node --test tests/node/
-stage "browser e2e tests" node --test tests/e2e/
+# Timeouts turn a hung test (a browser that never answers, say) into a named
+# failure instead of a CI run that sits until its 90-minute limit:
+# --test-timeout per test, `timeout` around the whole runner.
+stage "node tests (pkg/node, examples)" timeout -k 10 600 node --test --test-timeout=120000 tests/node/
+stage "browser e2e tests" timeout -k 10 1200 node --test --test-timeout=300000 tests/e2e/
 
 printf '\n==================== summary ====================\n'
 printf '%s\n' "${timings[@]}"
+if ((${#failed[@]} > 0)); then
+  echo "FAILED stages: ${failed[*]} ($((SECONDS - start_all))s)" >&2
+  exit 1
+fi
 echo "all stages passed in $((SECONDS - start_all))s"

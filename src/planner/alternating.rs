@@ -75,9 +75,18 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     let mut best: Option<(Option<Segment>, Candidate)> = None;
     if matches!(request.options.segments, None | Some(canonical::N)) {
         best = reduced(&local, request, &mut effort);
+
     }
-    if best.is_none() && offset.norm() <= TRANSFER_DISTANCE {
-        best = solve_local(&local, request, &mut effort).map(|c| (None, c));
+    // The direct solve in charts adapted to the goal sometimes finds
+    // shorter plans; it costs more, so it runs only when the reduced plan is
+    // long for its distance (or missing).
+    let long = best.as_ref().is_none_or(|(_, c)| c.length > offset.norm() + REDUCED_EXCESS);
+    if long && offset.norm() <= TRANSFER_DISTANCE {
+        if let Some(c) = solve_local(&local, request, &mut effort) {
+            if best.as_ref().is_none_or(|(_, b)| c.length < b.length) {
+                best = Some((None, c));
+            }
+        }
     }
     if best.is_none() && offset.norm() > TRANSFER_DISTANCE {
         // Keep the shortest of the first few transfer plans; stop early once
@@ -136,10 +145,16 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
     } else {
         Vector2::x()
     };
-    let table = canonical::SeedTable::shared();
+    let tables = canonical::SeedTable::shared();
     let mut best: Option<(f64, Option<Segment>, Candidate)> = None;
-    let rolls: &[f64] = if alpha < 1e-15 { &[0.0] } else { &[alpha, alpha - TAU] };
+    // Whole turns of the ball change no orientation: the contact roll may
+    // also go the other way round, or once more round towards the goal.
+    let rolls: &[f64] = if alpha < 1e-15 { &[0.0, TAU, -TAU] } else { &[alpha, alpha - TAU, alpha + TAU] };
     for &length in rolls {
+        // A roll longer than the distance it gains cannot pay off.
+        if length.abs() > PI && d.dot(&local.offset) * length.signum() < length.abs() - PI {
+            continue;
+        }
         let turn = nalgebra::Rotation3::from_scaled_axis(Vector3::new(-d.y, d.x, 0.0) * length);
         let after = *turn.matrix() * local.start;
         let spin = local.goal * after.transpose();
@@ -149,29 +164,41 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
         if !canonical::in_range(beta, rho) {
             continue;
         }
-        // The canonical offset lies SKEW from the g₁ heading: turn by that.
-        let heading = if rho > 1e-300 { rest.y.atan2(rest.x) } else { 0.0 } - canonical::SKEW;
-        let problem = canonical::problem(beta, rho, request.options.tolerance * 1e-3);
-        for seed in table.seeds(beta, rho) {
-            effort.attempts += 1;
-            let Some(phi) = run::<{ canonical::N }>(&problem, &seed, request.options.max_iterations, effort) else {
-                continue;
-            };
-            if near_pole(&problem, &phi, request.options.pole_margin) {
-                continue;
+        for table in tables {
+            // The canonical offset lies `skew` from the g₁ heading: turn by that.
+            let heading = if rho > 1e-300 { rest.y.atan2(rest.x) } else { 0.0 } - table.skew;
+            let problem = canonical::problem(beta, rho, table.skew, request.options.tolerance * 1e-3);
+            for seed in table.seeds(beta, rho) {
+                effort.attempts += 1;
+                let Some(phi) = run::<{ canonical::N }>(&problem, &seed, request.options.max_iterations, effort) else {
+                    continue;
+                };
+                if near_pole(&problem, &phi, request.options.pole_margin) {
+                    continue;
+                }
+                let total = length.abs() + path_length(&problem, &phi);
+                if best.as_ref().is_none_or(|b| total < b.0) {
+                    let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
+                    let pole = after.transpose() * frame.matrix() * canonical_chart().pole();
+                    let transfer = (length != 0.0).then(|| Segment { duration: 1.0, velocity: d * (length * r), turn_rate: 0.0 });
+                    let kind = ChartKind { name: "canonical", pole };
+                    best = Some((total, transfer, Candidate { kind, problem: problem.clone(), phi, length: total, heading }));
+                }
+                break;
             }
-            let total = length.abs() + path_length(&problem, &phi);
-            if best.as_ref().is_none_or(|b| total < b.0) {
-                let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
-                let pole = after.transpose() * frame.matrix() * canonical_chart().pole();
-                let transfer = (length != 0.0).then(|| Segment { duration: 1.0, velocity: d * (length * r), turn_rate: 0.0 });
-                let kind = ChartKind { name: "canonical", pole };
-                best = Some((total, transfer, Candidate { kind, problem: problem.clone(), phi, length: total, heading }));
-            }
-            break;
         }
     }
-    best.map(|(_, t, c)| (t, c))
+    best.map(|(_, t, mut c)| {
+        // Slide the chosen solution along its solution manifold to shorten it.
+        let seed: [f64; canonical::N] = std::array::from_fn(|k| c.phi[k]);
+        let scale = c.problem.max_step;
+        let before = path_length(&c.problem, &c.phi);
+        let (phi, its) = c.problem.shorten(seed, SHORTEN_STEPS, scale, request.options.pole_margin);
+        effort.iterations += its;
+        c.phi = phi.to_vec();
+        c.length += path_length(&c.problem, &c.phi) - before;
+        (t, c)
+    })
 }
 
 /// The chart in which the identity has coordinates `(0, 0, 0)`: its `g₁`
@@ -313,6 +340,13 @@ fn good_enough(local: &Local) -> f64 {
 }
 
 const GOOD_EXCESS: f64 = 8.0;
+
+/// Projected-gradient steps that shorten a canonical solution.
+const SHORTEN_STEPS: usize = 0;
+
+/// A reduced plan longer than the straight distance plus this (radii) is
+/// raced against the direct solve.
+const REDUCED_EXCESS: f64 = 7.0;
 
 /// Transfer plans compared before the shortest is taken.
 const TRANSFER_TRIES: usize = 3;

@@ -40,10 +40,11 @@ const LAMBDA_MAX: f64 = 2.6;
 /// problem. Zero would make a pure translation mirror-symmetric about the
 /// heading, and there the seven-segment solutions are degenerate (LM stalls
 /// at every seed); a skew breaks that symmetry.
-pub(crate) const SKEW: f64 = 0.6;
+pub(crate) const SKEWS: [f64; 2] = [0.6, 0.6 + std::f64::consts::FRAC_PI_2];
 
 /// Iteration cap of the solves that build the table.
 const BUILD_ITERATIONS: usize = 80;
+const PASSES: usize = 2;
 
 /// Size and direction `(λ, θ)` of the canonical goal `(β, ρ)`.
 pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
@@ -63,7 +64,7 @@ fn goal_at(lambda: f64, theta: f64) -> (f64, f64) {
 }
 
 /// The canonical problem for `(β, ρ)` with privileged residual weights.
-pub(crate) fn problem(beta: f64, rho: f64, tolerance: f64) -> Problem {
+pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem {
     let (lambda, _) = homogeneous(beta, rho);
     let l = lambda.clamp(1e-12, 1.0);
     // Privileged coordinates at q₀ = 0 (brackets g₁…g₅ at the origin):
@@ -79,7 +80,7 @@ pub(crate) fn problem(beta: f64, rho: f64, tolerance: f64) -> Problem {
     Problem {
         first: Field::G1,
         q0: [0.0; 5],
-        target: [0.0, 0.0, -beta, rho * SKEW.cos(), rho * SKEW.sin()],
+        target: [0.0, 0.0, -beta, rho * skew.cos(), rho * skew.sin()],
         scale: weights * basis_inverse,
         max_step: (0.6 * lambda).clamp(1e-9, 0.6),
         tolerance,
@@ -97,6 +98,8 @@ pub(crate) fn length(p: &Problem, phi: &[f64]) -> f64 {
 
 /// `φ/λ` on the `(θ, λ)` grid; `None` where no solution was found.
 pub(crate) struct SeedTable {
+    /// Angle of the canonical offset from the `g₁` heading.
+    pub skew: f64,
     cells: Vec<Option<[f64; N]>>,
 }
 
@@ -113,10 +116,10 @@ impl SeedTable {
         self.cells[(i % THETA_STEPS) * LAMBDA_STEPS + j]
     }
 
-    /// The shared table, built on first use (tens of milliseconds).
-    pub(crate) fn shared() -> &'static SeedTable {
-        static TABLE: OnceLock<SeedTable> = OnceLock::new();
-        TABLE.get_or_init(SeedTable::build)
+    /// The shared tables, one per skew, built on first use.
+    pub(crate) fn shared() -> &'static [SeedTable] {
+        static TABLES: OnceLock<Vec<SeedTable>> = OnceLock::new();
+        TABLES.get_or_init(|| SKEWS.iter().map(|&s| SeedTable::build(s)).collect())
     }
 
     /// Seeds for `(β, ρ)`, best first: the interpolated one, then the four
@@ -145,7 +148,7 @@ impl SeedTable {
         out
     }
 
-    fn build() -> SeedTable {
+    fn build(skew: f64) -> SeedTable {
         let mut cells = vec![None; THETA_STEPS * LAMBDA_STEPS];
         let mut rng = SplitMix64(0x5EED_7AB1E);
         let idx = |i: usize, j: usize| (i % THETA_STEPS) * LAMBDA_STEPS + j;
@@ -154,7 +157,7 @@ impl SeedTable {
         let mut previous: Option<[f64; N]> = None;
         for i in 0..THETA_STEPS {
             let (beta, rho) = goal_at(lambda, Self::theta_at(i));
-            let p = problem(beta, rho, 1e-13);
+            let p = problem(beta, rho, skew, 1e-13);
             let mut seeds: Vec<[f64; N]> = previous.iter().map(|s| s.map(|x| x * lambda)).collect();
             let restarts = if previous.is_some() { 6 } else { 40 };
             seeds.extend((0..restarts).map(|_| std::array::from_fn(|_| lambda * 1.6 * (2.0 * rng.next_f64() - 1.0))));
@@ -162,32 +165,38 @@ impl SeedTable {
             cells[idx(i, 0)] = best;
             previous = best.or(previous);
         }
-        // Outward in λ along each ray, continuing from the ring inside.
+        // Outward in λ, ring by ring. Each cell keeps the shortest solution
+        // continued from its solved neighbours (inner ring and both sides),
+        // so that a shorter branch found anywhere spreads round the ring.
         for j in 1..LAMBDA_STEPS {
             let lambda = Self::lambda_at(j);
-            for i in 0..THETA_STEPS {
-                let (beta, rho) = goal_at(lambda, Self::theta_at(i));
-                let p = problem(beta, rho, 1e-13);
-                let inner = [cells[idx(i, j - 1)], cells[idx(i + 1, j - 1)], cells[idx(i + THETA_STEPS - 1, j - 1)]];
-                let seeds: Vec<[f64; N]> = inner.iter().flatten().map(|s| s.map(|x| x * lambda)).collect();
-                let mut best = first_converged(&p, &seeds, lambda);
-                if best.is_none() {
-                    let mut more: Vec<[f64; N]> = Vec::new();
-                    for _ in 0..12 {
-                        more.push(std::array::from_fn(|_| lambda.min(1.5) * 1.6 * (2.0 * rng.next_f64() - 1.0)));
+            for pass in 0..PASSES {
+                for step in 0..THETA_STEPS {
+                    let i = if pass == 0 { step } else { THETA_STEPS - 1 - step };
+                    let (beta, rho) = goal_at(lambda, Self::theta_at(i));
+                    let p = problem(beta, rho, skew, 1e-13);
+                    let around = [
+                        cells[idx(i, j - 1)],
+                        cells[idx(i + 1, j - 1)],
+                        cells[idx(i + THETA_STEPS - 1, j - 1)],
+                        cells[idx(i + THETA_STEPS - 1, j)],
+                        cells[idx(i + 1, j)],
+                    ];
+                    let mut seeds: Vec<[f64; N]> = around.iter().flatten().map(|s| s.map(|x| x * lambda)).collect();
+                    if pass == 0 && cells[idx(i, j - 1)].is_none() {
+                        seeds.extend((0..12).map(|_| std::array::from_fn(|_| lambda.min(1.5) * 1.6 * (2.0 * rng.next_f64() - 1.0))));
                     }
-                    best = shortest(&p, &more, lambda);
+                    let current = cells[idx(i, j)].map(|c| (length(&p, &c.map(|x| x * lambda)), c));
+                    let found = shortest(&p, &seeds, lambda).map(|c| (length(&p, &c.map(|x| x * lambda)), c));
+                    cells[idx(i, j)] = match (current, found) {
+                        (Some(a), Some(b)) => Some(if b.0 < a.0 { b.1 } else { a.1 }),
+                        (a, b) => a.or(b).map(|x| x.1),
+                    };
                 }
-                cells[idx(i, j)] = best;
             }
         }
-        SeedTable { cells }
+        SeedTable { skew, cells }
     }
-}
-
-/// Scaled solution `φ/λ` of the first seed that converges.
-fn first_converged(p: &Problem, seeds: &[[f64; N]], lambda: f64) -> Option<[f64; N]> {
-    seeds.iter().find_map(|&s| p.solve(s, BUILD_ITERATIONS).ok().map(|sol| sol.phi.map(|x| x / lambda)))
 }
 
 /// Scaled solution `φ/λ` of the shortest converged seed.
@@ -220,7 +229,7 @@ mod tests {
 
     #[test]
     fn table_covers_the_grid() {
-        let t = SeedTable::shared();
+        let t = &SeedTable::shared()[0];
         let missing = t.cells.iter().filter(|c| c.is_none()).count();
         assert!(missing * 50 < t.cells.len(), "{missing} of {} cells unsolved", t.cells.len());
     }
@@ -231,7 +240,7 @@ mod diag {
     use super::*;
     #[test]
     fn diag_table() {
-        let t = SeedTable::shared();
+        let t = &SeedTable::shared()[0];
         for j in 0..LAMBDA_STEPS {
             let filled = (0..THETA_STEPS).filter(|&i| t.get(i, j).is_some()).count();
             let mut jumps = 0;
@@ -241,7 +250,7 @@ mod diag {
                 }
             }
             let mut lens = 0.0;
-            for i in 0..THETA_STEPS { if let Some(a) = t.get(i, j) { let l = SeedTable::lambda_at(j); let (b, r) = goal_at(l, SeedTable::theta_at(i)); lens += length(&problem(b, r, 1e-13), &a.map(|x| x * l)) / l; } }
+            for i in 0..THETA_STEPS { if let Some(a) = t.get(i, j) { let l = SeedTable::lambda_at(j); let (b, r) = goal_at(l, SeedTable::theta_at(i)); lens += length(&problem(b, r, t.skew, 1e-13), &a.map(|x| x * l)) / l; } }
             println!("j {j} lam {:.2} filled {filled} jumps {jumps} mean len/lam {:.2}", SeedTable::lambda_at(j), lens / filled as f64);
         }
         let mut rng = SplitMix64(3);
@@ -251,7 +260,7 @@ mod diag {
             let rho = TAU * (2.0 * rng.next_f64() - 1.0);
             if !in_range(beta, rho) { continue; }
             n += 1;
-            let p = problem(beta, rho, 1e-12);
+            let p = problem(beta, rho, t.skew, 1e-12);
             if t.seeds(beta, rho).iter().any(|s| p.solve(*s, 60).is_ok()) { ok += 1; }
         }
         println!("query ok {ok}/{n}");
@@ -266,7 +275,7 @@ mod diag2 {
         for th in [PI / 2.0 - 0.1, PI / 2.0 - 0.01, PI / 2.0] {
             let lam = 0.02;
             let (b, r) = goal_at(lam, th);
-            let p = problem(b, r, 1e-13);
+            let p = problem(b, r, t.skew, 1e-13);
             let mut ok = 0;
             let mut its = vec![];
             for _ in 0..40 {

@@ -81,6 +81,88 @@ impl Problem {
         (self.residual(&q), jac)
     }
 
+    /// Centre path length (radii) of `phi` and its gradient: `Σ |cos vᵢ| |φᵢ|`
+    /// over arcs plus `Σ |φᵢ|` over lines (MATH.md §7b), where each arc's
+    /// latitude is the sum of the preceding line amplitudes.
+    pub fn length_gradient(&self, phi: &[f64], grad: &mut [f64]) -> f64 {
+        let knots = self.knots(phi);
+        let mut total = 0.0;
+        grad.iter_mut().for_each(|g| *g = 0.0);
+        for (i, &p) in phi.iter().enumerate() {
+            match Field::alternating(self.first, i) {
+                Field::G2 => {
+                    total += p.abs();
+                    grad[i] += p.signum();
+                }
+                Field::G1 => {
+                    let (s, c) = knots[i][crate::flows::V].sin_cos();
+                    total += c.abs() * p.abs();
+                    grad[i] += c.abs() * p.signum();
+                    // d|cos v|/dv, and v is the sum of the earlier lines.
+                    let dv = -c.signum() * s * p.abs();
+                    for j in 0..i {
+                        if Field::alternating(self.first, j) == Field::G2 {
+                            grad[j] += dv;
+                        }
+                    }
+                }
+            }
+        }
+        total
+    }
+
+    /// Shortens a solution along the solution manifold: projected gradient
+    /// steps on the path length (the gradient's part in the null space of
+    /// the Jacobian), each pulled back onto `F = 0` by LM. Returns the
+    /// shortest solution seen and the iterations used.
+    pub fn shorten<const N: usize>(
+        &self,
+        phi: [f64; N],
+        steps: usize,
+        scale: f64,
+        pole_margin: f64,
+    ) -> ([f64; N], usize) {
+        let bound = pole_margin.sin();
+        let mut best = phi;
+        let mut grad = [0.0; N];
+        let mut best_len = self.length_gradient(&best, &mut grad);
+        let mut t = 0.2 * scale;
+        let mut iterations = 0;
+        for _ in 0..steps {
+            let (_, jac) = self.evaluate(&best);
+            self.length_gradient(&best, &mut grad);
+            // Null-space projection: g − Jᵀ (J Jᵀ)⁻¹ J g.
+            let jg = Vector5::from_fn(|r, _| (0..N).map(|k| jac[r][k] * grad[k]).sum());
+            let a: Matrix5<f64> = Matrix5::from_fn(|r, c| (0..N).map(|k| jac[r][k] * jac[c][k]).sum());
+            let Some(chol) = a.cholesky() else { break };
+            let y = chol.solve(&jg);
+            let pg: [f64; N] = std::array::from_fn(|k| grad[k] - (0..5).map(|r| jac[r][k] * y[r]).sum::<f64>());
+            let norm = pg.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm < 1e-9 {
+                break;
+            }
+            let trial: [f64; N] = std::array::from_fn(|k| best[k] - t * pg[k] / norm);
+            match self.solve(trial, 8) {
+                Ok(sol) => {
+                    iterations += sol.iterations;
+                    let len = self.length_gradient(&sol.phi, &mut grad);
+                    let clear = self.knots(&sol.phi).iter().all(|q| q[crate::flows::V].cos().abs() >= bound);
+                    if len < best_len && clear {
+                        (best, best_len) = (sol.phi, len);
+                        t *= 1.5;
+                        continue;
+                    }
+                    t *= 0.3;
+                }
+                Err(it) => {
+                    iterations += it;
+                    t *= 0.3;
+                }
+            }
+        }
+        (best, iterations)
+    }
+
     /// Runs LM from `seed` for at most `max_iterations` iterations.
     pub fn solve<const N: usize>(
         &self,

@@ -2,7 +2,7 @@
 
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
-import { configurationError, goalOnScreen, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
+import { configurationError, frames, goalOnScreen, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
 
 const EL = 'plate-ball-playground';
 let browser;
@@ -94,6 +94,7 @@ test('keyboard: view, goal ball, fields, presets and timeline', { timeout: 60_00
 
   // Next segment jumps to the first knot; End on the slider to the end.
   await page.click(`${EL} button.next`);
+  await frames(page);
   const knot = await page.evaluate((sel) => {
     const el = document.querySelector(sel);
     return { t: Number(el.shadowRoot.querySelector('input.scrub').value), first: el.maneuver.segments[0].duration };

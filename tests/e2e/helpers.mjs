@@ -12,7 +12,7 @@ import { chromium } from 'playwright-core';
 import { startServer } from '../../scripts/serve.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-export const WWW = process.env.DEV_WWW || path.resolve(here, '../../www');
+export const WWW = path.resolve(here, '../../www');
 export const OUT = path.join(here, 'out');
 
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
@@ -101,6 +101,11 @@ export async function nextEvent(page, selector, type) {
     [selector, type, key],
   );
   return { detail: () => page.evaluate((k) => window[k], key) };
+}
+
+/** Resolves after the page has drawn two more frames (the controls update per frame). */
+export function frames(page) {
+  return page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
 }
 
 /** Screen position (page pixels) of the goal ball's centre in a playground's view. */

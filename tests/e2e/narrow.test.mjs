@@ -4,7 +4,7 @@
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
-import { OUT, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
+import { frames, OUT, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
 
 let browser;
 
@@ -43,6 +43,11 @@ for (const page of ['index.html', 'examples/course-notes.html', 'embed.html#cont
     assert.equal(result.width, 360);
     assert.ok(result.scrollWidth <= 360, `page scrolls sideways: scrollWidth ${result.scrollWidth}`);
     assert.deepEqual(result.out, [], 'elements beyond the right edge');
+    // Instances draw only while on screen: show each once before the full-page shot.
+    for (const el of await p.locator('plate-ball-playground').all()) {
+      await el.scrollIntoViewIfNeeded();
+      await frames(p);
+    }
     const name = page.replace(/[^a-z]+/gi, '-').replace(/-html.*$/, '');
     await p.screenshot({ path: path.join(OUT, `narrow-${name}.png`), fullPage: true });
     assert.deepEqual(problems, []);

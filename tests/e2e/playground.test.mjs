@@ -7,6 +7,7 @@ import path from 'node:path';
 import { after, before, test } from 'node:test';
 import {
   configurationError,
+  frames,
   goalOnScreen,
   nextEvent,
   OUT,
@@ -46,7 +47,7 @@ test('drag the goal, play, and end exactly on the goal', { timeout: 60_000 }, as
   }, EL);
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
-  await page.mouse.move(from.x - 120, from.y + 40, { steps: 15 });
+  await page.mouse.move(from.x + 40, from.y + 120, { steps: 15 });
   await page.mouse.up();
 
   const goal = await page.evaluate((sel) => document.querySelector(sel).goal, EL);
@@ -134,19 +135,18 @@ test('a non-finite goal is reported and the element keeps working', { timeout: 6
     let error = null;
     el.addEventListener('plateball-error', (e) => (error = e.detail), { once: true });
     el.goal = { position: [Number.NaN, 1], orientation: [1, 0, 0, 0] };
-    // The status line is drawn with the next frame.
-    await new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve)));
     return {
       error,
       keptGoal: JSON.stringify(el.goal) === JSON.stringify(before.goal),
       keptPlan: el.maneuver === before.maneuver,
-      status: el.shadowRoot.querySelector('.status').textContent,
     };
   }, EL);
+  await frames(page); // the status line is updated with the next frame
+  const status = await page.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelector('.status').textContent, EL);
   assert.ok(result.error && typeof result.error.message === 'string' && result.error.message.length > 0, 'error event');
   assert.ok(result.keptGoal, 'the goal is the last good one');
   assert.ok(result.keptPlan, 'the last good plan is kept');
-  assert.match(result.status, /Cannot plan/);
+  assert.match(status, /Cannot plan/);
 
   // Still works: a good goal plans and plays to its end.
   const goal = { position: [-1.5, 2], orientation: [Math.SQRT1_2, Math.SQRT1_2, 0, 0] };
@@ -162,8 +162,9 @@ test('a non-finite goal is reported and the element keeps working', { timeout: 6
   );
   const shown = await end.detail();
   assert.ok(configurationError(shown, goal) < 1e-6);
-  const status = await page.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelector('.status').hidden, EL);
-  assert.ok(status, 'the error message is gone after a good plan');
+  await frames(page);
+  const hidden = await page.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelector('.status').hidden, EL);
+  assert.ok(hidden, 'the error message is gone after a good plan');
   assert.deepEqual(problems, []);
   await page.close();
 });

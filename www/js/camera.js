@@ -14,10 +14,10 @@ const FOV = (40 * Math.PI) / 180;
 // The eye must stay above the lower plate (the scene is drawn back to front
 // assuming it looks down on it) and never look exactly straight down, where
 // "up on the screen" would be undefined.
-export const PITCH_MIN = (8 * Math.PI) / 180;
-export const PITCH_MAX = (88 * Math.PI) / 180;
-export const DISTANCE_MIN = 3;
-export const DISTANCE_MAX = 80;
+const PITCH_MIN = (8 * Math.PI) / 180;
+const PITCH_MAX = (88 * Math.PI) / 180;
+const DISTANCE_MIN = 3;
+const DISTANCE_MAX = 80;
 
 /** Points closer to the eye than this (along the view axis) are clipped. */
 export const NEAR = 0.05;

@@ -38,8 +38,8 @@ function builder(doc) {
 
 /**
  * Build the controls into `container` (an element of the shadow root).
- * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoal(config),
- *           setPlanner(name), setSegments(n), presetGoal(id), randomGoal()}.
+ * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoalPosition(x, y, {frame}),
+ *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), presetGoal(id), randomGoal()}.
  * Returns {goalBall: the widget canvas or null, update(state)}.
  */
 export function createControls(container, mode, actions) {
@@ -57,14 +57,14 @@ export function createControls(container, mode, actions) {
   refs.status = h('p', { class: 'status', role: 'status', hidden: '' });
   container.append(refs.status);
 
-  const shown = new Map(); // last value written to each DOM property, to skip no-op writes
+  // Called every frame: writing only what differs keeps the DOM work small.
   function write(el, prop, value) {
-    if (!el || shown.get(el)?.[prop] === value) return;
-    el[prop] = value;
-    shown.set(el, { ...shown.get(el), [prop]: value });
+    if (el && el[prop] !== value) el[prop] = value;
   }
 
-  let timelineFor = null; // the maneuver the timeline blocks were built for
+  // The maneuver the timeline blocks and amplitude list were built for.
+  let timelineFor = null;
+  let amplitudesFor = null;
 
   function update(state) {
     const m = state.maneuver;
@@ -75,7 +75,8 @@ export function createControls(container, mode, actions) {
 
     if (refs.play) {
       write(refs.playLabel, 'textContent', state.playing ? 'Pause' : 'Play');
-      write(refs.playIcon, 'innerHTML', state.playing ? ICONS.pause : ICONS.play);
+      write(refs.playIcon, 'hidden', state.playing);
+      write(refs.pauseIcon, 'hidden', !state.playing);
       if (timelineFor !== m) {
         buildTimeline(h, refs.blocks, m);
         refs.scrub.max = String(m.duration);
@@ -106,7 +107,7 @@ export function createControls(container, mode, actions) {
       const core = m.solve_time_us > 0 ? ` (core ${m.solve_time_us.toFixed(0)} µs)` : '';
       write(refs.solveTime, 'textContent', `${state.solveMs.toFixed(2)} ms${core}`);
       write(refs.solver, 'textContent', `${m.planner}, ${m.iterations} iterations, ${chartText(m.chart)}`);
-      if (refs.amplitudesFor !== m) {
+      if (amplitudesFor !== m) {
         refs.amplitudes.replaceChildren(
           ...m.segments.map((s, i) =>
             h(
@@ -117,7 +118,7 @@ export function createControls(container, mode, actions) {
             ),
           ),
         );
-        refs.amplitudesFor = m;
+        amplitudesFor = m;
       }
     }
 
@@ -143,9 +144,16 @@ export function createControls(container, mode, actions) {
 }
 
 function playbackSection(h, refs, actions, mode) {
-  refs.playIcon = h('span', { 'aria-hidden': 'true', class: 'icon' });
+  refs.playIcon = icon(h, 'play');
+  refs.pauseIcon = icon(h, 'pause');
   refs.playLabel = h('span', {}, 'Play');
-  refs.play = h('button', { class: 'play', type: 'button', onclick: actions.togglePlay }, refs.playIcon, refs.playLabel);
+  refs.play = h(
+    'button',
+    { class: 'play', type: 'button', onclick: actions.togglePlay },
+    refs.playIcon,
+    refs.pauseIcon,
+    refs.playLabel,
+  );
   const next = h(
     'button',
     { class: 'next', type: 'button', 'aria-label': 'Step to the next segment', onclick: actions.nextSegment },

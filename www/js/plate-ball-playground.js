@@ -5,7 +5,7 @@
 // Attributes
 //   start, goal   configuration JSON {"position":[x,y],"orientation":[w,x,y,z]}
 //   planner       "auto" | "alternating"          segments  5 | 7 | 9 (default: per goal)
-//   autoplay      play once the first plan is ready
+//   autoplay      play once the first plan is ready (not with prefers-reduced-motion)
 //   controls      "full" | "minimal" (default) | "none"
 // Properties and methods
 //   .goal (get/set a configuration), .maneuver, .camera (get/set),
@@ -57,6 +57,7 @@ class PlateBallPlayground extends HTMLElement {
     segments: this.#state.segments,
   };
   #wasmLoaded = false;
+  #ready;
   #canvas;
   #renderer;
   #goalBallRenderer = null;
@@ -102,15 +103,34 @@ class PlateBallPlayground extends HTMLElement {
     });
     this.#buildControls();
 
-    this.ready = loadPlanner().then(() => {
-      this.#wasmLoaded = true;
-      // If the page asked for something unplannable, #plan reported it and
-      // fell back to the state's own (default) start and goal: plan those.
-      if (!this.#plan({ frame: true })) this.#plan({ frame: true });
-      this.#jumpToAim();
-      if (this.hasAttribute('autoplay')) this.play();
-    });
-    this.ready.catch((e) => this.#fail(`the planner could not be loaded (${e.message})`));
+    this.#ready = loadPlanner().then(
+      () => {
+        this.#wasmLoaded = true;
+        // If the page asked for something unplannable, #plan reported it and
+        // fell back to the state's own (default) start and goal: plan those.
+        if (!this.#plan({ frame: true })) this.#plan({ frame: true });
+        this.#jumpToAim();
+        // Autoplay, unless the user asked the system for less motion.
+        const calm = globalThis.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
+        if (this.hasAttribute('autoplay') && !calm) this.play();
+      },
+      (e) => {
+        this.#fail(`the planner could not be loaded (${e.message})`);
+        throw e;
+      },
+    );
+    // Reported above; a page that awaits .ready still sees the rejection.
+    this.#ready.catch(() => {});
+
+    // A page may have set .goal or .camera on the element before this class
+    // was defined; those own properties would hide the setters: replay them.
+    for (const name of ['goal', 'camera']) {
+      if (Object.hasOwn(this, name)) {
+        const value = this[name];
+        delete this[name];
+        this[name] = value;
+      }
+    }
   }
 
   // ---- lifecycle ---------------------------------------------------------
@@ -153,6 +173,11 @@ class PlateBallPlayground extends HTMLElement {
   }
 
   // ---- public API --------------------------------------------------------
+
+  /** Resolves once the wasm is loaded and the first plan is made. */
+  get ready() {
+    return this.#ready;
+  }
 
   get goal() {
     return copyConfiguration(this.#wanted.goal);

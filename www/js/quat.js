@@ -18,21 +18,9 @@ export function sub3(a, b) {
   return [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
 }
 
-export function add3(a, b) {
-  return [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-}
-
-export function scale3(a, s) {
-  return [a[0] * s, a[1] * s, a[2] * s];
-}
-
-export function length3(a) {
-  return Math.hypot(a[0], a[1], a[2]);
-}
-
 export function normalize3(a) {
-  const n = length3(a);
-  return n > 0 ? scale3(a, 1 / n) : [0, 0, 0];
+  const n = Math.hypot(a[0], a[1], a[2]);
+  return n > 0 ? [a[0] / n, a[1] / n, a[2] / n] : [0, 0, 0];
 }
 
 /** Hamilton product a ⊗ b: first rotate by b, then by a. */
@@ -45,10 +33,6 @@ export function multiply(a, b) {
     aw * by - ax * bz + ay * bw + az * bx,
     aw * bz + ax * by - ay * bx + az * bw,
   ];
-}
-
-export function conjugate(q) {
-  return [q[0], -q[1], -q[2], -q[3]];
 }
 
 export function normalize(q) {
@@ -99,19 +83,6 @@ export function applyMatrix(m, v) {
     m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
     m[6] * v[0] + m[7] * v[1] + m[8] * v[2],
   ];
-}
-
-export function rotate(q, v) {
-  return applyMatrix(toMatrix(q), v);
-}
-
-/**
- * Angle in radians of the rotation that takes a to b, in [0, π]. It ignores
- * the sign of either quaternion, which is how orientations are compared.
- */
-export function angleBetween(a, b) {
-  const d = Math.abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
-  return 2 * Math.acos(Math.min(1, d));
 }
 
 /**

@@ -15,7 +15,7 @@ import { OCTANT_COLOURS, segmentColour, KIND_COLOUR } from './palette.js';
 import { segmentAt } from './state.js';
 
 const STEP = Math.PI / 12; // 15°: octant borders (multiples of 90°) fall on patch edges
-const POLE_CAP = 'rgb(43,45,66)'; // marks the body +z pole
+const POLE_CAP = '#2b2d42'; // marks the body +z pole
 const GHOST_ALPHA = 0.42;
 
 /** The unit sphere cut into latitude/longitude patches, in body coordinates. */
@@ -49,7 +49,6 @@ function buildSphereMesh() {
 }
 
 function hexToRgb(colour) {
-  if (colour.startsWith('rgb')) return colour.match(/\d+/g).map(Number);
   const n = parseInt(colour.slice(1), 16);
   return [(n >> 16) & 255, (n >> 8) & 255, n & 255];
 }
@@ -145,8 +144,7 @@ function paintBall(ctx, view, c, m, r) {
     const n = applyMatrix(m, patch.normal);
     const p = [c[0] + r * n[0], c[1] + r * n[1], c[2] + r * n[2]];
     const toEye = normalize3(sub3(view.eye, p));
-    const facing = dot3(n, toEye);
-    if (facing <= 0) continue;
+    if (dot3(n, toEye) <= 0) continue; // faces away from the eye
     const diffuse = Math.max(0, dot3(n, light));
     const half = normalize3([light[0] + toEye[0], light[1] + toEye[1], light[2] + toEye[2]]);
     const specular = 0.35 * Math.pow(Math.max(0, dot3(n, half)), 24);

@@ -8,8 +8,8 @@
 import { distanceToFit } from './camera.js';
 import { IDENTITY, normalize } from './quat.js';
 
-export const DEFAULT_START = Object.freeze({ position: [0, 0], orientation: IDENTITY });
-export const DEFAULT_GOAL = Object.freeze({
+const DEFAULT_START = Object.freeze({ position: [0, 0], orientation: IDENTITY });
+const DEFAULT_GOAL = Object.freeze({
   position: [2.5, 1.5],
   orientation: [Math.SQRT1_2, 0, 0, Math.SQRT1_2], // 90° about the vertical
 });

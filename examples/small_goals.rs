@@ -1,6 +1,6 @@
 //! Prints path length against goal size for small goals (issue 2: ≤ 8 ε^(1/3)).
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
-use plateball::{plan, Configuration, PlanRequest, random_orientation};
+use plateball::{plan, random_orientation, Configuration, PlanRequest};
 fn main() {
     let mut worst = 0.0f64;
     for (k, eps) in [1e-2, 1e-3, 1e-4, 1e-6].into_iter().enumerate() {
@@ -10,14 +10,26 @@ fn main() {
             let kind = i % 4;
             let (pos, rot) = match kind {
                 0 => (Vector2::zeros(), Vector3::z() * eps),
-                1 => (Vector2::new(eps * (f(1) - 0.5), eps * (f(2) - 0.5)).normalize() * eps, Vector3::zeros()),
-                2 => (Vector2::zeros(), Vector3::new(f(3) - 0.5, f(4) - 0.5, 0.0).normalize() * eps),
+                1 => (
+                    Vector2::new(eps * (f(1) - 0.5), eps * (f(2) - 0.5)).normalize() * eps,
+                    Vector3::zeros(),
+                ),
+                2 => (
+                    Vector2::zeros(),
+                    Vector3::new(f(3) - 0.5, f(4) - 0.5, 0.0).normalize() * eps,
+                ),
                 _ => {
                     let q = random_orientation(f(5), f(6), f(7));
-                    (Vector2::new(f(8) - 0.5, f(9) - 0.5) * eps, q.scaled_axis().normalize() * eps * f(10))
+                    (
+                        Vector2::new(f(8) - 0.5, f(9) - 0.5) * eps,
+                        q.scaled_axis().normalize() * eps * f(10),
+                    )
                 }
             };
-            let goal = Configuration { position: pos, orientation: UnitQuaternion::from_scaled_axis(rot) };
+            let goal = Configuration {
+                position: pos,
+                orientation: UnitQuaternion::from_scaled_axis(rot),
+            };
             let size = (pos.norm()).max(rot.norm());
             let p = plan(&PlanRequest::new(Configuration::identity(), goal, 1.0)).unwrap();
             let ratio = p.maneuver.path_length() / size.cbrt();
@@ -25,7 +37,10 @@ fn main() {
         }
         ratios.sort_by(|a, b| a.0.total_cmp(&b.0));
         worst = worst.max(ratios.last().unwrap().0);
-        println!("eps {eps:e}: median ratio {:.2}, max {:.2} (kind {}, n {})", ratios[20].0, ratios[39].0, ratios[39].1, ratios[39].2);
+        println!(
+            "eps {eps:e}: median ratio {:.2}, max {:.2} (kind {}, n {})",
+            ratios[20].0, ratios[39].0, ratios[39].1, ratios[39].2
+        );
     }
     println!("worst {worst:.2}");
 }

@@ -48,5 +48,5 @@ echo "build-wasm: www/pkg/plateball_bg.wasm: $raw bytes raw, $gz bytes gzipped (
 # failure under WASM_SIZE_STRICT=1, which test-all.sh (and so CI) sets.
 if ((raw > MAX_RAW || gz > MAX_GZIP)); then
   echo "build-wasm: OVER the size budget" >&2
-  [[ "${WASM_SIZE_STRICT:-0}" == 1 ]] && exit 1
+  if [[ "${WASM_SIZE_STRICT:-0}" == 1 ]]; then exit 1; fi
 fi

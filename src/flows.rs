@@ -93,19 +93,25 @@ impl Field {
                 let dpsi_dv = phi * c;
                 let dx_dv = phi * (-s * e * cm + half * (de * cm - e * sm));
                 let dy_dv = -phi * (-s * e * sm + half * (de * sm + e * cm));
-                for j in 0..N {
-                    let (jv, jp) = (jac[V][j], jac[PSI][j]);
-                    jac[PSI][j] = jp + dpsi_dv * jv;
-                    jac[X][j] += dy * jp + dx_dv * jv;
-                    jac[Y][j] += -dx * jp + dy_dv * jv;
+                let [_, rv, rp, rx, ry] = jac;
+                for (((jv, jp), jx), jy) in rv
+                    .iter()
+                    .zip(rp.iter_mut())
+                    .zip(rx.iter_mut())
+                    .zip(ry.iter_mut())
+                {
+                    let old_p = *jp;
+                    *jp += dpsi_dv * jv;
+                    *jx += dy * old_p + dx_dv * jv;
+                    *jy += -dx * old_p + dy_dv * jv;
                 }
             }
             Field::G2 => {
                 let (sp, cp) = q[PSI].sin_cos();
-                for j in 0..N {
-                    let jp = jac[PSI][j];
-                    jac[X][j] -= phi * cp * jp;
-                    jac[Y][j] += phi * sp * jp;
+                let [_, _, rp, rx, ry] = jac;
+                for ((jp, jx), jy) in rp.iter().zip(rx.iter_mut()).zip(ry.iter_mut()) {
+                    *jx -= phi * cp * jp;
+                    *jy += phi * sp * jp;
                 }
             }
         }

@@ -75,12 +75,13 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     let mut best: Option<(Option<Segment>, Candidate)> = None;
     if matches!(request.options.segments, None | Some(canonical::N)) {
         best = reduced(&local, request, &mut effort);
-
     }
     // The direct solve in charts adapted to the goal sometimes finds
     // shorter plans; it costs more, so it runs only when the reduced plan is
     // long for its distance (or missing).
-    let long = best.as_ref().is_none_or(|(_, c)| c.length > offset.norm() + REDUCED_EXCESS);
+    let long = best
+        .as_ref()
+        .is_none_or(|(_, c)| c.length > offset.norm() + REDUCED_EXCESS);
     if long && offset.norm() <= TRANSFER_DISTANCE {
         if let Some(c) = solve_local(&local, request, &mut effort) {
             if best.as_ref().is_none_or(|(_, b)| c.length < b.length) {
@@ -129,7 +130,11 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
 /// canonical maneuver for the spin `β` and offset `ρ` that remain, turned
 /// into the world. The contact roll can go either way round the ball
 /// (lengths `α` and `α − 2π`); the shorter whole plan is kept.
-fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<(Option<Segment>, Candidate)> {
+fn reduced(
+    local: &Local,
+    request: &PlanRequest,
+    effort: &mut Effort,
+) -> Option<(Option<Segment>, Candidate)> {
     let r = request.radius;
     // w = R_s R_gᵀ e_z must be rolled onto e_z: about the horizontal axis
     // a ∥ w × e_z, by the angle between them; rolling along d = a × e_z.
@@ -149,7 +154,11 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
     let mut best: Option<(f64, Option<Segment>, Candidate)> = None;
     // Whole turns of the ball change no orientation: the contact roll may
     // also go the other way round, or once more round towards the goal.
-    let rolls: &[f64] = if alpha < 1e-15 { &[0.0, TAU, -TAU] } else { &[alpha, alpha - TAU, alpha + TAU] };
+    let rolls: &[f64] = if alpha < 1e-15 {
+        &[0.0, TAU, -TAU]
+    } else {
+        &[alpha, alpha - TAU, alpha + TAU]
+    };
     for &length in rolls {
         // A roll longer than the distance it gains cannot pay off.
         if length.abs() > PI && d.dot(&local.offset) * length.signum() < length.abs() - PI {
@@ -166,11 +175,21 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
         }
         for table in tables {
             // The canonical offset lies `skew` from the g₁ heading: turn by that.
-            let heading = if rho > 1e-300 { rest.y.atan2(rest.x) } else { 0.0 } - table.skew;
-            let problem = canonical::problem(beta, rho, table.skew, request.options.tolerance * 1e-3);
+            let heading = if rho > 1e-300 {
+                rest.y.atan2(rest.x)
+            } else {
+                0.0
+            } - table.skew;
+            let problem =
+                canonical::problem(beta, rho, table.skew, request.options.tolerance * 1e-3);
             for seed in table.seeds(beta, rho) {
                 effort.attempts += 1;
-                let Some(phi) = run::<{ canonical::N }>(&problem, &seed, request.options.max_iterations, effort) else {
+                let Some(phi) = run::<{ canonical::N }>(
+                    &problem,
+                    &seed,
+                    request.options.max_iterations,
+                    effort,
+                ) else {
                     continue;
                 };
                 if near_pole(&problem, &phi, request.options.pole_margin) {
@@ -180,31 +199,40 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
                 if best.as_ref().is_none_or(|b| total < b.0) {
                     let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
                     let pole = after.transpose() * frame.matrix() * canonical_chart().pole();
-                    let transfer = (length != 0.0).then(|| Segment { duration: 1.0, velocity: d * (length * r), turn_rate: 0.0 });
-                    let kind = ChartKind { name: "canonical", pole };
-                    best = Some((total, transfer, Candidate { kind, problem: problem.clone(), phi, length: total, heading }));
+                    let transfer = (length != 0.0).then(|| Segment {
+                        duration: 1.0,
+                        velocity: d * (length * r),
+                        turn_rate: 0.0,
+                    });
+                    let kind = ChartKind {
+                        name: "canonical",
+                        pole,
+                    };
+                    best = Some((
+                        total,
+                        transfer,
+                        Candidate {
+                            kind,
+                            problem: problem.clone(),
+                            phi,
+                            length: total,
+                            heading,
+                        },
+                    ));
                 }
                 break;
             }
         }
     }
-    best.map(|(_, t, mut c)| {
-        // Slide the chosen solution along its solution manifold to shorten it.
-        let seed: [f64; canonical::N] = std::array::from_fn(|k| c.phi[k]);
-        let scale = c.problem.max_step;
-        let before = path_length(&c.problem, &c.phi);
-        let (phi, its) = c.problem.shorten(seed, SHORTEN_STEPS, scale, request.options.pole_margin);
-        effort.iterations += its;
-        c.phi = phi.to_vec();
-        c.length += path_length(&c.problem, &c.phi) - before;
-        (t, c)
-    })
+    best.map(|(_, t, c)| (t, c))
 }
 
 /// The chart in which the identity has coordinates `(0, 0, 0)`: its `g₁`
 /// heading at the identity is `+x` (MATH.md §3: `Q = W(0) B(0,0)ᵀ`).
 fn canonical_chart() -> Chart {
-    Chart { q: Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0) }
+    Chart {
+        q: Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0),
+    }
 }
 
 /// Straight transfer rolls toward the goal, best first: each leaves a
@@ -340,9 +368,6 @@ fn good_enough(local: &Local) -> f64 {
 }
 
 const GOOD_EXCESS: f64 = 8.0;
-
-/// Projected-gradient steps that shorten a canonical solution.
-const SHORTEN_STEPS: usize = 0;
 
 /// A reduced plan longer than the straight distance plus this (radii) is
 /// raced against the direct solve.
@@ -542,7 +567,7 @@ fn seed_vector(n: usize, attempt: usize, seed: u64, lambda: f64) -> Vec<f64> {
     let mut rng = SplitMix64(
         seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(attempt as u64 + 1)) ^ (n as u64) << 56,
     );
-    let scale = (1.5 * lambda).min(2.0).max(1e-300);
+    let scale = (1.5 * lambda).clamp(1e-300, 2.0);
     (0..n)
         .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
         .collect()

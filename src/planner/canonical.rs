@@ -40,11 +40,10 @@ const LAMBDA_MAX: f64 = 2.6;
 /// problem. Zero would make a pure translation mirror-symmetric about the
 /// heading, and there the seven-segment solutions are degenerate (LM stalls
 /// at every seed); a skew breaks that symmetry.
-pub(crate) const SKEWS: [f64; 2] = [0.6, 0.6 + std::f64::consts::FRAC_PI_2];
+pub(crate) const SKEWS: [f64; 2] = [0.84, 0.84 + std::f64::consts::FRAC_PI_2];
 
 /// Iteration cap of the solves that build the table.
 const BUILD_ITERATIONS: usize = 80;
-const PASSES: usize = 2;
 
 /// Size and direction `(λ, θ)` of the canonical goal `(β, ρ)`.
 pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
@@ -60,7 +59,10 @@ pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
 /// The canonical goal `(β, ρ)` at `(λ, θ)`.
 fn goal_at(lambda: f64, theta: f64) -> (f64, f64) {
     let (s, c) = theta.sin_cos();
-    (lambda * lambda * c, lambda.powi(3) * s.abs().powf(1.5).copysign(s))
+    (
+        lambda * lambda * c,
+        lambda.powi(3) * s.abs().powf(1.5).copysign(s),
+    )
 }
 
 /// The canonical problem for `(β, ρ)` with privileged residual weights.
@@ -76,7 +78,13 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
         0.0, -1.0, 0.0, 0.0, -1.0, //
         1.0, 0.0, 0.0, -1.0, 0.0,
     );
-    let weights = Matrix5::from_diagonal(&Vector5::new(1.0 / l, 1.0 / l, 1.0 / (l * l), l.powi(-3), l.powi(-3)));
+    let weights = Matrix5::from_diagonal(&Vector5::new(
+        1.0 / l,
+        1.0 / l,
+        1.0 / (l * l),
+        l.powi(-3),
+        l.powi(-3),
+    ));
     Problem {
         first: Field::G1,
         q0: [0.0; 5],
@@ -129,22 +137,40 @@ impl SeedTable {
         let x = theta / TAU * THETA_STEPS as f64;
         let i0 = x.floor() as usize % THETA_STEPS;
         let fx = x - x.floor();
-        let y = ((lambda.max(LAMBDA_MIN) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN) * (LAMBDA_STEPS - 1) as f64)
+        let y = ((lambda.max(LAMBDA_MIN) - LAMBDA_MIN) / (LAMBDA_MAX - LAMBDA_MIN)
+            * (LAMBDA_STEPS - 1) as f64)
             .min((LAMBDA_STEPS - 1) as f64);
         let j0 = (y.floor() as usize).min(LAMBDA_STEPS - 2);
         let fy = y - j0 as f64;
-        let corners = [(i0, j0, (1.0 - fx) * (1.0 - fy)), (i0 + 1, j0, fx * (1.0 - fy)), (i0, j0 + 1, (1.0 - fx) * fy), (i0 + 1, j0 + 1, fx * fy)];
-        let found: Vec<([f64; N], f64)> =
-            corners.iter().filter_map(|&(i, j, w)| self.get(i, j).map(|c| (c, w))).collect();
+        let corners = [
+            (i0, j0, (1.0 - fx) * (1.0 - fy)),
+            (i0 + 1, j0, fx * (1.0 - fy)),
+            (i0, j0 + 1, (1.0 - fx) * fy),
+            (i0 + 1, j0 + 1, fx * fy),
+        ];
+        let found: Vec<([f64; N], f64)> = corners
+            .iter()
+            .filter_map(|&(i, j, w)| self.get(i, j).map(|c| (c, w)))
+            .collect();
         let mut out = Vec::with_capacity(5);
         let consistent = found.len() == 4
-            && found.iter().all(|(a, _)| found.iter().all(|(b, _)| (0..N).all(|k| (a[k] - b[k]).abs() < 0.5)));
+            && found.iter().all(|(a, _)| {
+                found
+                    .iter()
+                    .all(|(b, _)| (0..N).all(|k| (a[k] - b[k]).abs() < 0.5))
+            });
         if consistent {
-            out.push(std::array::from_fn(|k| lambda * found.iter().map(|(c, w)| c[k] * w).sum::<f64>()));
+            out.push(std::array::from_fn(|k| {
+                lambda * found.iter().map(|(c, w)| c[k] * w).sum::<f64>()
+            }));
         }
         let mut by_weight = found;
         by_weight.sort_by(|a, b| b.1.total_cmp(&a.1));
-        out.extend(by_weight.iter().map(|(c, _)| std::array::from_fn(|k| lambda * c[k])));
+        out.extend(
+            by_weight
+                .iter()
+                .map(|(c, _)| std::array::from_fn(|k| lambda * c[k])),
+        );
         out
     }
 
@@ -160,39 +186,42 @@ impl SeedTable {
             let p = problem(beta, rho, skew, 1e-13);
             let mut seeds: Vec<[f64; N]> = previous.iter().map(|s| s.map(|x| x * lambda)).collect();
             let restarts = if previous.is_some() { 6 } else { 40 };
-            seeds.extend((0..restarts).map(|_| std::array::from_fn(|_| lambda * 1.6 * (2.0 * rng.next_f64() - 1.0))));
+            seeds.extend(
+                (0..restarts)
+                    .map(|_| std::array::from_fn(|_| lambda * 1.6 * (2.0 * rng.next_f64() - 1.0))),
+            );
             let best = shortest(&p, &seeds, lambda);
             cells[idx(i, 0)] = best;
             previous = best.or(previous);
         }
-        // Outward in λ, ring by ring. Each cell keeps the shortest solution
-        // continued from its solved neighbours (inner ring and both sides),
-        // so that a shorter branch found anywhere spreads round the ring.
+        // Then ring by ring outward. Each cell keeps the shortest solution
+        // continued from its solved neighbours (the ring inside and the cell
+        // before it on its own ring), so a shorter branch found anywhere
+        // spreads round the ring.
         for j in 1..LAMBDA_STEPS {
             let lambda = Self::lambda_at(j);
-            for pass in 0..PASSES {
-                for step in 0..THETA_STEPS {
-                    let i = if pass == 0 { step } else { THETA_STEPS - 1 - step };
-                    let (beta, rho) = goal_at(lambda, Self::theta_at(i));
-                    let p = problem(beta, rho, skew, 1e-13);
-                    let around = [
-                        cells[idx(i, j - 1)],
-                        cells[idx(i + 1, j - 1)],
-                        cells[idx(i + THETA_STEPS - 1, j - 1)],
-                        cells[idx(i + THETA_STEPS - 1, j)],
-                        cells[idx(i + 1, j)],
-                    ];
-                    let mut seeds: Vec<[f64; N]> = around.iter().flatten().map(|s| s.map(|x| x * lambda)).collect();
-                    if pass == 0 && cells[idx(i, j - 1)].is_none() {
-                        seeds.extend((0..12).map(|_| std::array::from_fn(|_| lambda.min(1.5) * 1.6 * (2.0 * rng.next_f64() - 1.0))));
-                    }
-                    let current = cells[idx(i, j)].map(|c| (length(&p, &c.map(|x| x * lambda)), c));
-                    let found = shortest(&p, &seeds, lambda).map(|c| (length(&p, &c.map(|x| x * lambda)), c));
-                    cells[idx(i, j)] = match (current, found) {
-                        (Some(a), Some(b)) => Some(if b.0 < a.0 { b.1 } else { a.1 }),
-                        (a, b) => a.or(b).map(|x| x.1),
-                    };
+            for i in 0..THETA_STEPS {
+                let (beta, rho) = goal_at(lambda, Self::theta_at(i));
+                let p = problem(beta, rho, skew, 1e-13);
+                let around = [
+                    cells[idx(i, j - 1)],
+                    cells[idx(i + 1, j - 1)],
+                    cells[idx(i + THETA_STEPS - 1, j - 1)],
+                    cells[idx(i + THETA_STEPS - 1, j)],
+                ];
+                let mut seeds: Vec<[f64; N]> = around
+                    .iter()
+                    .flatten()
+                    .map(|s| s.map(|x| x * lambda))
+                    .collect();
+                if cells[idx(i, j - 1)].is_none() {
+                    let scale = lambda.min(1.5) * 1.6;
+                    seeds
+                        .extend((0..12).map(|_| {
+                            std::array::from_fn(|_| scale * (2.0 * rng.next_f64() - 1.0))
+                        }));
                 }
+                cells[idx(i, j)] = shortest(&p, &seeds, lambda);
             }
         }
         SeedTable { skew, cells }
@@ -220,10 +249,19 @@ mod tests {
 
     #[test]
     fn homogeneous_coordinates_invert() {
-        for (beta, rho) in [(0.3, -1.2), (-2.0, 0.0), (0.0, 4.0), (1e-6, 1e-9), (PI, -TAU)] {
+        for (beta, rho) in [
+            (0.3, -1.2),
+            (-2.0, 0.0),
+            (0.0, 4.0),
+            (1e-6, 1e-9),
+            (PI, -TAU),
+        ] {
             let (l, t) = homogeneous(beta, rho);
             let (b, r) = goal_at(l, t);
-            assert!((b - beta).abs() < 1e-12 && (r - rho).abs() < 1e-12, "{beta} {rho}: {b} {r}");
+            assert!(
+                (b - beta).abs() < 1e-12 && (r - rho).abs() < 1e-12,
+                "{beta} {rho}: {b} {r}"
+            );
         }
     }
 
@@ -231,58 +269,10 @@ mod tests {
     fn table_covers_the_grid() {
         let t = &SeedTable::shared()[0];
         let missing = t.cells.iter().filter(|c| c.is_none()).count();
-        assert!(missing * 50 < t.cells.len(), "{missing} of {} cells unsolved", t.cells.len());
-    }
-}
-
-#[cfg(test)]
-mod diag {
-    use super::*;
-    #[test]
-    fn diag_table() {
-        let t = &SeedTable::shared()[0];
-        for j in 0..LAMBDA_STEPS {
-            let filled = (0..THETA_STEPS).filter(|&i| t.get(i, j).is_some()).count();
-            let mut jumps = 0;
-            for i in 0..THETA_STEPS {
-                if let (Some(a), Some(b)) = (t.get(i, j), t.get(i + 1, j)) {
-                    if (0..N).any(|k| (a[k] - b[k]).abs() >= 0.5) { jumps += 1; }
-                }
-            }
-            let mut lens = 0.0;
-            for i in 0..THETA_STEPS { if let Some(a) = t.get(i, j) { let l = SeedTable::lambda_at(j); let (b, r) = goal_at(l, SeedTable::theta_at(i)); lens += length(&problem(b, r, t.skew, 1e-13), &a.map(|x| x * l)) / l; } }
-            println!("j {j} lam {:.2} filled {filled} jumps {jumps} mean len/lam {:.2}", SeedTable::lambda_at(j), lens / filled as f64);
-        }
-        let mut rng = SplitMix64(3);
-        let (mut ok, mut n) = (0, 0);
-        for _ in 0..300 {
-            let beta = PI * (2.0 * rng.next_f64() - 1.0);
-            let rho = TAU * (2.0 * rng.next_f64() - 1.0);
-            if !in_range(beta, rho) { continue; }
-            n += 1;
-            let p = problem(beta, rho, t.skew, 1e-12);
-            if t.seeds(beta, rho).iter().any(|s| p.solve(*s, 60).is_ok()) { ok += 1; }
-        }
-        println!("query ok {ok}/{n}");
-    }
-}
-#[cfg(test)]
-mod diag2 {
-    use super::*;
-    #[test]
-    fn diag_small() {
-        let mut rng = SplitMix64(9);
-        for th in [PI / 2.0 - 0.1, PI / 2.0 - 0.01, PI / 2.0] {
-            let lam = 0.02;
-            let (b, r) = goal_at(lam, th);
-            let p = problem(b, r, t.skew, 1e-13);
-            let mut ok = 0;
-            let mut its = vec![];
-            for _ in 0..40 {
-                let seed: [f64; N] = std::array::from_fn(|_| lam * 1.6 * (2.0 * rng.next_f64() - 1.0));
-                match p.solve(seed, 200) { Ok(_) => ok += 1, Err(i) => its.push(i) }
-            }
-            println!("th {th:.3}: ok {ok}/40 fail-its {:?}", &its[..its.len().min(12)]);
-        }
+        assert!(
+            missing * 50 < t.cells.len(),
+            "{missing} of {} cells unsolved",
+            t.cells.len()
+        );
     }
 }

@@ -30,6 +30,7 @@ test('goal set before loading, seek, play, and events seen by the document', { t
     el.goal = g;
     el.setAttribute('controls', 'none');
     document.body.append(el);
+    el.scrollIntoView(); // an instance animates only while on screen
     await el.ready;
     const planned = el.maneuver.goal;
     const ended = new Promise((resolve) => el.addEventListener('plateball-end', (e) => resolve(e.detail), { once: true }));

@@ -33,8 +33,9 @@ test('the hash sets the state and the share button writes it back', { timeout: 6
   const goal = { position: [-2, 0.5], orientation: [Math.SQRT1_2, 0, 0, -Math.SQRT1_2] };
   await page.evaluate((g) => (document.querySelector('plate-ball-playground').goal = g), goal);
   await page.click('#share');
-  const url = await page.evaluate(() => location.href);
-  assert.equal(await page.inputValue('#share-url'), url);
+  const [url, shown] = await page.evaluate(() => [location.href, document.querySelector('#share-url').value]);
+  assert.equal(shown, url, 'the link field shows the URL');
+  assert.match(url, /goal=-2,0\.5,0\.707107,0,0,-0\.707107/);
 
   // Opening the shared link elsewhere shows the same goal.
   const { page: other, problems: otherProblems } = await openPage(browser.context, url);

@@ -34,7 +34,7 @@ for (const { name, goal, radius } of GOALS) {
     assert.ok(Array.isArray(m.segments) && m.segments.length > 0, 'has segments');
     const total = m.segments.reduce((s, seg) => s + seg.duration, 0);
     assert.ok(Math.abs(total - m.duration) <= 1e-12 * Math.max(1, m.duration), 'durations add up');
-    for (const seg of m.segments) assert.ok(['arc', 'line'].includes(seg.kind), `segment kind ${seg.kind}`);
+    for (const seg of m.segments) assert.ok(['arc', 'line', 'transfer'].includes(seg.kind), `segment kind ${seg.kind}`);
 
     const end = sample(m, m.duration);
     assertClose(end.position, goal.position, TOL, 'end position');

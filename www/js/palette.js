@@ -2,17 +2,24 @@
 // on the plate, on the ball and in the controls.
 
 // Arcs (g1 segments: the contact point runs along a latitude of the ball) are
-// warm, straight lines (g2: along a meridian) are cool. Consecutive segments
-// of the same kind alternate in lightness, so they stay apart too.
-const ARC = ['#e8590c', '#f08c00'];
-const LINE = ['#1971c2', '#4c9be8'];
+// warm, straight lines (g2: along a meridian) are cool, and the straight
+// transfer roll that may bring a far goal within reach first is violet.
+// Consecutive segments of one kind alternate in lightness, to stay apart.
+const FAMILIES = {
+  arc: ['#e8590c', '#f08c00'],
+  line: ['#1971c2', '#4c9be8'],
+  transfer: ['#7048e8', '#9775fa'],
+};
 
 export function segmentColour(segment, index) {
-  const family = segment.kind === 'arc' ? ARC : LINE;
+  const family = FAMILIES[segment.kind] ?? FAMILIES.line;
   return family[Math.floor(index / 2) % 2];
 }
 
-export const KIND_COLOUR = { arc: ARC[0], line: LINE[0] };
+/** The legend colour of a segment kind. */
+export function kindColour(kind) {
+  return (FAMILIES[kind] ?? FAMILIES.line)[0];
+}
 
 // The ball's eight octants (by the signs of the body coordinates) each get
 // their own colour: no rotation maps the painting onto itself, so every

@@ -11,7 +11,7 @@
 
 import { makeView, NEAR } from './camera.js';
 import { applyMatrix, dot3, normalize3, sub3, toMatrix } from './quat.js';
-import { OCTANT_COLOURS, segmentColour, KIND_COLOUR } from './palette.js';
+import { kindColour, OCTANT_COLOURS, segmentColour } from './palette.js';
 import { segmentAt } from './state.js';
 
 const STEP = Math.PI / 12; // 15°: octant borders (multiples of 90°) fall on patch edges
@@ -258,36 +258,43 @@ export function createRenderer(canvas) {
       paintBall(ctx, view, centre, m, r);
       paintContactCurve(ctx, view, state, centre, m);
     };
+    const paintGhost = () => {
+      paintGhostBody(view, state, goalCentre);
+      paintGhostOutline(view, state, goalCentre);
+    };
     const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * r;
     if (apart) {
       // Two separate spheres of equal size: the farther one is painted first.
       const ghostFirst = view.toCamera(goalCentre)[2] > view.toCamera(centre)[2];
-      if (ghostFirst) paintGhost(view, state, goalCentre, true);
+      if (ghostFirst) paintGhost();
       paintActualBall();
-      if (!ghostFirst) paintGhost(view, state, goalCentre, true);
+      if (!ghostFirst) paintGhost();
     } else {
       // Overlapping (e.g. a goal in place, or the end of the maneuver): a
       // translucent ghost over the ball would blend two orientations into
       // one confusing picture, so the ball hides the ghost's body and only
       // the ghost's outline is drawn over it.
-      paintGhost(view, state, goalCentre, true);
+      paintGhostBody(view, state, goalCentre);
       paintActualBall();
-      paintGhost(view, state, goalCentre, false);
+      paintGhostOutline(view, state, goalCentre);
     }
 
     if (eyeAbovePlate) paintUpperPlate(ctx, view, state);
     paintLegend(ctx, state);
   }
 
-  /** The goal as a ghost ball: its translucent body (withBody) and a dashed outline. */
-  function paintGhost(view, state, centre, withBody) {
-    const r = state.maneuver.radius;
+  /** The ghost's projected centre and outline radius, or null when behind the eye. */
+  function ghostDisc(view, state, centre) {
     const [sx, sy, depth] = view.project(centre);
-    if (depth < NEAR) return;
-    const pr = view.pixelRadius(r, depth) + 4;
-    if (withBody) paintGhostBody(view, state, centre, sx, sy, pr);
+    return depth < NEAR ? null : { sx, sy, radius: view.pixelRadius(state.maneuver.radius, depth) };
+  }
+
+  /** A dashed outline says "the ball should end up here"; solid while dragged. */
+  function paintGhostOutline(view, state, centre) {
+    const disc = ghostDisc(view, state, centre);
+    if (!disc) return;
     ctx.beginPath();
-    ctx.arc(sx, sy, pr - 4, 0, 2 * Math.PI);
+    ctx.arc(disc.sx, disc.sy, disc.radius, 0, 2 * Math.PI);
     ctx.setLineDash(state.goalGrabbed ? [] : [5, 4]);
     ctx.lineWidth = state.goalGrabbed ? 2.5 : 1.5;
     ctx.strokeStyle = state.goalGrabbed ? '#c2255c' : 'rgba(60,60,80,0.75)';
@@ -295,8 +302,12 @@ export function createRenderer(canvas) {
     ctx.setLineDash([]);
   }
 
-  function paintGhostBody(view, state, centre, sx, sy, pr) {
-    const r = state.maneuver.radius;
+  /** The goal ball itself, translucent. */
+  function paintGhostBody(view, state, centre) {
+    const disc = ghostDisc(view, state, centre);
+    if (!disc) return;
+    const { sx, sy } = disc;
+    const pr = disc.radius + 4; // margin for anti-aliasing
     // Work on the ghost's bounding box only, in device pixels.
     const x0 = Math.max(0, Math.floor((sx - pr) * dpr));
     const y0 = Math.max(0, Math.floor((sy - pr) * dpr));
@@ -305,7 +316,7 @@ export function createRenderer(canvas) {
     if (x1 <= x0 || y1 <= y0) return;
     ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ghostCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
-    paintBall(ghostCtx, view, centre, toMatrix(state.goal.orientation), r);
+    paintBall(ghostCtx, view, centre, toMatrix(state.goal.orientation), state.maneuver.radius);
     ctx.save();
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.globalAlpha = GHOST_ALPHA;
@@ -313,7 +324,17 @@ export function createRenderer(canvas) {
     ctx.restore();
   }
 
-  return { resize, render, canvas };
+  return { resize, render };
+}
+
+/**
+ * Grid spacing for a plate `span` long: one radius, or a 1-2-5 multiple of it
+ * once that would mean more than 60 lines (a goal dragged far away).
+ */
+function gridStep(span, r) {
+  let step = r;
+  for (let k = 0; span / step > 60; k++) step *= k % 3 === 1 ? 2.5 : 2;
+  return step;
 }
 
 function paintLowerPlate(ctx, view, state) {
@@ -331,9 +352,10 @@ function paintLowerPlate(ctx, view, state) {
   ctx.fillStyle = '#f3f1ec';
   ctx.fill();
 
+  const step = gridStep(Math.max(x1 - x0, y1 - y0), r);
   ctx.beginPath();
-  for (let x = x0; x <= x1 + 1e-9; x += r) polylinePath(ctx, view, [[x, y0, 0], [x, y1, 0]]);
-  for (let y = y0; y <= y1 + 1e-9; y += r) polylinePath(ctx, view, [[x0, y, 0], [x1, y, 0]]);
+  for (let x = Math.ceil(x0 / step) * step; x <= x1 + 1e-9; x += step) polylinePath(ctx, view, [[x, y0, 0], [x, y1, 0]]);
+  for (let y = Math.ceil(y0 / step) * step; y <= y1 + 1e-9; y += step) polylinePath(ctx, view, [[x0, y, 0], [x1, y, 0]]);
   ctx.lineWidth = 1;
   ctx.strokeStyle = 'rgba(90,100,120,0.16)';
   ctx.stroke();
@@ -443,8 +465,9 @@ function paintUpperPlate(ctx, view, state) {
   ctx.strokeStyle = 'rgba(60,100,150,0.45)';
   ctx.stroke();
 
+  const step = gridStep(2 * h, r);
   ctx.beginPath();
-  for (let k = -h + r; k < h - 1e-9; k += r) {
+  for (let k = -h + step; k < h - 1e-9; k += step) {
     polylinePath(ctx, view, [[px + k, py - h, z], [px + k, py + h, z]]);
     polylinePath(ctx, view, [[px - h, py + k, z], [px + h, py + k, z]]);
   }
@@ -463,11 +486,10 @@ function paintUpperPlate(ctx, view, state) {
   ctx.stroke();
 }
 
+/** Which colour is which kind (only the kinds this maneuver has), and where playback is. */
 function paintLegend(ctx, state) {
-  const items = [
-    ['arc', KIND_COLOUR.arc],
-    ['line', KIND_COLOUR.line],
-  ];
+  const kinds = new Set(state.maneuver.segments.map((s) => s.kind));
+  const items = ['transfer', 'arc', 'line'].filter((k) => kinds.has(k)).map((k) => [k, kindColour(k)]);
   ctx.font = '12px system-ui, sans-serif';
   ctx.textBaseline = 'middle';
   let x = 10;

@@ -1,13 +1,16 @@
 //! Criterion benchmarks of the planner on the bench goal set (issue 2 targets).
+//! Native only: criterion does not build for wasm32.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
-    use criterion::{criterion_group, criterion_main, Criterion};
+    use criterion::{criterion_group, Criterion};
     use plateball::{bench_goals, plan, Configuration, PlanRequest};
     use std::hint::black_box;
 
     fn plan_bench_set(c: &mut Criterion) {
         let goals = bench_goals(200, 1);
+        // Build the seed tables outside the measurement.
+        let _ = plan(&PlanRequest::new(Configuration::identity(), goals[0], 1.0));
         let mut i = 0;
         c.bench_function("plan/bench-set", |b| {
             b.iter(|| {
@@ -28,13 +31,13 @@ mod native {
     }
 
     criterion_group!(benches, plan_bench_set);
-    criterion_main!(benches);
-}
-#[cfg(not(target_arch = "wasm32"))]
-fn main() {
-    native::main();
+    pub fn run() {
+        benches();
+        Criterion::default().configure_from_args().final_summary();
+    }
 }
 
-// criterion does not build for wasm32; the bench is native only.
-#[cfg(target_arch = "wasm32")]
-fn main() {}
+fn main() {
+    #[cfg(not(target_arch = "wasm32"))]
+    native::run();
+}

@@ -11,15 +11,23 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 MAX_RAW=200000
 MAX_GZIP=80000
 
-target_dir="${CARGO_TARGET_DIR:-target}"
-wasm="$target_dir/wasm32-unknown-unknown/release/plateball.wasm"
+target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
+
+# The page's module is built with Cargo.toml's size-optimised [profile.wasm]
+# when there is one; the Node module always with [profile.release], for speed.
+web_profile=release
+grep -q '^\[profile\.wasm\]' Cargo.toml && web_profile=wasm
 
 echo "build-wasm: cargo build (release, wasm32)"
 cargo build --release --target wasm32-unknown-unknown --lib
+if [[ $web_profile != release ]]; then
+  echo "build-wasm: cargo build (profile $web_profile, wasm32) for the page"
+  cargo build --profile "$web_profile" --target wasm32-unknown-unknown --lib
+fi
 
 echo "build-wasm: wasm-bindgen --target web -> www/pkg"
 rm -rf www/pkg
-wasm-bindgen --target web --out-dir www/pkg "$wasm"
+wasm-bindgen --target web --out-dir www/pkg "$target_dir/$web_profile/plateball.wasm"
 
 # wasm-opt from npm's binaryen (see ensure-tools.sh for why not Debian's).
 # -Oz: what the page downloads matters most; -O3 was measured no faster than
@@ -28,14 +36,14 @@ wasm-bindgen --target web --out-dir www/pkg "$wasm"
 wasm_opt=node_modules/.bin/wasm-opt
 if [[ -x $wasm_opt ]]; then
   echo "build-wasm: wasm-opt -Oz ($($wasm_opt --version))"
-  "$wasm_opt" -Oz www/pkg/plateball_bg.wasm -o www/pkg/plateball_bg.wasm
+  "$wasm_opt" -Oz --converge www/pkg/plateball_bg.wasm -o www/pkg/plateball_bg.wasm
 else
   echo "build-wasm: $wasm_opt not found (run scripts/ensure-tools.sh); web build left unoptimised"
 fi
 
 echo "build-wasm: wasm-bindgen --target nodejs -> pkg/node"
 rm -rf pkg/node
-wasm-bindgen --target nodejs --out-dir pkg/node "$wasm"
+wasm-bindgen --target nodejs --out-dir pkg/node "$target_dir/release/plateball.wasm"
 # The nodejs target is CommonJS; this marker keeps it CommonJS even under a
 # package.json with "type":"module", so `import { plan } from '../pkg/node/plateball.js'`
 # works from any ES module.

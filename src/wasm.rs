@@ -23,16 +23,10 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
         .map_err(|e| JsError::new(&e.to_string()))
 }
 
+// serde-wasm-bindgen's own messages name unknown and missing fields; a
+// path-tracking wrapper (as the CLI uses) would add ~25 KB to the module.
 fn from_js<T: serde::de::DeserializeOwned>(value: JsValue) -> Result<T, JsError> {
-    serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner();
-        if path == "." {
-            JsError::new(&inner.to_string())
-        } else {
-            JsError::new(&format!("{path}: {inner}"))
-        }
-    })
+    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&e.to_string()))
 }
 
 fn maneuver_of(value: JsValue) -> Result<Maneuver, JsError> {

@@ -184,12 +184,7 @@ fn reduced(
                 canonical::problem(beta, rho, table.skew, request.options.tolerance * 1e-3);
             for seed in table.seeds(beta, rho) {
                 effort.attempts += 1;
-                let Some(phi) = run::<{ canonical::N }>(
-                    &problem,
-                    &seed,
-                    request.options.max_iterations,
-                    effort,
-                ) else {
+                let Some(phi) = run(&problem, &seed, request.options.max_iterations, effort) else {
                     continue;
                 };
                 if near_pole(&problem, &phi, request.options.pole_margin) {
@@ -244,7 +239,7 @@ fn transfers(local: &Local, r: f64) -> Vec<(Segment, Local)> {
     } else {
         Vector2::x()
     };
-    let mut out: Vec<(f64, Segment, Local)> = (0..24)
+    let mut out: Vec<(f64, (Segment, Local))> = (0..24)
         .filter_map(|i| {
             // Remaining distances over one full turn of the ball (2π radii).
             let rho = 0.5 + 2.0 * PI * i as f64 / 24.0;
@@ -266,12 +261,12 @@ fn transfers(local: &Local, r: f64) -> Vec<(Segment, Local)> {
                     velocity: dir * (len * r),
                     turn_rate: 0.0,
                 };
-                (angle + 0.3 * rho, seg, rest)
+                (angle + 0.3 * rho, (seg, rest))
             })
         })
         .collect();
-    out.sort_by(|a, b| a.0.total_cmp(&b.0));
-    out.into_iter().map(|(_, s, l)| (s, l)).collect()
+    sort_by_score(&mut out);
+    out.into_iter().map(|(_, pair)| pair).collect()
 }
 
 /// Last-resort transfers for goals the local solve missed: short rolls in
@@ -326,11 +321,7 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
             };
             for seed in seeds {
                 effort.attempts += 1;
-                let solved = match n {
-                    5 => run::<5>(&base.problem, &seed, opts.max_iterations, effort),
-                    7 => run::<7>(&base.problem, &seed, opts.max_iterations, effort),
-                    _ => run::<9>(&base.problem, &seed, opts.max_iterations, effort),
-                };
+                let solved = run(&base.problem, &seed, opts.max_iterations, effort);
                 let Some(phi) = solved else { continue };
                 // Knot latitudes bound |v| along the path (it is linear in g₂).
                 let knots = base.problem.knots(&phi);
@@ -429,7 +420,7 @@ fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
             scored.push((miss + 0.05 * length, phi));
         }
     }
-    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sort_by_score(&mut scored);
     scored
         .into_iter()
         .take(GRID_SEEDS)
@@ -437,17 +428,16 @@ fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn run<const N: usize>(
+fn run(
     problem: &Problem,
     seed: &[f64],
     max_iterations: usize,
     effort: &mut Effort,
 ) -> Option<Vec<f64>> {
-    let s: [f64; N] = std::array::from_fn(|i| seed[i]);
-    match problem.solve(s, max_iterations) {
+    match problem.solve(seed, max_iterations) {
         Ok(sol) => {
             effort.iterations += sol.iterations;
-            Some(sol.phi.to_vec())
+            Some(sol.phi)
         }
         Err(it) => {
             effort.iterations += it;
@@ -571,6 +561,19 @@ fn seed_vector(n: usize, attempt: usize, seed: u64, lambda: f64) -> Vec<f64> {
     (0..n)
         .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
         .collect()
+}
+
+/// Sorts `(score, item)` pairs by ascending score. An insertion sort: the
+/// lists are short (at most ~130), and the standard library's sorts would
+/// add several kilobytes per element type to the wasm module.
+pub(crate) fn sort_by_score<T>(items: &mut [(f64, T)]) {
+    for i in 1..items.len() {
+        let mut j = i;
+        while j > 0 && items[j - 1].0 > items[j].0 {
+            items.swap(j - 1, j);
+            j -= 1;
+        }
+    }
 }
 
 /// A small, fast, seedable PRNG (Vigna's SplitMix64): deterministic and
@@ -741,7 +744,7 @@ mod tests {
             p.target = p.knots(&phi)[5];
             let seed: [f64; 5] =
                 std::array::from_fn(|i| phi[i] + 0.05 * (2.0 * rng.next_f64() - 1.0));
-            if let Ok(s) = p.solve(seed, 60) {
+            if let Ok(s) = p.solve(&seed, 60) {
                 ok += 1;
                 iterations += s.iterations;
             }

@@ -20,7 +20,7 @@
 //! table stores `φ̂ = φ/λ` on a `(θ, λ)` grid, built once by continuation;
 //! a query interpolates a seed and Levenberg–Marquardt polishes it.
 
-use super::alternating::SplitMix64;
+use super::alternating::{sort_by_score, SplitMix64};
 use super::lm::Problem;
 use crate::flows::Field;
 use nalgebra::{Matrix5, Vector5};
@@ -164,12 +164,13 @@ impl SeedTable {
                 lambda * found.iter().map(|(c, w)| c[k] * w).sum::<f64>()
             }));
         }
-        let mut by_weight = found;
-        by_weight.sort_by(|a, b| b.1.total_cmp(&a.1));
+        // Then the corners, nearest (largest weight) first.
+        let mut by_weight: Vec<(f64, [f64; N])> = found.iter().map(|&(c, w)| (-w, c)).collect();
+        sort_by_score(&mut by_weight);
         out.extend(
             by_weight
                 .iter()
-                .map(|(c, _)| std::array::from_fn(|k| lambda * c[k])),
+                .map(|(_, c)| std::array::from_fn(|k| lambda * c[k])),
         );
         out
     }
@@ -232,10 +233,10 @@ impl SeedTable {
 fn shortest(p: &Problem, seeds: &[[f64; N]], lambda: f64) -> Option<[f64; N]> {
     seeds
         .iter()
-        .filter_map(|&s| p.solve(s, BUILD_ITERATIONS).ok())
+        .filter_map(|s| p.solve(s, BUILD_ITERATIONS).ok())
         .map(|sol| (length(p, &sol.phi), sol.phi))
         .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, phi)| phi.map(|x| x / lambda))
+        .map(|(_, phi)| std::array::from_fn(|k| phi[k] / lambda))
 }
 
 /// Whether `(β, ρ)` lies inside the tabulated range.

@@ -32,14 +32,22 @@ pub(crate) struct Problem {
     pub tolerance: f64,
 }
 
+/// Most unknowns of a solve (nine alternating segments).
+pub(crate) const MAX_UNKNOWNS: usize = 9;
+
 /// A converged solution.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Solution<const N: usize> {
+#[derive(Debug, Clone)]
+pub(crate) struct Solution {
     /// Flow amplitudes `φᵢ`.
-    pub phi: [f64; N],
+    pub phi: Vec<f64>,
     /// Iterations used.
     pub iterations: usize,
 }
+
+/// Amplitudes in a fixed-size buffer: one code path serves 5, 7 and 9
+/// unknowns (separate instantiations would cost wasm size, not speed).
+type Buffer = [f64; MAX_UNKNOWNS];
+type Jacobian = [[f64; MAX_UNKNOWNS]; 5];
 
 /// Angle wrapped to `(−π, π]`.
 pub(crate) fn wrap(a: f64) -> f64 {
@@ -71,24 +79,23 @@ impl Problem {
         f
     }
 
-    /// Residual and Jacobian at `phi`.
-    fn evaluate<const N: usize>(&self, phi: &[f64; N]) -> (Vector5<f64>, [[f64; N]; 5]) {
-        let mut jac = [[0.0; N]; 5];
+    /// Residual and Jacobian at the first `n` amplitudes of `phi`.
+    fn evaluate(&self, phi: &Buffer, n: usize) -> (Vector5<f64>, Jacobian) {
+        let mut jac = [[0.0; MAX_UNKNOWNS]; 5];
         let mut q = self.q0;
-        for (i, &p) in phi.iter().enumerate() {
+        for (i, &p) in phi[..n].iter().enumerate() {
             q = Field::alternating(self.first, i).flow_with_jacobian(&q, p, &mut jac, i);
         }
         (self.residual(&q), jac)
     }
 
-    /// Runs LM from `seed` for at most `max_iterations` iterations.
-    pub fn solve<const N: usize>(
-        &self,
-        seed: [f64; N],
-        max_iterations: usize,
-    ) -> Result<Solution<N>, usize> {
-        let mut phi = seed;
-        let (mut f, mut jac) = self.evaluate(&phi);
+    /// Runs LM from `seed` (at most [`MAX_UNKNOWNS`] amplitudes) for at most
+    /// `max_iterations` iterations; on failure, returns the iterations used.
+    pub fn solve(&self, seed: &[f64], max_iterations: usize) -> Result<Solution, usize> {
+        let n = seed.len().min(MAX_UNKNOWNS);
+        let mut phi = [0.0; MAX_UNKNOWNS];
+        phi[..n].copy_from_slice(&seed[..n]);
+        let (mut f, mut jac) = self.evaluate(&phi, n);
         let mut fs = self.scale * f;
         let mut cost = fs.norm_squared();
         let mut mu = 1e-3;
@@ -96,24 +103,28 @@ impl Problem {
         // Cost a few iterations back: LM converges quadratically once near a
         // root, so slow progress far from one means a local minimum.
         let mut history = [f64::INFINITY; STALL_WINDOW];
+        let done = |phi: &Buffer, iterations| Solution {
+            phi: phi[..n].to_vec(),
+            iterations,
+        };
         for it in 0..max_iterations {
             if f.amax() <= self.tolerance {
-                return Ok(Solution {
-                    phi,
-                    iterations: it,
-                });
+                return Ok(done(&phi, it));
             }
             let slot = it % STALL_WINDOW;
             if it >= STALL_WINDOW && cost > STALL_RATIO * history[slot] && f.amax() > 1e-6 {
                 return Err(it);
             }
             history[slot] = cost;
-            // Scaled Jacobian S J (5 × N) and the 5 × 5 normal matrix.
-            let js: [[f64; N]; 5] = std::array::from_fn(|r| {
-                std::array::from_fn(|c| (0..5).map(|k| self.scale[(r, k)] * jac[k][c]).sum())
-            });
+            // Scaled Jacobian S J (5 × n) and the 5 × 5 normal matrix.
+            let mut js = [[0.0; MAX_UNKNOWNS]; 5];
+            for (r, row) in js.iter_mut().enumerate() {
+                for (c, x) in row[..n].iter_mut().enumerate() {
+                    *x = (0..5).map(|k| self.scale[(r, k)] * jac[k][c]).sum();
+                }
+            }
             let mut a: Matrix5<f64> =
-                Matrix5::from_fn(|r, c| (0..N).map(|k| js[r][k] * js[c][k]).sum());
+                Matrix5::from_fn(|r, c| (0..n).map(|k| js[r][k] * js[c][k]).sum());
             let damping = mu * (a.trace() / 5.0).max(1e-300);
             for d in 0..5 {
                 a[(d, d)] += damping;
@@ -123,8 +134,10 @@ impl Problem {
                 continue;
             };
             let y = chol.solve(&fs);
-            let mut step: [f64; N] =
-                std::array::from_fn(|c| -(0..5).map(|r| js[r][c] * y[r]).sum::<f64>());
+            let mut step = [0.0; MAX_UNKNOWNS];
+            for (c, x) in step[..n].iter_mut().enumerate() {
+                *x = -(0..5).map(|r| js[r][c] * y[r]).sum::<f64>();
+            }
             let norm = step.iter().map(|s| s * s).sum::<f64>().sqrt();
             if !norm.is_finite() {
                 return Err(it);
@@ -132,8 +145,8 @@ impl Problem {
             if norm > self.max_step {
                 step.iter_mut().for_each(|s| *s *= self.max_step / norm);
             }
-            let trial: [f64; N] = std::array::from_fn(|i| phi[i] + step[i]);
-            let (tf, tj) = self.evaluate(&trial);
+            let trial: Buffer = std::array::from_fn(|i| phi[i] + step[i]);
+            let (tf, tj) = self.evaluate(&trial, n);
             let tfs = self.scale * tf;
             let tcost = tfs.norm_squared();
             if tcost < cost {
@@ -149,10 +162,7 @@ impl Problem {
             }
         }
         if f.amax() <= self.tolerance {
-            Ok(Solution {
-                phi,
-                iterations: max_iterations,
-            })
+            Ok(done(&phi, max_iterations))
         } else {
             Err(max_iterations)
         }

@@ -160,3 +160,66 @@ fn invalid_requests_are_errors_not_panics() {
     let far = config(1e7, 0.0, Vector3::z(), 1.0);
     assert!(plan(&from_identity(far, 1.0)).is_err());
 }
+
+/// Issue 2: a goal of size ε (the larger of displacement in radii and
+/// rotation angle) gets a path of about 6–8 ε^(1/3). Measured here: median
+/// 7.1, worst 8.9 over the kinds below; the bound 9 catches regressions of
+/// the seed table (a plain five-segment solve gives loops of ~6 radii).
+#[test]
+fn small_goals_get_small_plans() {
+    let mut ratios = vec![];
+    for eps in [1e-2, 1e-4, 1e-6] {
+        let goals = [
+            config(0.0, 0.0, Vector3::z(), eps),            // spin in place
+            config(eps, 0.0, Vector3::zeros(), 0.0),        // pure translation
+            config(0.0, -eps * 0.6, Vector3::zeros(), 0.0), // pure translation
+            config(0.0, 0.0, Vector3::new(1.0, 0.3, 0.0), eps), // tilt in place
+            config(eps * 0.5, eps * 0.3, Vector3::new(0.2, -0.7, 0.4), eps), // mixed
+            config(
+                -eps * 0.7,
+                eps * 0.2,
+                Vector3::new(-1.0, 0.5, 0.9),
+                eps * 0.4,
+            ),
+        ];
+        for goal in goals {
+            let size = (goal.position.norm()).max(goal.orientation.angle());
+            let p = plan_and_verify(&from_identity(goal, 1.0));
+            ratios.push(p.maneuver.path_length() / size.cbrt());
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let worst = ratios[ratios.len() - 1];
+    assert!(worst <= 9.0, "worst path / ε^(1/3) = {worst}");
+    assert!(
+        ratios[ratios.len() / 2] <= 8.0,
+        "median {}",
+        ratios[ratios.len() / 2]
+    );
+}
+
+/// Regression: with the canonical offset along the g₁ heading a pure
+/// translation is a degenerate point where every seed stalls; the skewed
+/// canonical problem must solve it directly (no fallback to the direct solve).
+#[test]
+fn pure_translation_is_solved_by_the_reduced_plan() {
+    for x in [1e-3, 0.5, 2.0, 4.0] {
+        let p = plan_and_verify(&from_identity(config(x, 0.0, Vector3::zeros(), 0.0), 1.0));
+        assert_eq!(p.chart.name, "canonical");
+        assert_eq!(p.alternating_segments, 7);
+    }
+}
+
+/// Issue 2: no plan is longer than the start–goal distance plus 30 radii.
+#[test]
+fn no_plan_is_much_longer_than_the_distance() {
+    for goal in bench_goals(80, 23) {
+        let p = plan_and_verify(&from_identity(goal, 1.0));
+        let d = goal.position.norm();
+        assert!(
+            p.maneuver.path_length() <= d + 30.0,
+            "path {} for distance {d}",
+            p.maneuver.path_length()
+        );
+    }
+}

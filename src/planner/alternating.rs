@@ -52,6 +52,18 @@ struct Candidate {
     heading: f64,
 }
 
+/// A reduced plan and what its contact roll was, for [`absorb`].
+#[derive(Debug, Clone)]
+struct Reduced {
+    transfer: Option<Segment>,
+    /// Signed length (radii) of the contact roll and its direction.
+    roll: f64,
+    direction: Vector2<f64>,
+    /// The canonical chart, placed on the real start after the roll.
+    chart: Chart,
+    candidate: Candidate,
+}
+
 /// Bookkeeping of the bounded effort.
 #[derive(Debug, Default)]
 struct Effort {
@@ -74,11 +86,19 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     let mut effort = Effort::default();
     let mut best: Option<(Option<Segment>, Candidate)> = None;
     if matches!(request.options.segments, None | Some(canonical::N)) {
-        best = reduced(&local, request, &mut effort);
+        if let Some(red) = reduced(&local, request, &mut effort) {
+            best = Some((red.transfer, red.candidate.clone()));
+            if red.roll != 0.0 {
+                if let Some(c) = absorb(&local, &red, request, &mut effort) {
+                    if c.length < red.candidate.length {
+                        best = Some((None, c));
+                    }
+                }
+            }
+        }
     }
-    // The direct solve in charts adapted to the goal sometimes finds
-    // shorter plans; it costs more, so it runs only when the reduced plan is
-    // long for its distance (or missing).
+    // The direct solve in charts adapted to the goal: the fallback when the
+    // reduced plan is missing (a forced segment count, a far goal) or long.
     let long = best
         .as_ref()
         .is_none_or(|(_, c)| c.length > offset.norm() + REDUCED_EXCESS);
@@ -130,11 +150,7 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
 /// canonical maneuver for the spin `β` and offset `ρ` that remain, turned
 /// into the world. The contact roll can go either way round the ball
 /// (lengths `α` and `α − 2π`); the shorter whole plan is kept.
-fn reduced(
-    local: &Local,
-    request: &PlanRequest,
-    effort: &mut Effort,
-) -> Option<(Option<Segment>, Candidate)> {
+fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<Reduced> {
     let r = request.radius;
     // w = R_s R_gᵀ e_z must be rolled onto e_z: about the horizontal axis
     // a ∥ w × e_z, by the angle between them; rolling along d = a × e_z.
@@ -151,7 +167,7 @@ fn reduced(
         Vector2::x()
     };
     let tables = canonical::SeedTable::shared();
-    let mut best: Option<(f64, Option<Segment>, Candidate)> = None;
+    let mut best: Option<Reduced> = None;
     // Whole turns of the ball change no orientation: the contact roll may
     // also go the other way round, or once more round towards the goal.
     let rolls: &[f64] = if alpha < 1e-15 {
@@ -191,9 +207,13 @@ fn reduced(
                     continue;
                 }
                 let total = length.abs() + path_length(&problem, &phi);
-                if best.as_ref().is_none_or(|b| total < b.0) {
+                if best.as_ref().is_none_or(|b| total < b.candidate.length) {
                     let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
-                    let pole = after.transpose() * frame.matrix() * canonical_chart().pole();
+                    // By right-invariance the canonical chart Q_c, seen from
+                    // the real orientation after the roll, is Aᵀ R_z(h) Q_c.
+                    let chart = Chart {
+                        q: after.transpose() * frame.matrix() * canonical_chart().q,
+                    };
                     let transfer = (length != 0.0).then(|| Segment {
                         duration: 1.0,
                         velocity: d * (length * r),
@@ -201,26 +221,90 @@ fn reduced(
                     });
                     let kind = ChartKind {
                         name: "canonical",
-                        pole,
+                        pole: chart.pole(),
                     };
-                    best = Some((
-                        total,
+                    best = Some(Reduced {
                         transfer,
-                        Candidate {
+                        roll: length,
+                        direction: d,
+                        chart,
+                        candidate: Candidate {
                             kind,
                             problem: problem.clone(),
                             phi,
                             length: total,
                             heading,
                         },
-                    ));
+                    });
                 }
                 break;
             }
         }
     }
-    best.map(|(_, t, c)| (t, c))
+    best
 }
+
+/// Folds the contact roll of a reduced plan into its alternating part, by
+/// continuation: the start slides back along the roll from where the
+/// canonical solution starts (s = 1) to the real start (s = 0), and LM
+/// follows the solution in the canonical chart, warm-started at each step.
+/// The result is a transfer-free seven-segment plan, often shorter.
+fn absorb(
+    local: &Local,
+    red: &Reduced,
+    request: &PlanRequest,
+    effort: &mut Effort,
+) -> Option<Candidate> {
+    let tol = request.options.tolerance;
+    let axis = Vector3::new(-red.direction.y, red.direction.x, 0.0);
+    let at = |s: f64| {
+        let turn = nalgebra::Rotation3::from_scaled_axis(axis * (s * red.roll));
+        let start = *turn.matrix() * local.start;
+        let rest = Local {
+            start,
+            goal: local.goal,
+            offset: local.offset - red.direction * (s * red.roll),
+        };
+        problem(&rest, &red.chart, tol).map(|b| b.problem)
+    };
+    let mut phi = red.candidate.phi.clone();
+    let (mut s, mut step) = (1.0f64, ABSORB_STEP);
+    let mut last = None;
+    while s > 0.0 {
+        let next = (s - step).max(0.0);
+        let p = at(next)?;
+        effort.attempts += 1;
+        match run(&p, &phi, ABSORB_ITERATIONS, effort) {
+            Some(solved) => {
+                (phi, s, step) = (solved, next, (step * 1.5).min(0.5));
+                last = Some(p);
+            }
+            None if step > ABSORB_MIN_STEP => step *= 0.5,
+            None => return None,
+        }
+    }
+    let problem = last?;
+    if near_pole(&problem, &phi, request.options.pole_margin) {
+        return None;
+    }
+    let length = path_length(&problem, &phi);
+    let kind = ChartKind {
+        name: "canonical",
+        pole: red.chart.pole(),
+    };
+    Some(Candidate {
+        kind,
+        problem,
+        phi,
+        length,
+        heading: 0.0,
+    })
+}
+
+/// First continuation step of [`absorb`], its smallest, and its LM cap.
+const ABSORB_STEP: f64 = 0.34;
+const ABSORB_MIN_STEP: f64 = 0.02;
+const ABSORB_ITERATIONS: usize = 12;
 
 /// The chart in which the identity has coordinates `(0, 0, 0)`: its `g₁`
 /// heading at the identity is `+x` (MATH.md §3: `Q = W(0) B(0,0)ᵀ`).
@@ -361,8 +445,8 @@ fn good_enough(local: &Local) -> f64 {
 const GOOD_EXCESS: f64 = 8.0;
 
 /// A reduced plan longer than the straight distance plus this (radii) is
-/// raced against the direct solve.
-const REDUCED_EXCESS: f64 = 7.0;
+/// raced against the direct solve (issue 2 bounds the excess by 30 radii).
+const REDUCED_EXCESS: f64 = 20.0;
 
 /// Transfer plans compared before the shortest is taken.
 const TRANSFER_TRIES: usize = 3;

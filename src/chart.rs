@@ -122,7 +122,7 @@ pub fn axis_charts() -> [Chart; 3] {
 
 /// Among the axis charts, the one that keeps both contact directions
 /// `n_s`, `n_g` (body) farthest from its poles: by pigeonhole both
-/// latitudes are then at most π/4 (MATH.md §3, [C06]).
+/// latitudes are then at most π/4 (MATH.md §3, (C06)).
 pub fn pair_chart(n_s: &Vector3<f64>, n_g: &Vector3<f64>) -> Chart {
     let charts = axis_charts();
     let worst = |c: &Chart| {

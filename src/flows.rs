@@ -10,7 +10,7 @@
 //! * `g₂ = (0, 1, 0, −sin ψ, −cos ψ)`: the contact runs along a meridian and
 //!   the centre along a straight line.
 //!
-//! Both flows are exact for every amplitude, across the poles too [C08, C10].
+//! Both flows are exact for every amplitude, across the poles too (C08, C10).
 
 use crate::rolling::{sinc, sinc_prime};
 use nalgebra::Vector2;
@@ -81,14 +81,18 @@ impl Field {
         jac: &mut [[f64; N]; 5],
         col: usize,
     ) -> State {
-        let next = self.flow(q, phi);
-        match self {
+        // The same formulas as `flow` and `at`, with each sine computed once:
+        // this is the planner's inner loop.
+        let (next, g) = match self {
             Field::G1 => {
                 let (s, c) = q[V].sin_cos();
                 let sigma = 0.5 * phi * s;
                 let (e, de) = (sinc(sigma), sinc_prime(sigma));
                 let (sm, cm) = (q[PSI] + sigma).sin_cos();
-                let (dx, dy) = (next[X] - q[X], next[Y] - q[Y]);
+                let chord = c * phi * e;
+                let (dx, dy) = (chord * cm, -chord * sm);
+                let psi = q[PSI] + phi * s;
+                let next = [q[U] + phi, q[V], psi, q[X] + dx, q[Y] + dy];
                 let half = 0.5 * phi * c * c;
                 let dpsi_dv = phi * c;
                 let dx_dv = phi * (-s * e * cm + half * (de * cm - e * sm));
@@ -105,17 +109,21 @@ impl Field {
                     *jx += dy * old_p + dx_dv * jv;
                     *jy += -dx * old_p + dy_dv * jv;
                 }
+                let (sp, cp) = psi.sin_cos();
+                (next, [1.0, 0.0, s, c * cp, -c * sp])
             }
             Field::G2 => {
                 let (sp, cp) = q[PSI].sin_cos();
+                let next = [q[U], q[V] + phi, q[PSI], q[X] - phi * sp, q[Y] - phi * cp];
                 let [_, _, rp, rx, ry] = jac;
                 for ((jp, jx), jy) in rp.iter().zip(rx.iter_mut()).zip(ry.iter_mut()) {
                     *jx -= phi * cp * jp;
                     *jy += phi * sp * jp;
                 }
+                // ψ does not change along g₂, so g₂ at the end uses the same sines.
+                (next, [0.0, 1.0, 0.0, -sp, -cp])
             }
-        }
-        let g = self.at(&next);
+        };
         for (row, gi) in jac.iter_mut().zip(g) {
             row[col] = gi;
         }
@@ -124,7 +132,7 @@ impl Field {
 
     /// The world-frame segment that executes this flow from chart state `q`
     /// with amplitude `δ = φ/T` over duration `T`, for radius `r`
-    /// (MATH.md §5, [C09]): returns the initial centre velocity and the turn
+    /// (MATH.md §5, (C09)): returns the initial centre velocity and the turn
     /// rate. `g₁` is an arc with `k = −δ sin v`, `g₂` a line.
     pub fn segment(self, q: &State, phi: f64, duration: f64, r: f64) -> (Vector2<f64>, f64) {
         let delta = phi / duration;
@@ -190,6 +198,19 @@ mod tests {
                     "d q{k}/d phi{i}: {fd} vs {}",
                     jac[k][i]
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn flow_with_jacobian_matches_flow_and_field() {
+        let q = [0.3, -0.4, 1.1, 0.2, -0.7];
+        for field in [Field::G1, Field::G2] {
+            let mut jac = [[0.0; 1]; 5];
+            let next = field.flow_with_jacobian(&q, 0.8, &mut jac, 0);
+            let (a, g) = (field.flow(&q, 0.8), field.at(&next));
+            for k in 0..5 {
+                assert!((next[k] - a[k]).abs() < 1e-15 && (jac[k][0] - g[k]).abs() < 1e-15);
             }
         }
     }

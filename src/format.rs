@@ -337,6 +337,49 @@ impl ManeuverDoc {
     }
 }
 
+/// The field names a serde struct declares, read from its `Deserialize`
+/// impl (which passes them to `deserialize_struct`), so that callers that
+/// check keys themselves cannot drift from the struct.
+pub fn struct_fields<'de, T: Deserialize<'de>>() -> &'static [&'static str] {
+    struct Probe(Option<&'static [&'static str]>);
+    #[derive(Debug)]
+    struct Stop;
+    impl std::fmt::Display for Stop {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("probe")
+        }
+    }
+    impl std::error::Error for Stop {}
+    impl serde::de::Error for Stop {
+        fn custom<M: std::fmt::Display>(_: M) -> Self {
+            Stop
+        }
+    }
+    impl<'de> serde::Deserializer<'de> for &mut Probe {
+        type Error = Stop;
+        fn deserialize_any<V: serde::de::Visitor<'de>>(self, _: V) -> Result<V::Value, Stop> {
+            Err(Stop)
+        }
+        fn deserialize_struct<V: serde::de::Visitor<'de>>(
+            self,
+            _: &'static str,
+            fields: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Stop> {
+            self.0 = Some(fields);
+            Err(Stop)
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+            identifier ignored_any
+        }
+    }
+    let mut probe = Probe(None);
+    let _ = T::deserialize(&mut probe);
+    probe.0.unwrap_or(&[])
+}
+
 fn field(name: &str, message: String) -> FormatError {
     FormatError::Field {
         field: name.to_string(),
@@ -359,6 +402,13 @@ mod tests {
     use super::*;
 
     const REQ: &str = r#"{"start":{"position":[0,0],"orientation":[1,0,0,0]},"goal":{"position":[1,2],"orientation":[0,0,0,1]}}"#;
+
+    #[test]
+    fn struct_fields_are_read_from_serde() {
+        assert_eq!(struct_fields::<ConfigDoc>(), &["position", "orientation"]);
+        let fields = struct_fields::<RequestDoc>();
+        assert!(fields.contains(&"max_iterations") && fields.contains(&"id") && fields.len() == 10);
+    }
 
     #[test]
     fn request_defaults() {

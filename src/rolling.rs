@@ -2,7 +2,7 @@
 //!
 //! A [`Segment`] holds the centre velocity constant in magnitude and turning
 //! at a constant rate: `v(t) = Rot(k t) v₀`. With `ω = e_z × v / r` this has a
-//! closed form (MATH.md §5, [C09]):
+//! closed form (MATH.md §5, (C09)):
 //!
 //! * `Δc = t·sinc(kt)·v₀ + t·(kt/2)·sinc²(kt/2)·J v₀`
 //! * `R(t) = R_z(kt) · exp(t[ω₀ − k e_z]×) · R₀`
@@ -65,7 +65,7 @@ pub fn sinc(x: f64) -> f64 {
 }
 
 /// Derivative of [`sinc`], `(x cos x − sin x)/x²`, with its series near 0
-/// (MATH.md §5, [C11]).
+/// (MATH.md §5, (C11)).
 pub fn sinc_prime(x: f64) -> f64 {
     if x.abs() < 0.1 {
         let x2 = x * x;

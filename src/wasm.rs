@@ -4,7 +4,7 @@
 //! `Error` carrying the core's message. Nothing here can panic on input:
 //! all fallible steps return `Result`.
 
-use crate::format::{ManeuverDoc, RequestDoc};
+use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, RequestDoc};
 use crate::planner::plan as plan_core;
 use crate::rolling::Maneuver;
 use serde::Serialize;
@@ -23,10 +23,94 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
         .map_err(|e| JsError::new(&e.to_string()))
 }
 
-// serde-wasm-bindgen's own messages name unknown and missing fields; a
-// path-tracking wrapper (as the CLI uses) would add ~25 KB to the module.
+// serde-wasm-bindgen's messages say what was expected but not where, and
+// it ignores `deny_unknown_fields`; `check_request` runs first so that every
+// message names its field, as the CLI's do. (The CLI's path-tracking wrapper
+// would add ~25 KB to the module.)
 fn from_js<T: serde::de::DeserializeOwned>(value: JsValue) -> Result<T, JsError> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&e.to_string()))
+    serde_wasm_bindgen::from_value(value).map_err(|e| {
+        let text = e.to_string();
+        JsError::new(text.strip_prefix("Error: ").unwrap_or(&text))
+    })
+}
+
+fn error(path: &str, message: &str) -> JsError {
+    JsError::new(&format!("{path}: {message}"))
+}
+
+fn is_plain_object(value: &JsValue) -> bool {
+    value.is_object() && !js_sys::Array::is_array(value)
+}
+
+/// Rejects keys the struct `T` does not declare, naming the first one.
+fn check_keys<'de, T: serde::Deserialize<'de>>(value: &JsValue, path: &str) -> Result<(), JsError> {
+    if !is_plain_object(value) {
+        return Err(error(path, "expected an object"));
+    }
+    let allowed = struct_fields::<T>();
+    let object: &js_sys::Object = value.unchecked_ref();
+    for key in js_sys::Object::keys(object).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !allowed.contains(&key.as_str()) {
+            return Err(error(
+                path,
+                &format!(
+                    "unknown field `{key}`, expected one of {}",
+                    allowed.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn field_of(object: &JsValue, key: &str) -> JsValue {
+    js_sys::Reflect::get(object, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+}
+
+/// An array of `n` numbers (NaN and infinities pass: the core names them).
+fn check_numbers(value: &JsValue, n: usize, path: &str) -> Result<(), JsError> {
+    let ok = js_sys::Array::is_array(value) && {
+        let a: &js_sys::Array = value.unchecked_ref();
+        a.length() as usize == n && a.iter().all(|x| x.as_f64().is_some())
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(error(path, &format!("expected an array of {n} numbers")))
+    }
+}
+
+/// Shape checks of a plan request, so that errors name their field.
+fn check_request(request: &JsValue) -> Result<(), JsError> {
+    check_keys::<RequestDoc>(request, "request")?;
+    for name in ["start", "goal"] {
+        let config = field_of(request, name);
+        if config.is_undefined() {
+            return Err(error(name, "missing field"));
+        }
+        check_keys::<ConfigDoc>(&config, name)?;
+        check_numbers(
+            &field_of(&config, "position"),
+            2,
+            &format!("{name}.position"),
+        )?;
+        check_numbers(
+            &field_of(&config, "orientation"),
+            4,
+            &format!("{name}.orientation"),
+        )?;
+    }
+    for name in ["segments", "seed", "max_iterations"] {
+        let v = field_of(request, name);
+        let whole = v
+            .as_f64()
+            .is_some_and(|x| x >= 0.0 && x.fract() == 0.0 && x <= 9.007_199_254_740_991e15);
+        if !(v.is_undefined() || v.is_null() || whole) {
+            return Err(error(name, "expected a whole number ≥ 0"));
+        }
+    }
+    Ok(())
 }
 
 fn maneuver_of(value: JsValue) -> Result<Maneuver, JsError> {
@@ -38,6 +122,7 @@ fn maneuver_of(value: JsValue) -> Result<Maneuver, JsError> {
 /// a `plateball-maneuver/1` object.
 #[wasm_bindgen]
 pub fn plan(request: JsValue) -> Result<JsValue, JsError> {
+    check_request(&request)?;
     let doc: RequestDoc = from_js(request)?;
     let request = doc.to_request().map_err(|e| JsError::new(&e.to_string()))?;
     let started = performance_now();

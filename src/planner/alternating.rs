@@ -578,7 +578,7 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
     })
 }
 
-/// `[g₁ g₂ g₃ g₄ g₅]` at `q` for the sphere (MATH.md §6, [C16]):
+/// `[g₁ g₂ g₃ g₄ g₅]` at `q` for the sphere (MATH.md §6, (C16)):
 /// `g₃ = [g₁,g₂] = −cos v ∂ψ`, `g₄`, `g₅` the third-order brackets.
 fn bracket_basis(q: &State) -> Matrix5<f64> {
     let (sv, cv) = q[V].sin_cos();
@@ -809,7 +809,7 @@ mod tests {
     use super::*;
 
     /// LM with the exact Jacobian converges from seeds near a known root
-    /// (MATH.md §5, [C12]); this catches Jacobian or step errors.
+    /// (MATH.md §5, (C12)); this catches Jacobian or step errors.
     #[test]
     fn lm_converges_from_nearby_seeds() {
         let mut rng = SplitMix64(5);

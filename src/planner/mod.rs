@@ -119,7 +119,11 @@ pub enum PlanError {
     },
     /// The solver found no maneuver within its bounded effort. On a valid
     /// goal this is a bug: please report it with the goal printed here.
-    #[error("planner exhausted without a solution (a bug; please report): start {start:?}, goal {goal:?}, radius {radius}")]
+    #[error(
+        "planner exhausted without a solution (a bug; please report): start {}, goal {}, radius {radius}",
+        list(.start),
+        list(.goal)
+    )]
     Exhausted {
         /// Start as `[x, y, w, qx, qy, qz]`.
         start: [f64; 6],
@@ -128,6 +132,13 @@ pub enum PlanError {
         /// Ball radius.
         radius: f64,
     },
+}
+
+/// `[a, b, …]` with `Display` (not `Debug`, whose float code would add
+/// ~1.7 KB gzipped to the wasm module).
+fn list(xs: &[f64]) -> String {
+    let parts: Vec<String> = xs.iter().map(|x| x.to_string()).collect();
+    format!("[{}]", parts.join(", "))
 }
 
 /// A planned maneuver and how it was found.

@@ -14,7 +14,10 @@ pub const DEFAULT_RK4_STEP: f64 = 2e-3;
 /// most `step` radians of ball rotation (and at most `step` rad of turning).
 pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
     let r = maneuver.radius;
-    let mut c = maneuver.start.position;
+    // Positions are summed with Kahan compensation, each segment's
+    // displacement from zero: far from the origin, plain sums of a million
+    // small steps would lose more than the 1e-9 radii being checked.
+    let mut c = Kahan::new(maneuver.start.position);
     let mut q = *maneuver.start.orientation.quaternion();
     for s in &maneuver.segments {
         let angle = s.velocity.norm() * s.duration / r + (s.turn_rate * s.duration).abs();
@@ -32,6 +35,7 @@ pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
             let v = vel(t);
             Quaternion::new(0.0, -v.y / r, v.x / r, 0.0) * *q * 0.5
         };
+        let mut disp = Kahan::new(Vector2::zeros());
         for i in 0..n {
             let t = i as f64 * h;
             let k1 = qdot(t, &q);
@@ -40,12 +44,35 @@ pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
             let k4 = qdot(t + h, &(q + k3 * h));
             q += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
             q = q.normalize();
-            c += (vel(t) + vel(t + h / 2.0) * 4.0 + vel(t + h)) * (h / 6.0);
+            disp.add((vel(t) + vel(t + h / 2.0) * 4.0 + vel(t + h)) * (h / 6.0));
         }
+        c.add(disp.sum);
     }
     Configuration {
-        position: c,
+        position: c.sum,
         orientation: UnitQuaternion::new_normalize(q),
+    }
+}
+
+/// Kahan–Babuška compensated summation of 2-vectors.
+struct Kahan {
+    sum: Vector2<f64>,
+    carry: Vector2<f64>,
+}
+
+impl Kahan {
+    fn new(start: Vector2<f64>) -> Self {
+        Self {
+            sum: start,
+            carry: Vector2::zeros(),
+        }
+    }
+
+    fn add(&mut self, x: Vector2<f64>) {
+        let y = x - self.carry;
+        let t = self.sum + y;
+        self.carry = (t - self.sum) - y;
+        self.sum = t;
     }
 }
 
@@ -69,5 +96,38 @@ mod tests {
         let rk = integrate_rk4(&m, DEFAULT_RK4_STEP);
         assert!(exact.position_distance(&rk) < 1e-11);
         assert!(exact.rotation_distance(&rk) < 1e-11);
+    }
+
+    /// Regression: summing RK4 steps onto absolute coordinates lost ~1e-8
+    /// radii 1e5 radii from the origin and failed correct plans.
+    #[test]
+    fn rk4_keeps_precision_far_from_the_origin() {
+        let start = Configuration {
+            position: Vector2::new(1e5, -3e5),
+            ..Configuration::identity()
+        };
+        let m = Maneuver {
+            radius: 1.0,
+            start,
+            segments: vec![
+                Segment {
+                    duration: 1.0,
+                    velocity: Vector2::new(300.0, 40.0),
+                    turn_rate: 0.0,
+                },
+                Segment {
+                    duration: 1.0,
+                    velocity: Vector2::new(0.3, -1.1),
+                    turn_rate: 0.9,
+                },
+            ],
+        };
+        let (exact, rk) = (m.end(), integrate_rk4(&m, DEFAULT_RK4_STEP));
+        assert!(
+            exact.position_distance(&rk) < 1e-10,
+            "{}",
+            exact.position_distance(&rk)
+        );
+        assert!(exact.rotation_distance(&rk) < 1e-10);
     }
 }

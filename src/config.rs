@@ -39,8 +39,8 @@ pub enum InputError {
         /// The largest size accepted, in radii.
         limit: f64,
     },
-    /// The ball radius is not a finite number greater than zero.
-    #[error("radius: must be a finite number > 0, got {0}")]
+    /// The ball radius is not a number in `[MIN_RADIUS, MAX_RADIUS]`.
+    #[error("radius: must be a number in [1e-12, 1e12], got {0:e}")]
     Radius(f64),
 }
 
@@ -124,9 +124,15 @@ pub fn unit_quaternion(q: [f64; 4], field: &str) -> Result<UnitQuaternion<f64>, 
     Ok(UnitQuaternion::new_normalize(raw))
 }
 
-/// Validates a ball radius: finite and > 0.
+/// Smallest accepted ball radius, world units.
+pub const MIN_RADIUS: f64 = 1e-12;
+/// Largest accepted ball radius, world units.
+pub const MAX_RADIUS: f64 = 1e12;
+
+/// Validates a ball radius: in `[MIN_RADIUS, MAX_RADIUS]`.
 pub fn validate_radius(r: f64) -> Result<f64, InputError> {
-    if r.is_finite() && r > 0.0 {
+    // Bounded so that squares of positions and radii stay normal numbers.
+    if r.is_finite() && (MIN_RADIUS..=MAX_RADIUS).contains(&r) {
         Ok(r)
     } else {
         Err(InputError::Radius(r))
@@ -160,6 +166,7 @@ mod tests {
         assert!(validate_radius(0.0).is_err());
         assert!(validate_radius(-1.0).is_err());
         assert!(validate_radius(f64::NAN).is_err());
+        assert!(validate_radius(1e-310).is_err() && validate_radius(1e200).is_err());
         assert_eq!(validate_radius(0.5), Ok(0.5));
     }
 

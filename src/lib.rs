@@ -42,7 +42,8 @@ mod wasm;
 pub use chart::{axis_charts, pair_chart, Chart, ChartPoint};
 pub use check::{integrate_rk4, DEFAULT_RK4_STEP};
 pub use config::{
-    unit_quaternion, validate_radius, Configuration, InputError, QUATERNION_NORM_TOLERANCE,
+    unit_quaternion, validate_radius, Configuration, InputError, MAX_RADIUS, MIN_RADIUS,
+    QUATERNION_NORM_TOLERANCE,
 };
 pub use flows::{Field, State};
 pub use format::{
@@ -53,5 +54,6 @@ pub use goals::{bench_goals, random_orientation};
 pub use planner::{
     plan, ChartKind, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
     DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_POSITION_RADII,
+    MIN_ITERATIONS, MIN_TOLERANCE,
 };
 pub use rolling::{sinc, sinc_prime, Maneuver, RollingState, Segment};

@@ -5,6 +5,7 @@ use plateball::{
     bench_goals, integrate_rk4, plan, Configuration, ManeuverDoc, PlanRequest, RequestDoc,
     DEFAULT_RK4_STEP, DEFAULT_TOLERANCE,
 };
+use serde::Serialize;
 use serde_json::{json, Value};
 use std::io::{self, BufWriter, Read, Write};
 use std::process::ExitCode;
@@ -41,18 +42,28 @@ fn main() -> ExitCode {
 }
 
 /// The records of an input: the whole text if it is one JSON value (a
-/// pretty-printed object), else its non-blank lines, numbered from 1.
-fn records(text: &str) -> Vec<(usize, &str)> {
-    if text.trim().is_empty() {
-        return vec![];
+/// pretty-printed object), else its non-blank lines, numbered from 1. A line
+/// that is not UTF-8 is an error record; a leading byte-order mark is dropped.
+fn records(bytes: &[u8]) -> Vec<(usize, Result<&str, String>)> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        if text.trim().is_empty() {
+            return vec![];
+        }
+        if serde_json::from_str::<Value>(text).is_ok() {
+            return vec![(1, Ok(text))];
+        }
     }
-    if serde_json::from_str::<Value>(text).is_ok() {
-        return vec![(1, text)];
-    }
-    text.lines()
+    bytes
+        .split(|&b| b == b'\n')
         .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.iter().all(u8::is_ascii_whitespace))
+        .map(|(i, l)| {
+            (
+                i + 1,
+                std::str::from_utf8(l).map_err(|_| "line is not valid UTF-8".to_string()),
+            )
+        })
         .collect()
 }
 
@@ -64,36 +75,57 @@ fn record_id(text: &str) -> Value {
         .unwrap_or(Value::Null)
 }
 
-fn read_stdin() -> io::Result<String> {
-    let mut text = String::new();
-    io::stdin().read_to_string(&mut text)?;
-    Ok(text)
+fn read_stdin() -> io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    io::stdin().read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
+/// An error line: `{"error","line","id"}`, in that order.
+#[derive(Serialize)]
+struct ErrorLine<'a> {
+    error: &'a str,
+    line: usize,
+    id: Value,
+}
+
+/// A line of `check`: `{"id","position_error","rotation_error"}`.
+#[derive(Serialize)]
+struct CheckLine {
+    id: Value,
+    position_error: f64,
+    rotation_error: f64,
 }
 
 fn cmd_plan() -> io::Result<bool> {
-    let text = read_stdin()?;
+    let input = read_stdin()?;
     let mut out = BufWriter::new(io::stdout().lock());
     let mut all_ok = true;
-    for (line, record) in records(&text) {
-        let planned = RequestDoc::from_json(record)
-            .map_err(|e| e.to_string())
-            .and_then(|doc| {
-                let request = doc.to_request().map_err(|e| e.to_string())?;
-                let started = Instant::now();
-                let p = plan(&request).map_err(|e| e.to_string())?;
-                let micros = started.elapsed().as_secs_f64() * 1e6;
-                let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
-                m.solve_time_us = Some(micros);
-                Ok(m)
-            });
+    for (line, record) in records(&input) {
+        let planned = record.clone().and_then(|text| {
+            let doc = RequestDoc::from_json(text).map_err(|e| e.to_string())?;
+            let request = doc.to_request().map_err(|e| e.to_string())?;
+            let started = Instant::now();
+            let p = plan(&request).map_err(|e| e.to_string())?;
+            let micros = started.elapsed().as_secs_f64() * 1e6;
+            let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
+            m.solve_time_us = Some(micros);
+            Ok(m)
+        });
         // Serialise the document itself so fields keep the format's order.
         let text = match planned {
-            Ok(m) => serde_json::to_string(&m).map_err(io::Error::other)?,
+            Ok(m) => serde_json::to_string(&m),
             Err(error) => {
                 all_ok = false;
-                json!({"error": error, "line": line, "id": record_id(record)}).to_string()
+                let id = record.map(record_id).unwrap_or(Value::Null);
+                serde_json::to_string(&ErrorLine {
+                    error: &error,
+                    line,
+                    id,
+                })
             }
-        };
+        }
+        .map_err(io::Error::other)?;
         writeln!(out, "{text}")?;
     }
     out.flush()?;
@@ -101,22 +133,22 @@ fn cmd_plan() -> io::Result<bool> {
 }
 
 fn cmd_check(path: Option<&str>) -> io::Result<bool> {
-    let text = match path {
-        Some(p) if p != "-" => std::fs::read_to_string(p)?,
+    let input = match path {
+        Some(p) if p != "-" => std::fs::read(p)?,
         _ => read_stdin()?,
     };
     let mut out = BufWriter::new(io::stdout().lock());
     let mut all_ok = true;
-    for (line, record) in records(&text) {
-        let id = record_id(record);
-        let upstream_error = serde_json::from_str::<Value>(record)
-            .ok()
-            .and_then(|v| v.get("error").cloned());
-        let checked = match upstream_error {
-            Some(err) => Err(format!("input line is an error line: {err}")),
-            None => ManeuverDoc::from_json(record).map_err(|e| e.to_string()),
-        }
-        .and_then(|doc| {
+    for (line, record) in records(&input) {
+        let id = record.as_ref().map(|t| record_id(t)).unwrap_or(Value::Null);
+        let checked = record.and_then(|text| {
+            let upstream = serde_json::from_str::<Value>(text)
+                .ok()
+                .and_then(|v| v.get("error").cloned());
+            if let Some(err) = upstream {
+                return Err(format!("input line is an error line: {err}"));
+            }
+            let doc = ManeuverDoc::from_json(text).map_err(|e| e.to_string())?;
             let maneuver = doc.to_maneuver().map_err(|e| e.to_string())?;
             let goal: Configuration = doc
                 .goal
@@ -125,23 +157,32 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
                 .map_err(|e| e.to_string())?;
             let end = integrate_rk4(&maneuver, DEFAULT_RK4_STEP);
             Ok((
-                end.position_distance(&goal) / maneuver.radius,
+                (end.position - goal.position).norm() / maneuver.radius,
                 end.rotation_distance(&goal),
             ))
         });
-        let value = match checked {
+        let text = match checked {
             Ok((position_error, rotation_error)) => {
                 if !(position_error <= DEFAULT_TOLERANCE && rotation_error <= DEFAULT_TOLERANCE) {
                     all_ok = false;
                 }
-                json!({"id": id, "position_error": position_error, "rotation_error": rotation_error})
+                serde_json::to_string(&CheckLine {
+                    id,
+                    position_error,
+                    rotation_error,
+                })
             }
             Err(error) => {
                 all_ok = false;
-                json!({"id": id, "line": line, "error": error})
+                serde_json::to_string(&ErrorLine {
+                    error: &error,
+                    line,
+                    id,
+                })
             }
-        };
-        writeln!(out, "{value}")?;
+        }
+        .map_err(io::Error::other)?;
+        writeln!(out, "{text}")?;
     }
     out.flush()?;
     Ok(all_ok)

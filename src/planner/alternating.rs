@@ -84,47 +84,52 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
         offset,
     };
     let mut effort = Effort::default();
-    let mut best: Option<(Option<Segment>, Candidate)> = None;
-    if matches!(request.options.segments, None | Some(canonical::N)) {
-        if let Some(red) = reduced(&local, request, &mut effort) {
-            best = Some((red.transfer, red.candidate.clone()));
-            if red.roll != 0.0 {
-                if let Some(c) = absorb(&local, &red, request, &mut effort) {
-                    if c.length < red.candidate.length {
-                        best = Some((None, c));
-                    }
+    // Every candidate is executed and checked before it counts (`finish`),
+    // so a candidate that fails acceptance only makes way for the next.
+    let mut best: Option<Plan> = None;
+    let offer =
+        |best: &mut Option<Plan>, transfer: Option<Segment>, c: Candidate, effort: &Effort| {
+            if let Some(p) = finish(request, transfer, c, effort) {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| p.maneuver.path_length() < b.maneuver.path_length())
+                {
+                    *best = Some(p);
                 }
             }
+        };
+    let length = |best: &Option<Plan>| {
+        best.as_ref()
+            .map_or(f64::INFINITY, |p| p.maneuver.path_length() / r)
+    };
+    let d = offset.norm();
+    if matches!(request.options.segments, None | Some(canonical::N)) {
+        if let Some(red) = reduced(&local, request, &mut effort) {
+            if red.roll != 0.0 {
+                if let Some(c) = absorb(&local, &red, request, &mut effort) {
+                    offer(&mut best, None, c, &effort);
+                }
+            }
+            offer(&mut best, red.transfer, red.candidate, &effort);
         }
     }
     // The direct solve in charts adapted to the goal: the fallback when the
     // reduced plan is missing (a forced segment count, a far goal) or long.
-    let long = best
-        .as_ref()
-        .is_none_or(|(_, c)| c.length > offset.norm() + REDUCED_EXCESS);
-    if long && offset.norm() <= TRANSFER_DISTANCE {
+    if length(&best) > d + REDUCED_EXCESS && d <= TRANSFER_DISTANCE {
         if let Some(c) = solve_local(&local, request, &mut effort) {
-            if best.as_ref().is_none_or(|(_, b)| c.length < b.length) {
-                best = Some((None, c));
-            }
+            offer(&mut best, None, c, &effort);
         }
     }
-    if best.is_none() && offset.norm() > TRANSFER_DISTANCE {
+    if best.is_none() && d > TRANSFER_DISTANCE {
         // Keep the shortest of the first few transfer plans; stop early once
         // one is within a few radii of the straight distance.
-        let d = offset.norm();
         let mut found = 0;
-        let mut best_total = f64::INFINITY;
         for (segment, rest) in transfers(&local, r) {
             if let Some(c) = solve_local(&rest, request, &mut effort) {
                 found += 1;
-                let total = segment.length() / r + c.length;
-                if total < best_total {
-                    best_total = total;
-                    best = Some((Some(segment), c));
-                }
-                if best_total <= d + GOOD_EXCESS
-                    || (found >= TRANSFER_TRIES && best_total <= d + MAX_EXCESS)
+                offer(&mut best, Some(segment), c, &effort);
+                let total = length(&best);
+                if total <= d + GOOD_EXCESS || (found >= TRANSFER_TRIES && total <= d + MAX_EXCESS)
                 {
                     break;
                 }
@@ -134,15 +139,14 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     if best.is_none() {
         for (segment, rest) in detours(&local, r) {
             if let Some(c) = solve_local(&rest, request, &mut effort) {
-                best = Some((Some(segment), c));
-                break;
+                offer(&mut best, Some(segment), c, &effort);
+                if best.is_some() {
+                    break;
+                }
             }
         }
     }
-    match best {
-        Some((transfer, c)) => finish(request, transfer, c, effort),
-        None => Err(exhausted(request)),
-    }
+    best.ok_or_else(|| exhausted(request))
 }
 
 /// The reduced plan (see `canonical`): a straight contact roll that brings
@@ -157,7 +161,8 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
     let w = local.start * (local.goal.transpose() * Vector3::z());
     let axis = w.cross(&Vector3::z());
     let alpha = axis.norm().atan2(w.z);
-    let d = if axis.norm() > 1e-12 {
+    // Any non-zero axis is accurate: w × e_z = (w_y, −w_x, 0) has no cancellation.
+    let d = if axis.norm() > 0.0 {
         let a = axis.normalize();
         Vector2::new(a.y, -a.x)
     } else if local.offset.norm() > 1e-12 {
@@ -396,23 +401,20 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
             continue;
         };
         for &n in counts {
-            let seeds: Vec<Vec<f64>> = if n == 5 && base.lambda > SMALL_GOAL {
+            // Five segments cannot make small plans (MATH.md §5 notes), so
+            // their grid seeds serve small goals too; scaled random seeds follow.
+            let mut seeds: Vec<Vec<f64>> = if n == 5 {
                 grid_seeds5(&base.problem)
             } else {
-                (0..SEEDS_PER_PROBLEM)
-                    .map(|a| seed_vector(n, a, opts.seed, base.lambda))
-                    .collect()
+                vec![]
             };
+            seeds.extend((0..SEEDS_PER_PROBLEM).map(|a| seed_vector(n, a, opts.seed, base.lambda)));
             for seed in seeds {
                 effort.attempts += 1;
                 let solved = run(&base.problem, &seed, opts.max_iterations, effort);
                 let Some(phi) = solved else { continue };
                 // Knot latitudes bound |v| along the path (it is linear in g₂).
-                let knots = base.problem.knots(&phi);
-                if knots
-                    .iter()
-                    .any(|q| q[V].abs() > FRAC_PI_2 - opts.pole_margin)
-                {
+                if near_pole(&base.problem, &phi, opts.pole_margin) {
                     continue;
                 }
                 let length = path_length(&base.problem, &phi);
@@ -456,10 +458,6 @@ const TRANSFER_TRIES: usize = 3;
 const MAX_EXCESS: f64 = 25.0;
 
 const SEEDS_PER_PROBLEM: usize = 12;
-
-/// Goals smaller than this (homogeneous norm λ) are "small": seeds are
-/// scaled by λ instead of searched on a grid.
-const SMALL_GOAL: f64 = 0.3;
 
 const A_STEPS: usize = 12;
 const T_STEPS: usize = 11;
@@ -712,8 +710,8 @@ fn finish(
     request: &PlanRequest,
     transfer: Option<Segment>,
     c: Candidate,
-    effort: Effort,
-) -> Result<Plan, PlanError> {
+    effort: &Effort,
+) -> Option<Plan> {
     let r = request.radius;
     let knots = c.problem.knots(&c.phi);
     let mut segments: Vec<Segment> = transfer.into_iter().collect();
@@ -750,9 +748,9 @@ fn finish(
     let rotation_error = end.rotation_distance(&request.goal);
     let tol = request.options.tolerance;
     if !(position_error <= tol && rotation_error <= tol) {
-        return Err(exhausted(request));
+        return None;
     }
-    Ok(Plan {
+    Some(Plan {
         maneuver,
         goal: request.goal,
         planner: "alternating",

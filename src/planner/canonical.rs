@@ -172,6 +172,21 @@ impl SeedTable {
                 .iter()
                 .map(|(_, c)| std::array::from_fn(|k| lambda * c[k])),
         );
+        // Last the ring of cells around them: where the corners' branch
+        // folds, a neighbour's branch often still reaches the goal.
+        for dj in [-1i64, 0, 1, 2] {
+            for di in [-1i64, 0, 1, 2] {
+                let corner = (0..=1).contains(&di) && (0..=1).contains(&dj);
+                let j = j0 as i64 + dj;
+                if corner || j < 0 || j >= LAMBDA_STEPS as i64 {
+                    continue;
+                }
+                let i = (i0 as i64 + di).rem_euclid(THETA_STEPS as i64) as usize;
+                if let Some(c) = self.get(i, j as usize) {
+                    out.push(std::array::from_fn(|k| lambda * c[k]));
+                }
+            }
+        }
         out
     }
 

@@ -16,8 +16,12 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Default cap on Levenberg–Marquardt iterations per solve.
 pub const DEFAULT_MAX_ITERATIONS: usize = 60;
 /// Farthest a position may lie from the origin, in radii: beyond it double
-/// precision cannot resolve the 1e-9 radii the acceptance test asks for.
-pub const MAX_POSITION_RADII: f64 = 1e6;
+/// precision cannot resolve the default 1e-9 radii of the acceptance test.
+pub const MAX_POSITION_RADII: f64 = 1e5;
+/// Smallest accepted tolerance (near the origin; it grows with distance).
+pub const MIN_TOLERANCE: f64 = 1e-13;
+/// Fewest iterations per solve: fewer cannot converge from any seed.
+pub const MIN_ITERATIONS: usize = 10;
 /// Default margin (rad) that knot latitudes keep from the chart poles.
 pub const DEFAULT_POLE_MARGIN: f64 = 0.1;
 
@@ -205,16 +209,28 @@ fn validate(request: &PlanRequest) -> Result<(), PlanError> {
             });
         }
     }
-    if !(o.tolerance.is_finite() && o.tolerance >= 1e-13 && o.tolerance <= 1e-2) {
+    // Double precision resolves a position p (radii) to about 1e-16·p, and a
+    // maneuver sums a few dozen such terms: ask for no more than that allows.
+    let far = request
+        .start
+        .position
+        .amax()
+        .max(request.goal.position.amax())
+        / request.radius;
+    let finest = MIN_TOLERANCE.max(1e-14 * far);
+    if !(o.tolerance.is_finite() && o.tolerance >= finest && o.tolerance <= 1e-2) {
         return Err(PlanError::BadOption {
             option: "tolerance",
-            message: format!("must be in [1e-13, 1e-2], got {}", o.tolerance),
+            message: format!("must be in [{finest:e}, 1e-2] for positions {far:e} radii from the origin, got {:e}", o.tolerance),
         });
     }
-    if !(1..=10_000).contains(&o.max_iterations) {
+    if !(MIN_ITERATIONS..=10_000).contains(&o.max_iterations) {
         return Err(PlanError::BadOption {
             option: "max_iterations",
-            message: format!("must be in 1..=10000, got {}", o.max_iterations),
+            message: format!(
+                "must be in {MIN_ITERATIONS}..=10000, got {}",
+                o.max_iterations
+            ),
         });
     }
     if !(o.pole_margin.is_finite() && (0.0..=0.5).contains(&o.pole_margin)) {

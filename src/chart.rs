@@ -66,8 +66,7 @@ impl Chart {
     /// [`Chart::rotation`] still returns `r`.
     pub fn coords(&self, r: &Matrix3<f64>) -> ChartPoint {
         let rc = r * self.q;
-        // n_b = −Rᵀ e_z: minus the third row (MATH.md §3).
-        let n = -Vector3::new(rc[(2, 0)], rc[(2, 1)], rc[(2, 2)]);
+        let n = contact_of(&rc);
         let u = n.y.atan2(n.x);
         let v = n.z.atan2(n.x.hypot(n.y));
         let a = rc * Vector3::new(-u.sin(), u.cos(), 0.0);
@@ -105,6 +104,12 @@ impl Chart {
     pub fn quaternion(&self, p: &ChartPoint) -> UnitQuaternion<f64> {
         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.rotation(p)))
     }
+}
+
+/// Body direction of the contact point of orientation `r`:
+/// `n_b = −Rᵀ e_z`, minus the third row (MATH.md §3).
+pub fn contact_of(r: &Matrix3<f64>) -> Vector3<f64> {
+    -Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)])
 }
 
 /// The three axis charts of MATH.md §3: poles at body `e_z`, `e_x`, `e_y`.

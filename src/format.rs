@@ -99,10 +99,7 @@ pub struct RequestDoc {
 impl RequestDoc {
     /// Parses one request from JSON text.
     pub fn from_json(text: &str) -> Result<Self, FormatError> {
-        let mut de = serde_json::Deserializer::from_str(text);
-        let doc = serde_path_to_error::deserialize(&mut de).map_err(path_error)?;
-        de.end().map_err(|e| FormatError::Json(e.to_string()))?;
-        Ok(doc)
+        parse(text)
     }
 
     /// Validates into a [`PlanRequest`].
@@ -285,10 +282,7 @@ impl ManeuverDoc {
 
     /// Parses a maneuver from JSON text (extra fields are ignored).
     pub fn from_json(text: &str) -> Result<Self, FormatError> {
-        let mut de = serde_json::Deserializer::from_str(text);
-        let doc = serde_path_to_error::deserialize(&mut de).map_err(path_error)?;
-        de.end().map_err(|e| FormatError::Json(e.to_string()))?;
-        Ok(doc)
+        parse(text)
     }
 
     /// Validates into an executable [`Maneuver`].
@@ -385,6 +379,14 @@ fn field(name: &str, message: String) -> FormatError {
         field: name.to_string(),
         message,
     }
+}
+
+/// Parses JSON text into `T`; errors name the field path.
+fn parse<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, FormatError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let doc = serde_path_to_error::deserialize(&mut de).map_err(path_error)?;
+    de.end().map_err(|e| FormatError::Json(e.to_string()))?;
+    Ok(doc)
 }
 
 fn path_error(e: serde_path_to_error::Error<serde_json::Error>) -> FormatError {

@@ -39,7 +39,7 @@ mod rolling;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
 
-pub use chart::{axis_charts, pair_chart, Chart, ChartPoint};
+pub use chart::{axis_charts, contact_of, pair_chart, Chart, ChartPoint};
 pub use check::{integrate_rk4, DEFAULT_RK4_STEP};
 pub use config::{
     unit_quaternion, validate_radius, Configuration, InputError, MAX_RADIUS, MIN_RADIUS,

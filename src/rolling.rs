@@ -30,11 +30,6 @@ impl Segment {
         self.velocity.norm() * self.duration
     }
 
-    /// A straight segment (turn rate 0) is a roll along a great circle.
-    pub fn is_line(&self) -> bool {
-        self.turn_rate == 0.0
-    }
-
     /// The configuration after rolling for time `t` (any real `t`, usually in
     /// `[0, duration]`) from `start`, for a ball of radius `r`.
     pub fn advance(&self, start: &Configuration, r: f64, t: f64) -> Configuration {

@@ -6,7 +6,7 @@
 use super::canonical;
 use super::lm::{wrap, Problem};
 use super::{Plan, PlanError, PlanRequest, Timing};
-use crate::chart::{pair_chart, Chart};
+use crate::chart::{contact_of, pair_chart, Chart};
 use crate::config::Configuration;
 use crate::flows::{Field, State, PSI, U, V, X, Y};
 use crate::rolling::{Maneuver, Segment};
@@ -211,7 +211,7 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
                 if near_pole(&problem, &phi, request.options.pole_margin) {
                     continue;
                 }
-                let total = length.abs() + path_length(&problem, &phi);
+                let total = length.abs() + problem.path_length(&phi);
                 if best.as_ref().is_none_or(|b| total < b.candidate.length) {
                     let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
                     // By right-invariance the canonical chart Q_c, seen from
@@ -292,7 +292,7 @@ fn absorb(
     if near_pole(&problem, &phi, request.options.pole_margin) {
         return None;
     }
-    let length = path_length(&problem, &phi);
+    let length = problem.path_length(&phi);
     let kind = ChartKind {
         name: "canonical",
         pole: red.chart.pole(),
@@ -417,7 +417,7 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
                 if near_pole(&base.problem, &phi, opts.pole_margin) {
                     continue;
                 }
-                let length = path_length(&base.problem, &phi);
+                let length = base.problem.path_length(&phi);
                 let c = Candidate {
                     heading: 0.0,
                     kind,
@@ -591,8 +591,8 @@ fn bracket_basis(q: &State) -> Matrix5<f64> {
 
 /// Charts to try for a local problem, most promising first.
 fn charts(local: &Local) -> Vec<(Chart, ChartKind)> {
-    let n_s = contact_direction(&local.start);
-    let n_g = contact_direction(&local.goal);
+    let n_s = contact_of(&local.start);
+    let n_g = contact_of(&local.goal);
     let mut out = Vec::with_capacity(4);
     // Start contact on the equator, pole along the world heading of the goal
     // offset (so g₂ at the start rolls sideways and g₁ towards the goal).
@@ -688,20 +688,8 @@ fn near_pole(problem: &Problem, phi: &[f64], margin: f64) -> bool {
     problem.knots(phi).iter().any(|q| q[V].cos().abs() < bound)
 }
 
-fn path_length(problem: &Problem, phi: &[f64]) -> f64 {
-    let knots = problem.knots(phi);
-    phi.iter()
-        .enumerate()
-        .map(|(i, &p)| Field::alternating(problem.first, i).length(&knots[i], p))
-        .sum()
-}
-
 fn rotation(q: &UnitQuaternion<f64>) -> Matrix3<f64> {
     *q.to_rotation_matrix().matrix()
-}
-
-fn contact_direction(r: &Matrix3<f64>) -> Vector3<f64> {
-    -Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)])
 }
 
 /// Turns the chosen candidate into a world-frame maneuver and accepts it only

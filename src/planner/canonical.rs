@@ -95,15 +95,6 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
     }
 }
 
-/// Path length (radii) of the canonical solution `phi`.
-pub(crate) fn length(p: &Problem, phi: &[f64]) -> f64 {
-    let knots = p.knots(phi);
-    phi.iter()
-        .enumerate()
-        .map(|(i, &x)| Field::alternating(p.first, i).length(&knots[i], x))
-        .sum()
-}
-
 /// `φ/λ` on the `(θ, λ)` grid; `None` where no solution was found.
 pub(crate) struct SeedTable {
     /// Angle of the canonical offset from the `g₁` heading.
@@ -249,7 +240,7 @@ fn shortest(p: &Problem, seeds: &[[f64; N]], lambda: f64) -> Option<[f64; N]> {
     seeds
         .iter()
         .filter_map(|s| p.solve(s, BUILD_ITERATIONS).ok())
-        .map(|sol| (length(p, &sol.phi), sol.phi))
+        .map(|sol| (p.path_length(&sol.phi), sol.phi))
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, phi)| std::array::from_fn(|k| phi[k] / lambda))
 }

@@ -71,6 +71,15 @@ impl Problem {
         out
     }
 
+    /// Centre path length (radii) of the sequence `phi` (MATH.md §7b).
+    pub fn path_length(&self, phi: &[f64]) -> f64 {
+        let knots = self.knots(phi);
+        phi.iter()
+            .enumerate()
+            .map(|(i, &p)| Field::alternating(self.first, i).length(&knots[i], p))
+            .sum()
+    }
+
     /// Unscaled residual `q_N − target`, angles wrapped.
     fn residual(&self, q: &State) -> Vector5<f64> {
         let mut f = Vector5::from_fn(|i, _| q[i] - self.target[i]);

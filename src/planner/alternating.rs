@@ -180,69 +180,78 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
     } else {
         &[alpha, alpha - TAU, alpha + TAU]
     };
-    for &length in rolls {
-        // A roll longer than the distance it gains cannot pay off.
-        if length.abs() > PI && d.dot(&local.offset) * length.signum() < length.abs() - PI {
-            continue;
+    // The table's nearest entries first; the wider ring of entries around
+    // them only if no variant solved (they cost a solve each when they fail).
+    for wide in [false, true] {
+        if best.is_some() {
+            break;
         }
-        let turn = nalgebra::Rotation3::from_scaled_axis(Vector3::new(-d.y, d.x, 0.0) * length);
-        let after = *turn.matrix() * local.start;
-        let spin = local.goal * after.transpose();
-        let beta = spin[(1, 0)].atan2(spin[(0, 0)]);
-        let rest = local.offset - d * length;
-        let rho = rest.norm();
-        if !canonical::in_range(beta, rho) {
-            continue;
-        }
-        for table in tables {
-            // The canonical offset lies `skew` from the g₁ heading: turn by that.
-            let heading = if rho > 1e-300 {
-                rest.y.atan2(rest.x)
-            } else {
-                0.0
-            } - table.skew;
-            let problem =
-                canonical::problem(beta, rho, table.skew, request.options.tolerance * 1e-3);
-            for seed in table.seeds(beta, rho) {
-                effort.attempts += 1;
-                let Some(phi) = run(&problem, &seed, request.options.max_iterations, effort) else {
-                    continue;
-                };
-                if near_pole(&problem, &phi, request.options.pole_margin) {
-                    continue;
-                }
-                let total = length.abs() + problem.path_length(&phi);
-                if best.as_ref().is_none_or(|b| total < b.candidate.length) {
-                    let frame = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
-                    // By right-invariance the canonical chart Q_c, seen from
-                    // the real orientation after the roll, is Aᵀ R_z(h) Q_c.
-                    let chart = Chart {
-                        q: after.transpose() * frame.matrix() * canonical_chart().q,
+        for &length in rolls {
+            // A roll longer than the distance it gains cannot pay off.
+            if length.abs() > PI && d.dot(&local.offset) * length.signum() < length.abs() - PI {
+                continue;
+            }
+            let turn = nalgebra::Rotation3::from_scaled_axis(Vector3::new(-d.y, d.x, 0.0) * length);
+            let after = *turn.matrix() * local.start;
+            let spin = local.goal * after.transpose();
+            let beta = spin[(1, 0)].atan2(spin[(0, 0)]);
+            let rest = local.offset - d * length;
+            let rho = rest.norm();
+            if !canonical::in_range(beta, rho) {
+                continue;
+            }
+            for table in tables {
+                // The canonical offset lies `skew` from the g₁ heading: turn by that.
+                let heading = if rho > 1e-300 {
+                    rest.y.atan2(rest.x)
+                } else {
+                    0.0
+                } - table.skew;
+                let problem =
+                    canonical::problem(beta, rho, table.skew, request.options.tolerance * 1e-3);
+                for seed in table.seeds(beta, rho, wide) {
+                    effort.attempts += 1;
+                    let Some(phi) = run(&problem, &seed, request.options.max_iterations, effort)
+                    else {
+                        continue;
                     };
-                    let transfer = (length != 0.0).then(|| Segment {
-                        duration: 1.0,
-                        velocity: d * (length * r),
-                        turn_rate: 0.0,
-                    });
-                    let kind = ChartKind {
-                        name: "canonical",
-                        pole: chart.pole(),
-                    };
-                    best = Some(Reduced {
-                        transfer,
-                        roll: length,
-                        direction: d,
-                        chart,
-                        candidate: Candidate {
-                            kind,
-                            problem: problem.clone(),
-                            phi,
-                            length: total,
-                            heading,
-                        },
-                    });
+                    if near_pole(&problem, &phi, request.options.pole_margin) {
+                        continue;
+                    }
+                    let total = length.abs() + problem.path_length(&phi);
+                    if best.as_ref().is_none_or(|b| total < b.candidate.length) {
+                        let frame =
+                            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading);
+                        // By right-invariance the canonical chart Q_c, seen from
+                        // the real orientation after the roll, is Aᵀ R_z(h) Q_c.
+                        let chart = Chart {
+                            q: after.transpose() * frame.matrix() * canonical_chart().q,
+                        };
+                        let transfer = (length != 0.0).then(|| Segment {
+                            duration: 1.0,
+                            velocity: d * (length * r),
+                            turn_rate: 0.0,
+                        });
+                        let kind = ChartKind {
+                            name: "canonical",
+                            pole: chart.pole(),
+                        };
+                        best = Some(Reduced {
+                            transfer,
+                            roll: length,
+                            direction: d,
+                            chart,
+                            candidate: Candidate {
+                                kind,
+                                problem: problem.clone(),
+                                phi,
+                                length: total,
+                                heading,
+                            },
+                        });
+                    }
+                    break;
                 }
-                break;
             }
         }
     }

@@ -122,8 +122,9 @@ impl SeedTable {
     }
 
     /// Seeds for `(β, ρ)`, best first: the interpolated one, then the four
-    /// surrounding grid entries.
-    pub(crate) fn seeds(&self, beta: f64, rho: f64) -> Vec<[f64; N]> {
+    /// surrounding grid entries; with `wide`, instead the twelve entries
+    /// around those.
+    pub(crate) fn seeds(&self, beta: f64, rho: f64, wide: bool) -> Vec<[f64; N]> {
         let (lambda, theta) = homogeneous(beta, rho);
         let x = theta / TAU * THETA_STEPS as f64;
         let i0 = x.floor() as usize % THETA_STEPS;
@@ -143,7 +144,25 @@ impl SeedTable {
             .iter()
             .filter_map(|&(i, j, w)| self.get(i, j).map(|c| (c, w)))
             .collect();
-        let mut out = Vec::with_capacity(5);
+        let mut out = Vec::with_capacity(12);
+        if wide {
+            // Where the corners' branch folds, a neighbour's branch often
+            // still reaches the goal.
+            for dj in [-1i64, 0, 1, 2] {
+                for di in [-1i64, 0, 1, 2] {
+                    let corner = (0..=1).contains(&di) && (0..=1).contains(&dj);
+                    let j = j0 as i64 + dj;
+                    if corner || j < 0 || j >= LAMBDA_STEPS as i64 {
+                        continue;
+                    }
+                    let i = (i0 as i64 + di).rem_euclid(THETA_STEPS as i64) as usize;
+                    if let Some(c) = self.get(i, j as usize) {
+                        out.push(std::array::from_fn(|k| lambda * c[k]));
+                    }
+                }
+            }
+            return out;
+        }
         let consistent = found.len() == 4
             && found.iter().all(|(a, _)| {
                 found
@@ -163,21 +182,6 @@ impl SeedTable {
                 .iter()
                 .map(|(_, c)| std::array::from_fn(|k| lambda * c[k])),
         );
-        // Last the ring of cells around them: where the corners' branch
-        // folds, a neighbour's branch often still reaches the goal.
-        for dj in [-1i64, 0, 1, 2] {
-            for di in [-1i64, 0, 1, 2] {
-                let corner = (0..=1).contains(&di) && (0..=1).contains(&dj);
-                let j = j0 as i64 + dj;
-                if corner || j < 0 || j >= LAMBDA_STEPS as i64 {
-                    continue;
-                }
-                let i = (i0 as i64 + di).rem_euclid(THETA_STEPS as i64) as usize;
-                if let Some(c) = self.get(i, j as usize) {
-                    out.push(std::array::from_fn(|k| lambda * c[k]));
-                }
-            }
-        }
         out
     }
 

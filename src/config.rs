@@ -40,7 +40,7 @@ pub enum InputError {
         limit: f64,
     },
     /// The ball radius is not a number in `[MIN_RADIUS, MAX_RADIUS]`.
-    #[error("radius: must be a number in [1e-12, 1e12], got {0:e}")]
+    #[error("radius: must be a number in [1e-12, 1e12], got {0}")]
     Radius(f64),
 }
 

@@ -10,8 +10,16 @@ use plateball::{
 };
 use proptest::prelude::*;
 
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(64)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    // PROPTEST_CASES raises the count for a long fuzzing run.
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     /// The closed-form segment equals RK4 on the quaternion ODE.
     #[test]

@@ -206,6 +206,22 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     if n == 0 {
         return Err(io::Error::other("--n must be at least 1"));
     }
+    // The seed tables are built once per process on the first plan; time
+    // that apart, so that the per-plan figures are what a long-lived
+    // process (a page, a server) sees.
+    let started = Instant::now();
+    let _ = plan(&PlanRequest::new(
+        Configuration::identity(),
+        Configuration::identity(),
+        1.0,
+    ));
+    let warm = plan(&PlanRequest::new(
+        Configuration::identity(),
+        bench_goals(1, seed ^ 0x5EED)[0],
+        1.0,
+    ));
+    let table_build_us = started.elapsed().as_secs_f64() * 1e6;
+    drop(warm);
     let mut times = Vec::with_capacity(n);
     let mut lengths = Vec::with_capacity(n);
     let mut successes = 0usize;
@@ -236,6 +252,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         "p99_us": pct(&times, 0.99),
         "max_us": pct(&times, 1.0),
         "median_path_radii": pct(&lengths, 0.5),
+        "table_build_us": table_build_us,
     });
     println!("{report}");
     Ok(successes == n)

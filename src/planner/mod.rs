@@ -221,7 +221,12 @@ fn validate(request: &PlanRequest) -> Result<(), PlanError> {
     if !(o.tolerance.is_finite() && o.tolerance >= finest && o.tolerance <= 1e-2) {
         return Err(PlanError::BadOption {
             option: "tolerance",
-            message: format!("must be in [{finest:e}, 1e-2] for positions {far:e} radii from the origin, got {:e}", o.tolerance),
+            // Display, not `{:e}`: LowerExp's float code would push the wasm
+            // module over its size budget.
+            message: format!(
+                "must be in [{finest}, 0.01] for positions {far} radii from the origin, got {}",
+                o.tolerance
+            ),
         });
     }
     if !(MIN_ITERATIONS..=10_000).contains(&o.max_iterations) {

@@ -287,6 +287,62 @@ impl ManeuverDoc {
 
     /// Validates into an executable [`Maneuver`].
     pub fn to_maneuver(&self) -> Result<Maneuver, FormatError> {
+        ManeuverInput {
+            format: self.format.clone(),
+            radius: self.radius,
+            start: self.start,
+            goal: self.goal,
+            segments: self
+                .segments
+                .iter()
+                .map(|s| SegmentMotion {
+                    duration: s.duration,
+                    velocity: s.velocity,
+                    turn_rate: s.turn_rate,
+                })
+                .collect(),
+        }
+        .to_maneuver()
+    }
+}
+
+/// What a reader of `plateball-maneuver/1` needs of a segment.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SegmentMotion {
+    /// Duration `T > 0`.
+    pub duration: f64,
+    /// Centre velocity at the segment's start.
+    pub velocity: [f64; 2],
+    /// Turn rate of the velocity, rad per time unit, counter-clockwise.
+    pub turn_rate: f64,
+}
+
+/// What a reader of `plateball-maneuver/1` needs: every other field of
+/// [`ManeuverDoc`] is ignored. Reading only these keeps `sample` in wasm
+/// fast and its module small.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ManeuverInput {
+    /// Must be [`MANEUVER_FORMAT`].
+    pub format: String,
+    /// Ball radius.
+    pub radius: f64,
+    /// Start configuration.
+    pub start: ConfigDoc,
+    /// Goal configuration, if given (`plateball check` needs it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<ConfigDoc>,
+    /// The segments, executed in order.
+    pub segments: Vec<SegmentMotion>,
+}
+
+impl ManeuverInput {
+    /// Parses a maneuver from JSON text (extra fields are ignored).
+    pub fn from_json(text: &str) -> Result<Self, FormatError> {
+        parse(text)
+    }
+
+    /// Validates into an executable [`Maneuver`]; errors name the field.
+    pub fn to_maneuver(&self) -> Result<Maneuver, FormatError> {
         if self.format != MANEUVER_FORMAT {
             return Err(field(
                 "format",

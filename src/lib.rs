@@ -47,8 +47,8 @@ pub use config::{
 };
 pub use flows::{Field, State};
 pub use format::{
-    struct_fields, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, RequestDoc,
-    SegmentDoc, MANEUVER_FORMAT,
+    struct_fields, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, ManeuverInput,
+    RequestDoc, SegmentDoc, SegmentMotion, MANEUVER_FORMAT,
 };
 pub use goals::{bench_goals, random_orientation};
 pub use planner::{

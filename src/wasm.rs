@@ -4,7 +4,7 @@
 //! `Error` carrying the core's message. Nothing here can panic on input:
 //! all fallible steps return `Result`.
 
-use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, RequestDoc};
+use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, ManeuverInput, RequestDoc};
 use crate::planner::plan as plan_core;
 use crate::rolling::Maneuver;
 use serde::Serialize;
@@ -81,6 +81,38 @@ fn check_numbers(value: &JsValue, n: usize, path: &str) -> Result<(), JsError> {
     }
 }
 
+/// Deserialises a request. The shape checks, which name the offending field,
+/// run only when serde fails or the keys are more than the fields it read
+/// (an unknown field): on the fast path they would cost more than the plan.
+fn request_of(request: &JsValue) -> Result<RequestDoc, JsError> {
+    let keys =
+        |v: &JsValue| js_sys::Object::keys(v.unchecked_ref::<js_sys::Object>()).length() as usize;
+    match from_js::<RequestDoc>(request.clone()) {
+        Ok(doc) => {
+            let options = [
+                doc.radius.is_some(),
+                doc.segments.is_some(),
+                doc.planner.is_some(),
+                doc.seed.is_some(),
+                doc.tolerance.is_some(),
+                doc.max_iterations.is_some(),
+                doc.timing.is_some(),
+                doc.id.is_some(),
+            ];
+            let read = 2 + options.iter().filter(|&&b| b).count();
+            let configs = [field_of(request, "start"), field_of(request, "goal")];
+            if keys(request) != read || configs.iter().any(|c| keys(c) != 2) {
+                check_request(request)?;
+            }
+            Ok(doc)
+        }
+        Err(e) => {
+            check_request(request)?;
+            Err(e)
+        }
+    }
+}
+
 /// Shape checks of a plan request, so that errors name their field.
 fn check_request(request: &JsValue) -> Result<(), JsError> {
     check_keys::<RequestDoc>(request, "request")?;
@@ -114,7 +146,7 @@ fn check_request(request: &JsValue) -> Result<(), JsError> {
 }
 
 fn maneuver_of(value: JsValue) -> Result<Maneuver, JsError> {
-    let doc: ManeuverDoc = from_js(value)?;
+    let doc: ManeuverInput = from_js(value)?;
     doc.to_maneuver().map_err(|e| JsError::new(&e.to_string()))
 }
 
@@ -122,8 +154,7 @@ fn maneuver_of(value: JsValue) -> Result<Maneuver, JsError> {
 /// a `plateball-maneuver/1` object.
 #[wasm_bindgen]
 pub fn plan(request: JsValue) -> Result<JsValue, JsError> {
-    check_request(&request)?;
-    let doc: RequestDoc = from_js(request)?;
+    let doc = request_of(&request)?;
     let request = doc.to_request().map_err(|e| JsError::new(&e.to_string()))?;
     let started = performance_now();
     let p = plan_core(&request).map_err(|e| JsError::new(&e.to_string()))?;

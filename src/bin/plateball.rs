@@ -2,8 +2,8 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    bench_goals, integrate_rk4, plan, Configuration, ManeuverDoc, PlanRequest, RequestDoc,
-    DEFAULT_RK4_STEP, DEFAULT_TOLERANCE,
+    bench_goals, integrate_rk4, plan, Configuration, ManeuverDoc, ManeuverInput, PlanRequest,
+    RequestDoc, DEFAULT_RK4_STEP, DEFAULT_TOLERANCE,
 };
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -148,7 +148,7 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
             if let Some(err) = upstream {
                 return Err(format!("input line is an error line: {err}"));
             }
-            let doc = ManeuverDoc::from_json(text).map_err(|e| e.to_string())?;
+            let doc = ManeuverInput::from_json(text).map_err(|e| e.to_string())?;
             let maneuver = doc.to_maneuver().map_err(|e| e.to_string())?;
             let goal: Configuration = doc
                 .goal

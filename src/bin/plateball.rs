@@ -97,24 +97,21 @@ struct CheckLine {
     rotation_error: f64,
 }
 
-fn cmd_plan() -> io::Result<bool> {
-    let input = read_stdin()?;
+/// Handles every record of `input` and writes one line for each: the
+/// handler's JSON and whether it passed, or an error line. Returns whether
+/// every record passed.
+fn each_record(
+    input: &[u8],
+    mut handle: impl FnMut(&str) -> Result<(String, bool), String>,
+) -> io::Result<bool> {
     let mut out = BufWriter::new(io::stdout().lock());
     let mut all_ok = true;
-    for (line, record) in records(&input) {
-        let planned = record.clone().and_then(|text| {
-            let doc = RequestDoc::from_json(text).map_err(|e| e.to_string())?;
-            let request = doc.to_request().map_err(|e| e.to_string())?;
-            let started = Instant::now();
-            let p = plan(&request).map_err(|e| e.to_string())?;
-            let micros = started.elapsed().as_secs_f64() * 1e6;
-            let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
-            m.solve_time_us = Some(micros);
-            Ok(m)
-        });
-        // Serialise the document itself so fields keep the format's order.
-        let text = match planned {
-            Ok(m) => serde_json::to_string(&m),
+    for (line, record) in records(input) {
+        let text = match record.clone().and_then(&mut handle) {
+            Ok((text, ok)) => {
+                all_ok &= ok;
+                text
+            }
             Err(error) => {
                 all_ok = false;
                 let id = record.map(record_id).unwrap_or(Value::Null);
@@ -123,13 +120,27 @@ fn cmd_plan() -> io::Result<bool> {
                     line,
                     id,
                 })
+                .map_err(io::Error::other)?
             }
-        }
-        .map_err(io::Error::other)?;
+        };
         writeln!(out, "{text}")?;
     }
     out.flush()?;
     Ok(all_ok)
+}
+
+fn cmd_plan() -> io::Result<bool> {
+    each_record(&read_stdin()?, |text| {
+        let doc = RequestDoc::from_json(text).map_err(|e| e.to_string())?;
+        let request = doc.to_request().map_err(|e| e.to_string())?;
+        let started = Instant::now();
+        let p = plan(&request).map_err(|e| e.to_string())?;
+        let micros = started.elapsed().as_secs_f64() * 1e6;
+        let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
+        m.solve_time_us = Some(micros);
+        // Serialise the document itself so fields keep the format's order.
+        Ok((serde_json::to_string(&m).map_err(|e| e.to_string())?, true))
+    })
 }
 
 fn cmd_check(path: Option<&str>) -> io::Result<bool> {
@@ -137,55 +148,31 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
         Some(p) if p != "-" => std::fs::read(p)?,
         _ => read_stdin()?,
     };
-    let mut out = BufWriter::new(io::stdout().lock());
-    let mut all_ok = true;
-    for (line, record) in records(&input) {
-        let id = record.as_ref().map(|t| record_id(t)).unwrap_or(Value::Null);
-        let checked = record.and_then(|text| {
-            let upstream = serde_json::from_str::<Value>(text)
-                .ok()
-                .and_then(|v| v.get("error").cloned());
-            if let Some(err) = upstream {
-                return Err(format!("input line is an error line: {err}"));
-            }
-            let doc = ManeuverInput::from_json(text).map_err(|e| e.to_string())?;
-            let maneuver = doc.to_maneuver().map_err(|e| e.to_string())?;
-            let goal: Configuration = doc
-                .goal
-                .ok_or("goal: missing; check needs the maneuver's goal")?
-                .to_configuration("goal")
-                .map_err(|e| e.to_string())?;
-            let end = integrate_rk4(&maneuver, DEFAULT_RK4_STEP);
-            Ok((
-                (end.position - goal.position).norm() / maneuver.radius,
-                end.rotation_distance(&goal),
-            ))
-        });
-        let text = match checked {
-            Ok((position_error, rotation_error)) => {
-                if !(position_error <= DEFAULT_TOLERANCE && rotation_error <= DEFAULT_TOLERANCE) {
-                    all_ok = false;
-                }
-                serde_json::to_string(&CheckLine {
-                    id,
-                    position_error,
-                    rotation_error,
-                })
-            }
-            Err(error) => {
-                all_ok = false;
-                serde_json::to_string(&ErrorLine {
-                    error: &error,
-                    line,
-                    id,
-                })
-            }
+    each_record(&input, |text| {
+        let upstream = serde_json::from_str::<Value>(text)
+            .ok()
+            .and_then(|v| v.get("error").cloned());
+        if let Some(err) = upstream {
+            return Err(format!("input line is an error line: {err}"));
         }
-        .map_err(io::Error::other)?;
-        writeln!(out, "{text}")?;
-    }
-    out.flush()?;
-    Ok(all_ok)
+        let doc = ManeuverInput::from_json(text).map_err(|e| e.to_string())?;
+        let maneuver = doc.to_maneuver().map_err(|e| e.to_string())?;
+        let goal: Configuration = doc
+            .goal
+            .ok_or("goal: missing; check needs the maneuver's goal")?
+            .to_configuration("goal")
+            .map_err(|e| e.to_string())?;
+        let end = integrate_rk4(&maneuver, DEFAULT_RK4_STEP);
+        let position_error = (end.position - goal.position).norm() / maneuver.radius;
+        let rotation_error = end.rotation_distance(&goal);
+        let ok = position_error <= DEFAULT_TOLERANCE && rotation_error <= DEFAULT_TOLERANCE;
+        let line = CheckLine {
+            id: record_id(text),
+            position_error,
+            rotation_error,
+        };
+        Ok((serde_json::to_string(&line).map_err(|e| e.to_string())?, ok))
+    })
 }
 
 fn cmd_bench(args: &[String]) -> io::Result<bool> {

@@ -120,7 +120,7 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
             offer(&mut best, None, c, &effort);
         }
     }
-    if best.is_none() && d > TRANSFER_DISTANCE {
+    if length(&best) > d + REDUCED_EXCESS && d > TRANSFER_DISTANCE {
         // Keep the shortest of the first few transfer plans; stop early once
         // one is within a few radii of the straight distance.
         let mut found = 0;

@@ -177,7 +177,7 @@ pub struct EndErrorDoc {
 /// Which chart the solve ran in.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartDoc {
-    /// How it was chosen (`equator`, `adapted`, `axis`, `none`).
+    /// How it was chosen (`canonical`, `equator`, `adapted`, `axis`, `none`).
     pub name: String,
     /// Body direction of its north pole.
     pub pole: [f64; 3],

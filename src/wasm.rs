@@ -133,6 +133,19 @@ fn check_request(request: &JsValue) -> Result<(), JsError> {
             &format!("{name}.orientation"),
         )?;
     }
+    for (name, kind) in [
+        ("radius", "number"),
+        ("tolerance", "number"),
+        ("planner", "string"),
+        ("timing", "string"),
+    ] {
+        let v = field_of(request, name);
+        let ok =
+            v.is_undefined() || v.is_null() || v.js_typeof().as_string().as_deref() == Some(kind);
+        if !ok {
+            return Err(error(name, &format!("expected a {kind}")));
+        }
+    }
     for name in ["segments", "seed", "max_iterations"] {
         let v = field_of(request, name);
         let whole = v

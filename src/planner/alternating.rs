@@ -16,9 +16,11 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// The chart an alternating solve ran in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChartKind {
-    /// How it was chosen: `"equator"` (start contact on its equator),
-    /// `"adapted"` (start and goal contacts on its equator), `"axis"`
-    /// (the best of the three axis charts) or `"none"` (empty maneuver).
+    /// How it was chosen: `"canonical"` (the reduced plan's chart, in which
+    /// the start after the contact roll is the origin), `"equator"` (start
+    /// contact on its equator), `"adapted"` (start and goal contacts on its
+    /// equator), `"axis"` (the best of the three axis charts) or `"none"`
+    /// (empty maneuver).
     pub name: &'static str,
     /// Body direction of its north pole.
     pub pole: Vector3<f64>,

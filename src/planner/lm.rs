@@ -49,6 +49,12 @@ pub(crate) struct Solution {
 type Buffer = [f64; MAX_UNKNOWNS];
 type Jacobian = [[f64; MAX_UNKNOWNS]; 5];
 
+/// Every residual within `tolerance`; false for NaN (where `amax`, built on
+/// `f64::max`, would ignore it).
+fn converged(f: &Vector5<f64>, tolerance: f64) -> bool {
+    f.iter().all(|x| x.abs() <= tolerance)
+}
+
 /// Angle wrapped to `(−π, π]`.
 pub(crate) fn wrap(a: f64) -> f64 {
     let w = a - TAU * (a / TAU).round();
@@ -117,7 +123,7 @@ impl Problem {
             iterations,
         };
         for it in 0..max_iterations {
-            if f.amax() <= self.tolerance {
+            if converged(&f, self.tolerance) {
                 return Ok(done(&phi, it));
             }
             let slot = it % STALL_WINDOW;
@@ -170,7 +176,7 @@ impl Problem {
                 }
             }
         }
-        if f.amax() <= self.tolerance {
+        if converged(&f, self.tolerance) {
             Ok(done(&phi, max_iterations))
         } else {
             Err(max_iterations)

@@ -2,18 +2,10 @@
 // (or even the element's class) has loaded, seek/play, and composed events.
 
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { configurationError, openPage, startBrowser } from './helpers.mjs';
+import { test } from 'node:test';
+import { configurationError, openPage, useBrowser } from './helpers.mjs';
 
-let browser;
-
-before(async () => {
-  browser = await startBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-});
+const browser = useBrowser();
 
 test('goal set before loading, seek, play, and events seen by the document', { timeout: 60_000 }, async () => {
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}embed.html`);

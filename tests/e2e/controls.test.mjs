@@ -1,19 +1,11 @@
 // The playground's controls by keyboard and touch, and their accessible names.
 
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { configurationError, frames, goalOnScreen, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
+import { test } from 'node:test';
+import { configurationError, frames, goalOnScreen, openPage, playgroundsReady, useBrowser } from './helpers.mjs';
 
 const EL = 'plate-ball-playground';
-let browser;
-
-before(async () => {
-  browser = await startBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-});
+const browser = useBrowser();
 
 async function openPlayground() {
   const opened = await openPage(browser.context, `${browser.baseUrl}index.html`);

@@ -3,18 +3,10 @@
 
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { after, before, test } from 'node:test';
-import { configurationError, nextEvent, OUT, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
+import { test } from 'node:test';
+import { configurationError, nextEvent, OUT, openPage, playgroundsReady, useBrowser } from './helpers.mjs';
 
-let browser;
-
-before(async () => {
-  browser = await startBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-});
+const browser = useBrowser();
 
 test('both embedded playgrounds reach their goals', { timeout: 60_000 }, async () => {
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}examples/course-notes.html`);

@@ -3,18 +3,10 @@
 
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { after, before, test } from 'node:test';
-import { configurationError, OUT, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
+import { test } from 'node:test';
+import { configurationError, OUT, openPage, playgroundsReady, useBrowser } from './helpers.mjs';
 
-let browser;
-
-before(async () => {
-  browser = await startBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-});
+const browser = useBrowser();
 
 test('the hash sets the state and the share button writes it back', { timeout: 60_000 }, async () => {
   const hash = '#goal=1.5,-1,0,1,0,0&planner=alternating&segments=7&controls=full&camera=30,45,14,0.5,-0.5,1';

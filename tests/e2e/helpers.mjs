@@ -4,6 +4,7 @@
 //
 // The wasm must have been built first (scripts/build-wasm.sh → www/pkg/).
 
+import { after, before } from 'node:test';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -53,6 +54,22 @@ export async function startBrowser() {
       fs.rmSync(profile, { recursive: true, force: true });
     },
   };
+}
+
+/**
+ * Registers this test file's hooks: one browser (and server) started before
+ * its tests and closed after them. The returned object is filled in by the
+ * `before` hook with {baseUrl, context, close()}.
+ */
+export function useBrowser() {
+  const browser = {};
+  before(async () => {
+    Object.assign(browser, await startBrowser());
+  });
+  after(async () => {
+    await browser.close?.();
+  });
+  return browser;
 }
 
 /**

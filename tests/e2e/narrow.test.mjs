@@ -3,18 +3,10 @@
 
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { after, before, test } from 'node:test';
-import { frames, OUT, openPage, playgroundsReady, startBrowser } from './helpers.mjs';
+import { test } from 'node:test';
+import { frames, OUT, openPage, playgroundsReady, useBrowser } from './helpers.mjs';
 
-let browser;
-
-before(async () => {
-  browser = await startBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-});
+const browser = useBrowser();
 
 /** Elements (page and shadow roots) whose right edge is beyond the viewport. */
 function overflowing() {

@@ -4,7 +4,7 @@
 
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import {
   configurationError,
   frames,
@@ -14,19 +14,11 @@ import {
   openPage,
   percentile,
   playgroundsReady,
-  startBrowser,
+  useBrowser,
 } from './helpers.mjs';
 
 const EL = 'plate-ball-playground';
-let browser;
-
-before(async () => {
-  browser = await startBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-});
+const browser = useBrowser();
 
 /** Make sure playback is paused, whatever autoplay did. */
 async function pause(page) {

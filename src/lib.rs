@@ -34,8 +34,10 @@ mod config;
 mod flows;
 mod format;
 mod goals;
+mod jet;
 mod planner;
 mod rolling;
+mod surface;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
 
@@ -51,9 +53,14 @@ pub use format::{
     RequestDoc, SegmentDoc, SegmentMotion, MANEUVER_FORMAT,
 };
 pub use goals::{bench_goals, random_orientation};
+pub use jet::Real;
 pub use planner::{
     plan, ChartKind, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
     DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_POSITION_RADII,
     MIN_ITERATIONS, MIN_TOLERANCE,
 };
 pub use rolling::{sinc, sinc_prime, Maneuver, RollingState, Segment};
+pub use surface::{
+    Meridian, Shape, ShapeError, Surface, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
+    MIN_RELATIVE_CURVATURE,
+};

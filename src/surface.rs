@@ -893,7 +893,7 @@ mod tests {
         for shape in shapes() {
             let s = Surface::new(&shape).unwrap();
             let speed = |v: f64| s.meridian(v).speed();
-            for (a, b) in [(-1.2, 0.7), (0.1, 0.1001), (-1.5707, 1.5707), (0.3, 4.0)] {
+            for (a, b) in [(-1.2, 0.7), (0.1, 0.1001), (-FRAC_PI_2, FRAC_PI_2), (0.3, 4.0)] {
                 // Reference: many panels, broken at every multiple of π/24
                 // (the spline knots of the test profile), where L′ kinks.
                 let mut cuts = vec![a, b];

@@ -4,7 +4,8 @@
 //! the planner, so it catches errors in either.
 
 use crate::config::Configuration;
-use crate::rolling::Maneuver;
+use crate::rolling::{Maneuver, Segment};
+use crate::surface::Surface;
 use nalgebra::{Quaternion, UnitQuaternion, Vector2};
 
 /// Default RK4 step, in radians of ball rotation.
@@ -76,14 +77,116 @@ impl Kahan {
     }
 }
 
+/// The end of a body maneuver by RK4 of rigid-body rolling: the state is
+/// the orientation quaternion and the body origin `c`; at each stage the
+/// contact is found from `R` (inverse Gauss map), `ω = e_z × K_w ṗ(t)` and
+/// `ċ = ω × (c − p)` (the contact point has zero velocity). None of the
+/// chart flows is used. `step` bounds the body rotation per step (rad).
+pub fn integrate_body_rk4(
+    surface: &Surface,
+    start: &Configuration,
+    segments: &[Segment],
+    step: f64,
+) -> Configuration {
+    let mut state = body_step::State::new(surface, start);
+    for s in segments {
+        let turning = s.velocity.norm() * s.duration * surface.max_curvature()
+            + (s.turn_rate * s.duration).abs();
+        let n = ((turning / step).ceil() as usize).clamp(1, 50_000_000);
+        let h = s.duration / n as f64;
+        for i in 0..n {
+            state = body_step::rk4(surface, &state, s, i as f64 * h, h);
+        }
+    }
+    state.configuration(surface)
+}
+
+/// One RK4 step of rigid-body rolling of a body of revolution.
+pub(crate) mod body_step {
+    use crate::config::Configuration;
+    use crate::rolling::Segment;
+    use crate::surface::Surface;
+    use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3};
+
+    /// Orientation (unnormalised between steps) and body origin.
+    #[derive(Debug, Clone, Copy)]
+    pub struct State {
+        q: Quaternion<f64>,
+        c: Vector3<f64>,
+    }
+
+    fn matrix(q: &Quaternion<f64>) -> Matrix3<f64> {
+        *UnitQuaternion::new_normalize(*q).to_rotation_matrix().matrix()
+    }
+
+    impl State {
+        /// The state of a configuration (`position` = contact point).
+        pub fn new(surface: &Surface, c: &Configuration) -> Self {
+            let r = *c.orientation.to_rotation_matrix().matrix();
+            let (u, v, _) = surface.chart_of(&r);
+            let p = Vector3::new(c.position.x, c.position.y, 0.0);
+            Self {
+                q: *c.orientation.quaternion(),
+                c: p - r * surface.point(u, v),
+            }
+        }
+
+        /// Back to a configuration: the contact point from the pose.
+        pub fn configuration(&self, surface: &Surface) -> Configuration {
+            let r = matrix(&self.q);
+            let (u, v, _) = surface.chart_of(&r);
+            let p = self.c + r * surface.point(u, v);
+            Configuration {
+                position: Vector2::new(p.x, p.y),
+                orientation: UnitQuaternion::new_normalize(self.q),
+            }
+        }
+    }
+
+    fn derivative(surface: &Surface, s: &State, pdot: Vector2<f64>) -> State {
+        let r = matrix(&s.q);
+        let (u, v, psi) = surface.chart_of(&r);
+        let omega = surface.angular_velocity(v, psi, pdot);
+        let p = s.c + r * surface.point(u, v);
+        State {
+            q: Quaternion::new(0.0, omega.x, omega.y, omega.z) * s.q * 0.5,
+            c: omega.cross(&(s.c - p)),
+        }
+    }
+
+    /// One classical RK4 step of length `h` at segment time `t`.
+    pub fn rk4(surface: &Surface, s: &State, seg: &Segment, t: f64, h: f64) -> State {
+        let vel = |t: f64| {
+            let (sn, cs) = (seg.turn_rate * t).sin_cos();
+            Vector2::new(
+                cs * seg.velocity.x - sn * seg.velocity.y,
+                sn * seg.velocity.x + cs * seg.velocity.y,
+            )
+        };
+        let at = |base: &State, k: &State, f: f64| State {
+            q: base.q + k.q * f,
+            c: base.c + k.c * f,
+        };
+        let k1 = derivative(surface, s, vel(t));
+        let k2 = derivative(surface, &at(s, &k1, h / 2.0), vel(t + h / 2.0));
+        let k3 = derivative(surface, &at(s, &k2, h / 2.0), vel(t + h / 2.0));
+        let k4 = derivative(surface, &at(s, &k3, h), vel(t + h));
+        let q = s.q + (k1.q + k2.q * 2.0 + k3.q * 2.0 + k4.q) * (h / 6.0);
+        State {
+            q: q.normalize(),
+            c: s.c + (k1.c + k2.c * 2.0 + k3.c * 2.0 + k4.c) * (h / 6.0),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rolling::Segment;
 
     #[test]
     fn rk4_agrees_with_closed_form_on_an_arc() {
         let m = Maneuver {
+            body: None,
             radius: 0.8,
             start: Configuration::identity(),
             segments: vec![Segment {
@@ -107,6 +210,7 @@ mod tests {
             ..Configuration::identity()
         };
         let m = Maneuver {
+            body: None,
             radius: 1.0,
             start,
             segments: vec![

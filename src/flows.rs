@@ -13,7 +13,9 @@
 //! Both flows are exact for every amplitude, across the poles too (C08, C10).
 
 use crate::rolling::{sinc, sinc_prime};
+use crate::surface::Surface;
 use nalgebra::Vector2;
+use std::sync::Arc;
 
 /// A chart state `(u, v, ψ, x, y)`, positions in radii.
 pub type State = [f64; 5];
@@ -166,6 +168,184 @@ impl Field {
     }
 }
 
+/// Which triangular system a chart solve runs on: the unit sphere of paper
+/// eq. 12 (the planner scales positions by `1/r`), or a surface of
+/// revolution in world units (MATH.md §6). Both have the same chart
+/// `(u, v, ψ, x, y)`, with `(x, y)` the contact point.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Dynamics {
+    /// Paper eqs. 12–14 with `r = 1` (the sphere's fast path).
+    UnitSphere,
+    /// `g₁ = (1, 0, τ, ρ cos ψ, −ρ sin ψ)`, `g₂ = (0, 1, 0, −L sin ψ, −L cos ψ)`.
+    Body(Arc<Surface>),
+}
+
+/// Amplitudes carried by a Jacobian buffer (see `planner::lm`).
+pub(crate) const JACOBIAN_COLUMNS: usize = 9;
+
+impl Dynamics {
+    /// The field's value at `q`.
+    pub fn at(&self, field: Field, q: &State) -> State {
+        match self {
+            Dynamics::UnitSphere => field.at(q),
+            Dynamics::Body(s) => {
+                let m = s.meridian(q[V]);
+                let (sp, cp) = q[PSI].sin_cos();
+                match field {
+                    Field::G1 => [1.0, 0.0, m.tau(), m.rho[0] * cp, -m.rho[0] * sp],
+                    Field::G2 => {
+                        let l = m.speed();
+                        [0.0, 1.0, 0.0, -l * sp, -l * cp]
+                    }
+                }
+            }
+        }
+    }
+
+    /// The exact flow (MATH.md §6, "Flows"): `g₁` at constant `v` in sinc
+    /// form, `g₂` a straight line as long as the meridian arc.
+    pub fn flow(&self, field: Field, q: &State, phi: f64) -> State {
+        match self {
+            Dynamics::UnitSphere => field.flow(q, phi),
+            Dynamics::Body(s) => match field {
+                Field::G1 => {
+                    let m = s.meridian(q[V]);
+                    let tau = m.tau();
+                    let sigma = 0.5 * tau * phi;
+                    let chord = m.rho[0] * phi * sinc(sigma);
+                    let (sm, cm) = (q[PSI] + sigma).sin_cos();
+                    [
+                        q[U] + phi,
+                        q[V],
+                        q[PSI] + tau * phi,
+                        q[X] + chord * cm,
+                        q[Y] - chord * sm,
+                    ]
+                }
+                Field::G2 => {
+                    let len = s.meridian_length(q[V], q[V] + phi);
+                    let (sp, cp) = q[PSI].sin_cos();
+                    [q[U], q[V] + phi, q[PSI], q[X] - len * sp, q[Y] - len * cp]
+                }
+            },
+        }
+    }
+
+    /// [`Field::flow_with_jacobian`] for either system. For a body, `D_qΦ`
+    /// of `g₁` adds the `v`-derivatives through `ρ′` and `τ′ = −k`, and
+    /// that of `g₂` the `v`-derivative of the arc length, `L(v₁) − L(v₀)`.
+    pub fn flow_with_jacobian(
+        &self,
+        field: Field,
+        q: &State,
+        phi: f64,
+        jac: &mut [[f64; JACOBIAN_COLUMNS]; 5],
+        col: usize,
+    ) -> State {
+        let s = match self {
+            Dynamics::UnitSphere => return field.flow_with_jacobian(q, phi, jac, col),
+            Dynamics::Body(s) => s,
+        };
+        let m = s.meridian(q[V]);
+        let (next, g) = match field {
+            Field::G1 => {
+                let (rho, drho) = (m.rho[0], m.rho[1]);
+                let (tau, dtau) = (m.tau(), -m.k());
+                let sigma = 0.5 * tau * phi;
+                let dsigma = 0.5 * dtau * phi;
+                let (e, de) = (sinc(sigma), sinc_prime(sigma));
+                let (sm, cm) = (q[PSI] + sigma).sin_cos();
+                let chord = rho * phi * e;
+                let (dx, dy) = (chord * cm, -chord * sm);
+                let psi = q[PSI] + tau * phi;
+                let next = [q[U] + phi, q[V], psi, q[X] + dx, q[Y] + dy];
+                let dpsi_dv = phi * dtau;
+                let dx_dv = phi * (drho * e * cm + rho * dsigma * (de * cm - e * sm));
+                let dy_dv = -phi * (drho * e * sm + rho * dsigma * (de * sm + e * cm));
+                let [_, rv, rp, rx, ry] = jac;
+                for (((jv, jp), jx), jy) in rv
+                    .iter()
+                    .zip(rp.iter_mut())
+                    .zip(rx.iter_mut())
+                    .zip(ry.iter_mut())
+                {
+                    let old_p = *jp;
+                    *jp += dpsi_dv * jv;
+                    *jx += dy * old_p + dx_dv * jv;
+                    *jy += -dx * old_p + dy_dv * jv;
+                }
+                let (sp, cp) = psi.sin_cos();
+                (next, [1.0, 0.0, tau, rho * cp, -rho * sp])
+            }
+            Field::G2 => {
+                let len = s.meridian_length(q[V], q[V] + phi);
+                let (l0, l1) = (m.speed(), s.meridian(q[V] + phi).speed());
+                let (sp, cp) = q[PSI].sin_cos();
+                let next = [q[U], q[V] + phi, q[PSI], q[X] - len * sp, q[Y] - len * cp];
+                let dl = l1 - l0;
+                let [_, rv, rp, rx, ry] = jac;
+                for (((jv, jp), jx), jy) in rv
+                    .iter()
+                    .zip(rp.iter())
+                    .zip(rx.iter_mut())
+                    .zip(ry.iter_mut())
+                {
+                    *jx += -len * cp * jp - dl * sp * jv;
+                    *jy += len * sp * jp - dl * cp * jv;
+                }
+                (next, [0.0, 1.0, 0.0, -l1 * sp, -l1 * cp])
+            }
+        };
+        for (row, gi) in jac.iter_mut().zip(g) {
+            row[col] = gi;
+        }
+        next
+    }
+
+    /// Path length of the contact point (world units for a body, radii for
+    /// the unit sphere) of this flow from `q` with amplitude `φ`.
+    pub fn length(&self, field: Field, q: &State, phi: f64) -> f64 {
+        match self {
+            Dynamics::UnitSphere => field.length(q, phi),
+            Dynamics::Body(s) => match field {
+                Field::G1 => (s.meridian(q[V]).rho[0] * phi).abs(),
+                Field::G2 => s.meridian_length(q[V], q[V] + phi).abs(),
+            },
+        }
+    }
+
+    /// The world segment of this flow from `q` over duration `T`: initial
+    /// contact velocity and turn rate, at constant speed (rolling is
+    /// rate-independent, so `g₂` is re-timed to constant speed). For the
+    /// unit sphere, velocities are scaled by `r`.
+    pub fn segment(
+        &self,
+        field: Field,
+        q: &State,
+        phi: f64,
+        duration: f64,
+        r: f64,
+    ) -> (Vector2<f64>, f64) {
+        match self {
+            Dynamics::UnitSphere => field.segment(q, phi, duration, r),
+            Dynamics::Body(s) => {
+                let delta = phi / duration;
+                let (sp, cp) = q[PSI].sin_cos();
+                match field {
+                    Field::G1 => {
+                        let m = s.meridian(q[V]);
+                        (Vector2::new(cp, -sp) * (m.rho[0] * delta), -m.tau() * delta)
+                    }
+                    Field::G2 => {
+                        let speed = s.meridian_length(q[V], q[V] + phi) / duration;
+                        (Vector2::new(-sp, -cp) * speed, 0.0)
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,5 +405,95 @@ mod tests {
             assert!((a[k] - b[k]).abs() < 1e-8);
         }
         assert!((a[X] - 1.5 * 0.3f64.cos()).abs() < 1e-15);
+    }
+
+    fn body_run(d: &Dynamics, first: Field, q0: &State, phi: &[f64]) -> (State, [[f64; 9]; 5]) {
+        let mut jac = [[0.0; 9]; 5];
+        let mut q = *q0;
+        for (i, &p) in phi.iter().enumerate() {
+            q = d.flow_with_jacobian(Field::alternating(first, i), &q, p, &mut jac, i);
+        }
+        (q, jac)
+    }
+
+    fn bodies() -> Vec<Dynamics> {
+        use crate::surface::Shape;
+        [
+            Shape::Spheroid {
+                equatorial: 1.0,
+                polar: 2.0,
+            },
+            Shape::Egg {
+                equatorial: 1.0,
+                polar: 1.2,
+                taper: 0.25,
+            },
+            Shape::Profile {
+                radii: vec![0.9, 1.0, 1.15, 1.2, 1.1, 1.0],
+            },
+        ]
+        .iter()
+        .map(|s| Dynamics::Body(Arc::new(Surface::new(s).unwrap())))
+        .collect()
+    }
+
+    #[test]
+    fn body_jacobian_matches_central_differences() {
+        let q0 = [0.3, -0.4, 1.1, 0.2, -0.7];
+        let phi = [0.7, -1.3, 2.2, 0.4, -0.9, 1e-4, 0.5];
+        for d in bodies() {
+            let (_, jac) = body_run(&d, Field::G2, &q0, &phi);
+            let h = 1e-6;
+            for i in 0..7 {
+                let (mut p, mut m) = (phi, phi);
+                p[i] += h;
+                m[i] -= h;
+                let (qp, _) = body_run(&d, Field::G2, &q0, &p);
+                let (qm, _) = body_run(&d, Field::G2, &q0, &m);
+                for k in 0..5 {
+                    let fd = (qp[k] - qm[k]) / (2.0 * h);
+                    assert!(
+                        (fd - jac[k][i]).abs() < 1e-7,
+                        "d q{k}/d phi{i}: {fd} vs {}",
+                        jac[k][i]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn sphere_as_a_surface_agrees_with_the_fast_path() {
+        // The sphere's special path (paper eq. 12–14, r = 1) and the general
+        // surface-of-revolution flows must be the same system.
+        let sphere = Dynamics::Body(Arc::new(Surface::sphere(1.0).unwrap()));
+        let q0 = [0.3, -0.4, 1.1, 0.2, -0.7];
+        let phi = [0.7, -1.3, 2.2, 0.4, -0.9, 3.5, 0.5];
+        for first in [Field::G1, Field::G2] {
+            let (a, ja) = body_run(&sphere, first, &q0, &phi);
+            let (b, jb) = body_run(&Dynamics::UnitSphere, first, &q0, &phi);
+            for k in 0..5 {
+                assert!((a[k] - b[k]).abs() < 1e-13, "{k}: {} vs {}", a[k], b[k]);
+                for i in 0..7 {
+                    assert!((ja[k][i] - jb[k][i]).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn body_flow_matches_its_field() {
+        // ∂_φ Φ(q, φ) = g(Φ(q, φ)): the flows integrate their own fields.
+        for d in bodies() {
+            let q = [0.3, -0.4, 1.1, 0.2, -0.7];
+            for field in [Field::G1, Field::G2] {
+                let h = 1e-6;
+                let (p, m) = (d.flow(field, &q, 0.8 + h), d.flow(field, &q, 0.8 - h));
+                let g = d.at(field, &d.flow(field, &q, 0.8));
+                for k in 0..5 {
+                    assert!(((p[k] - m[k]) / (2.0 * h) - g[k]).abs() < 1e-8);
+                }
+            }
+        }
     }
 }

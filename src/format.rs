@@ -380,6 +380,7 @@ impl ManeuverInput {
             })
             .collect::<Result<_, _>>()?;
         Ok(Maneuver {
+            body: None,
             radius,
             start,
             segments,

@@ -29,6 +29,7 @@
 //! ```
 
 mod chart;
+mod body;
 mod check;
 mod config;
 mod flows;
@@ -42,7 +43,8 @@ mod surface;
 mod wasm;
 
 pub use chart::{axis_charts, contact_of, pair_chart, Chart, ChartPoint};
-pub use check::{integrate_rk4, DEFAULT_RK4_STEP};
+pub use body::BodyPose;
+pub use check::{integrate_body_rk4, integrate_rk4, DEFAULT_RK4_STEP};
 pub use config::{
     unit_quaternion, validate_radius, Configuration, InputError, MAX_RADIUS, MIN_RADIUS,
     QUATERNION_NORM_TOLERANCE,

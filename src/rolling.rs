@@ -11,7 +11,9 @@
 //! the world frame, which is how every plan is accepted.
 
 use crate::config::Configuration;
+use crate::surface::Surface;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
+use std::sync::Arc;
 
 /// One constant-input piece of a maneuver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,8 +84,13 @@ pub struct RollingState {
     /// Contact point on the ball, body coordinates (`|contact| = r`).
     pub contact: Vector3<f64>,
     /// Upper plate's reference point: it starts above the start centre and
-    /// moves twice as far as the centre (MATH.md §1).
+    /// moves twice as far as the centre (MATH.md §1); for a body, its
+    /// displacement integrates the velocity of the upper contact point.
     pub plate: Vector2<f64>,
+    /// World position of the body origin (the ball's centre `(x, y, r)`).
+    pub centre: Vector3<f64>,
+    /// Height of the upper plate (`2r` for the ball).
+    pub plate_height: f64,
 }
 
 /// A start configuration plus segments executed one after another.
@@ -95,6 +102,9 @@ pub struct Maneuver {
     pub start: Configuration,
     /// The constant-input segments, in order.
     pub segments: Vec<Segment>,
+    /// A non-round body (`None`: the ball of `radius`). Segments then give
+    /// the contact point's motion and `radius` is the body's length unit.
+    pub body: Option<Arc<Surface>>,
 }
 
 impl Maneuver {
@@ -108,9 +118,29 @@ impl Maneuver {
         self.segments.iter().fold(0.0, |acc, s| acc + s.length())
     }
 
-    /// Upper-plate travel: twice the centre's path (MATH.md §1).
+    /// Upper-plate travel: twice the centre's path for the ball (MATH.md
+    /// §1); for a body, the integral of the upper contact's speed.
     pub fn plate_travel(&self) -> f64 {
-        2.0 * self.path_length()
+        match &self.body {
+            None => 2.0 * self.path_length(),
+            Some(b) => {
+                let mut c = self.start;
+                let mut total = 0.0;
+                for s in &self.segments {
+                    total += crate::body::plate_displacement(b, &c, s, s.duration).1;
+                    c = self.advance(s, &c, s.duration);
+                }
+                total
+            }
+        }
+    }
+
+    /// Executes `s` for time `t` from `c`.
+    fn advance(&self, s: &Segment, c: &Configuration, t: f64) -> Configuration {
+        match &self.body {
+            None => s.advance(c, self.radius, t),
+            Some(b) => crate::body::advance(b, c, s, t),
+        }
     }
 
     /// Configurations at the start of each segment, plus the final one.
@@ -119,7 +149,7 @@ impl Maneuver {
         let mut c = self.start;
         out.push(c);
         for s in &self.segments {
-            c = s.advance(&c, self.radius, s.duration);
+            c = self.advance(s, &c, s.duration);
             out.push(c);
         }
         out
@@ -129,7 +159,7 @@ impl Maneuver {
     pub fn end(&self) -> Configuration {
         self.segments
             .iter()
-            .fold(self.start, |c, s| s.advance(&c, self.radius, s.duration))
+            .fold(self.start, |c, s| self.advance(s, &c, s.duration))
     }
 
     /// The state at maneuver time `t`, clamped to `[0, duration]`.
@@ -137,16 +167,20 @@ impl Maneuver {
         let t = if t.is_nan() { 0.0 } else { t.max(0.0) };
         let mut c = self.start;
         let mut t0 = 0.0;
+        let mut plate = Vector2::zeros();
         let last = self.segments.len().saturating_sub(1);
         for (i, s) in self.segments.iter().enumerate() {
             if t <= t0 + s.duration || i == last {
                 let local = (t - t0).min(s.duration);
-                return self.state(t0 + local, i, s.advance(&c, self.radius, local));
+                let end = self.advance(s, &c, local);
+                plate += self.plate_step(s, &c, local);
+                return self.state(t0 + local, i, end, plate);
             }
-            c = s.advance(&c, self.radius, s.duration);
+            plate += self.plate_step(s, &c, s.duration);
+            c = self.advance(s, &c, s.duration);
             t0 += s.duration;
         }
-        self.state(0.0, 0, c)
+        self.state(0.0, 0, c, plate)
     }
 
     /// `per_segment + 1` evenly spaced states in each segment (end points
@@ -157,27 +191,78 @@ impl Maneuver {
         let mut out = Vec::with_capacity(self.segments.len() * (n + 1) + 1);
         let mut c = self.start;
         let mut t0 = 0.0;
+        let mut plate = Vector2::zeros();
         if self.segments.is_empty() {
-            out.push(self.state(0.0, 0, c));
+            out.push(self.state(0.0, 0, c, plate));
         }
         for (i, s) in self.segments.iter().enumerate() {
+            let mut last = (0.0, c);
             for j in 0..=n {
                 let local = s.duration * j as f64 / n as f64;
-                out.push(self.state(t0 + local, i, s.advance(&c, self.radius, local)));
+                let here = self.advance(s, &c, local);
+                if self.body.is_some() && j > 0 {
+                    // The upper plate's displacement, piece by piece.
+                    let rest = Segment {
+                        velocity: nalgebra::Rotation2::new(s.turn_rate * last.0) * s.velocity,
+                        ..*s
+                    };
+                    plate += self.plate_step(&rest, &last.1, local - last.0);
+                }
+                out.push(self.state(t0 + local, i, here, plate));
+                last = (local, here);
             }
-            c = s.advance(&c, self.radius, s.duration);
+            if self.body.is_none() {
+                plate = Vector2::zeros();
+            }
+            c = self.advance(s, &c, s.duration);
             t0 += s.duration;
         }
         out
     }
 
-    fn state(&self, time: f64, segment: usize, configuration: Configuration) -> RollingState {
-        RollingState {
-            time,
-            segment,
-            configuration,
-            contact: configuration.contact_direction() * self.radius,
-            plate: self.start.position + 2.0 * (configuration.position - self.start.position),
+    /// Upper-plate displacement over the first `t` of `s` from `c` (bodies
+    /// only; the ball's plate follows from its centre).
+    fn plate_step(&self, s: &Segment, c: &Configuration, t: f64) -> Vector2<f64> {
+        match &self.body {
+            None => Vector2::zeros(),
+            Some(b) => crate::body::plate_displacement(b, c, s, t).0,
+        }
+    }
+
+    fn state(
+        &self,
+        time: f64,
+        segment: usize,
+        configuration: Configuration,
+        plate: Vector2<f64>,
+    ) -> RollingState {
+        match &self.body {
+            None => RollingState {
+                time,
+                segment,
+                configuration,
+                contact: configuration.contact_direction() * self.radius,
+                plate: self.start.position + 2.0 * (configuration.position - self.start.position),
+                centre: Vector3::new(
+                    configuration.position.x,
+                    configuration.position.y,
+                    self.radius,
+                ),
+                plate_height: 2.0 * self.radius,
+            },
+            Some(b) => {
+                let pose = b.pose(&configuration);
+                let top0 = b.pose(&self.start).top_world;
+                RollingState {
+                    time,
+                    segment,
+                    configuration,
+                    contact: pose.contact,
+                    plate: Vector2::new(top0.x, top0.y) + plate,
+                    centre: pose.centre,
+                    plate_height: pose.top_world.z,
+                }
+            }
         }
     }
 }
@@ -192,6 +277,7 @@ mod tests {
         let m = Maneuver {
             radius: 0.7,
             start: Configuration::identity(),
+            body: None,
             segments: vec![Segment {
                 duration: 2.0,
                 velocity: Vector2::new(0.7 * std::f64::consts::PI, 0.0),
@@ -226,6 +312,7 @@ mod tests {
         let m = Maneuver {
             radius: 1.0,
             start: Configuration::identity(),
+            body: None,
             segments: vec![
                 Segment {
                     duration: 1.0,

@@ -545,6 +545,19 @@ impl Surface {
         self.meridian_length(a, b)
     }
 
+    /// Largest principal curvature over the body (bounds the rotation rate
+    /// per unit contact speed).
+    pub fn max_curvature(&self) -> f64 {
+        let (a, b) = self.parameter_range();
+        (0..=256)
+            .map(|i| {
+                let v = a + (b - a) * (i as f64 + 0.5) / 257.0;
+                let m = self.meridian(v);
+                m.kappa().abs().max((m.h[1] / (m.rho[0] * m.speed())).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// The latitude of the widest circle (`ρ′ = 0`, where `g₁` runs straight).
     pub fn equator(&self) -> f64 {
         match self.profile {
@@ -692,7 +705,8 @@ struct ArcTable {
     half: f64,
 }
 
-const GL16: [(f64, f64); 8] = [
+/// Nodes `±x` and weights of 16-point Gauss–Legendre on `[−1, 1]`.
+pub(crate) const GL16: [(f64, f64); 8] = [
     (0.095_012_509_837_637_44, 0.189_450_610_455_068_5),
     (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
     (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
@@ -893,7 +907,12 @@ mod tests {
         for shape in shapes() {
             let s = Surface::new(&shape).unwrap();
             let speed = |v: f64| s.meridian(v).speed();
-            for (a, b) in [(-1.2, 0.7), (0.1, 0.1001), (-FRAC_PI_2, FRAC_PI_2), (0.3, 4.0)] {
+            for (a, b) in [
+                (-1.2, 0.7),
+                (0.1, 0.1001),
+                (-FRAC_PI_2, FRAC_PI_2),
+                (0.3, 4.0),
+            ] {
                 // Reference: many panels, broken at every multiple of π/24
                 // (the spline knots of the test profile), where L′ kinks.
                 let mut cuts = vec![a, b];

@@ -23,6 +23,7 @@ fn chart_maneuver(chart: &Chart, first: Field, phis: &[f64], r: f64) -> Maneuver
         q = field.flow(&q, phi);
     }
     Maneuver {
+        body: None,
         radius: r,
         start,
         segments,
@@ -70,6 +71,7 @@ fn circle_of_radius_sqrt3_returns_the_identity() {
         let duration = TAU / omega;
         // Start on the circle at angle 0 (centre at O + a e_x): v = aΩ e_y.
         let m = Maneuver {
+            body: None,
             radius: r,
             start: Configuration::identity(),
             segments: vec![Segment {
@@ -106,6 +108,7 @@ fn chart_point_equivalence_survives_execution() {
     let q = [p.u, p.v, p.psi, 0.0, 0.0];
     let (velocity, turn_rate) = Field::G2.segment(&q, 1.0, 1.0, 1.0);
     let m = Maneuver {
+        body: None,
         radius: 1.0,
         start,
         segments: vec![Segment {

@@ -576,6 +576,7 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
     ));
     Some(Based {
         problem: Problem {
+            dynamics: crate::flows::Dynamics::UnitSphere,
             first: Field::G1,
             q0,
             target,
@@ -738,6 +739,7 @@ fn finish(
     // A transfer that precedes a g₁ at the same heading could merge; kept
     // apart so the alternating part stays 2k+1 segments.
     let maneuver = Maneuver {
+        body: None,
         radius: r,
         start: request.start,
         segments,
@@ -768,6 +770,7 @@ fn finish(
 fn empty_plan(request: &PlanRequest) -> Plan {
     Plan {
         maneuver: Maneuver {
+            body: None,
             radius: request.radius,
             start: request.start,
             segments: vec![],
@@ -815,6 +818,7 @@ mod tests {
             let phi: [f64; 5] = std::array::from_fn(|_| 3.0 * (2.0 * rng.next_f64() - 1.0));
             let q0 = [0.3, 0.2, 0.1, 0.0, 0.0];
             let mut p = Problem {
+                dynamics: crate::flows::Dynamics::UnitSphere,
                 first: Field::G1,
                 q0,
                 target: q0,

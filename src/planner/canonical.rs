@@ -86,6 +86,7 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
         l.powi(-3),
     ));
     Problem {
+        dynamics: crate::flows::Dynamics::UnitSphere,
         first: Field::G1,
         q0: [0.0; 5],
         target: [0.0, 0.0, -beta, rho * skew.cos(), rho * skew.sin()],

@@ -6,7 +6,7 @@
 //! 7 or 9 unknowns (only a 5×5 system is ever solved). Steps are capped so
 //! that a seed does not jump to a far solution family.
 
-use crate::flows::{Field, State, PSI, U};
+use crate::flows::{Dynamics, Field, State, PSI, U};
 use nalgebra::{Matrix5, Vector5};
 use std::f64::consts::{PI, TAU};
 
@@ -18,6 +18,8 @@ const STALL_RATIO: f64 = 0.6;
 /// One alternating-flow boundary-value problem in a chart.
 #[derive(Debug, Clone)]
 pub(crate) struct Problem {
+    /// The triangular system (unit sphere or a body).
+    pub dynamics: Dynamics,
     /// Field of the first segment; the others alternate.
     pub first: Field,
     /// Start state (chart coordinates, positions in radii).
@@ -33,7 +35,7 @@ pub(crate) struct Problem {
 }
 
 /// Most unknowns of a solve (nine alternating segments).
-pub(crate) const MAX_UNKNOWNS: usize = 9;
+pub(crate) const MAX_UNKNOWNS: usize = crate::flows::JACOBIAN_COLUMNS;
 
 /// A converged solution.
 #[derive(Debug, Clone)]
@@ -71,7 +73,8 @@ impl Problem {
         let mut out = Vec::with_capacity(phi.len() + 1);
         out.push(self.q0);
         for (i, &p) in phi.iter().enumerate() {
-            let q = Field::alternating(self.first, i).flow(out.last().expect("non-empty"), p);
+            let field = Field::alternating(self.first, i);
+            let q = self.dynamics.flow(field, out.last().expect("non-empty"), p);
             out.push(q);
         }
         out
@@ -82,7 +85,10 @@ impl Problem {
         let knots = self.knots(phi);
         phi.iter()
             .enumerate()
-            .map(|(i, &p)| Field::alternating(self.first, i).length(&knots[i], p))
+            .map(|(i, &p)| {
+                self.dynamics
+                    .length(Field::alternating(self.first, i), &knots[i], p)
+            })
             .sum()
     }
 
@@ -99,7 +105,8 @@ impl Problem {
         let mut jac = [[0.0; MAX_UNKNOWNS]; 5];
         let mut q = self.q0;
         for (i, &p) in phi[..n].iter().enumerate() {
-            q = Field::alternating(self.first, i).flow_with_jacobian(&q, p, &mut jac, i);
+            let field = Field::alternating(self.first, i);
+            q = self.dynamics.flow_with_jacobian(field, &q, p, &mut jac, i);
         }
         (self.residual(&q), jac)
     }

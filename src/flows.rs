@@ -185,6 +185,7 @@ pub(crate) const JACOBIAN_COLUMNS: usize = 9;
 
 impl Dynamics {
     /// The field's value at `q`.
+    #[cfg(test)]
     pub fn at(&self, field: Field, q: &State) -> State {
         match self {
             Dynamics::UnitSphere => field.at(q),

@@ -8,6 +8,7 @@ use crate::config::{validate_radius, Configuration, InputError};
 use crate::flows::Field;
 use crate::planner::{Plan, PlanOptions, PlanRequest, PlannerKind, Timing};
 use crate::rolling::{Maneuver, Segment};
+use crate::surface::Shape;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -26,6 +27,9 @@ pub enum FormatError {
     /// A number is invalid (non-finite, bad quaternion norm, bad radius).
     #[error(transparent)]
     Input(#[from] InputError),
+    /// The shape is invalid or cannot be planned for.
+    #[error(transparent)]
+    Shape(#[from] crate::surface::ShapeError),
     /// A field has a value outside what it may hold; `field` names it.
     #[error("{field}: {message}")]
     Field {
@@ -73,6 +77,10 @@ pub struct RequestDoc {
     /// Ball radius (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
+    /// The rolling body (default: the ball of `radius`). For a non-round
+    /// body, positions are the contact point on the lower plate.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Shape>,
     /// Alternating segments: 5, 7 or 9 (default: the planner chooses).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub segments: Option<u64>,
@@ -104,7 +112,23 @@ impl RequestDoc {
 
     /// Validates into a [`PlanRequest`].
     pub fn to_request(&self) -> Result<PlanRequest, FormatError> {
-        let radius = validate_radius(self.radius.unwrap_or(1.0))?;
+        let radius = match (&self.shape, self.radius) {
+            (Some(Shape::Sphere { radius: r }), Some(given)) if *r != given => {
+                return Err(field(
+                    "radius",
+                    format!("{given} disagrees with shape.radius {r}; give one of them"),
+                ))
+            }
+            (Some(Shape::Sphere { radius: r }), _) => validate_radius(*r)?,
+            (Some(_), Some(_)) => {
+                return Err(field(
+                    "radius",
+                    "only for the ball: a non-round body takes its dimensions from shape".into(),
+                ))
+            }
+            (Some(_), None) => 1.0,
+            (None, r) => validate_radius(r.unwrap_or(1.0))?,
+        };
         let mut options = PlanOptions::default();
         if let Some(n) = self.segments {
             options.segments = Some(n.min(usize::MAX as u64) as usize);
@@ -142,6 +166,7 @@ impl RequestDoc {
             start: self.start.to_configuration("start")?,
             goal: self.goal.to_configuration("goal")?,
             radius,
+            shape: self.shape.clone(),
             options,
         })
     }
@@ -188,8 +213,12 @@ pub struct ChartDoc {
 pub struct ManeuverDoc {
     /// Always [`MANEUVER_FORMAT`].
     pub format: String,
-    /// Ball radius.
+    /// Ball radius (for a body: its length unit, the largest `ρ`).
     pub radius: f64,
+    /// The rolling body, if not the ball of `radius`; segments then give
+    /// the contact point's motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Shape>,
     /// Start configuration.
     pub start: ConfigDoc,
     /// Goal configuration (optional on input).
@@ -259,6 +288,7 @@ impl ManeuverDoc {
         Self {
             format: MANEUVER_FORMAT.into(),
             radius: m.radius,
+            shape: m.body.as_ref().map(|b| b.shape.clone()),
             start: (&m.start).into(),
             goal: Some((&plan.goal).into()),
             segments,
@@ -290,6 +320,7 @@ impl ManeuverDoc {
         ManeuverInput {
             format: self.format.clone(),
             radius: self.radius,
+            shape: self.shape.clone(),
             start: self.start,
             goal: self.goal,
             segments: self
@@ -326,6 +357,9 @@ pub struct ManeuverInput {
     pub format: String,
     /// Ball radius.
     pub radius: f64,
+    /// The rolling body, if not the ball.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Shape>,
     /// Start configuration.
     pub start: ConfigDoc,
     /// Goal configuration, if given (`plateball check` needs it).
@@ -349,7 +383,21 @@ impl ManeuverInput {
                 format!("expected {MANEUVER_FORMAT:?}, got {:?}", self.format),
             ));
         }
-        let radius = validate_radius(self.radius)?;
+        let mut radius = validate_radius(self.radius)?;
+        let body = match &self.shape {
+            None => None,
+            Some(Shape::Sphere { radius: r }) => {
+                if *r != radius {
+                    return Err(field("radius", format!("{radius} disagrees with shape.radius {r}")));
+                }
+                None
+            }
+            Some(shape) => {
+                let s = crate::planner::shared_surface(shape)?;
+                radius = s.size;
+                Some(s)
+            }
+        };
         let start = self.start.to_configuration("start")?;
         if let Some(goal) = &self.goal {
             goal.to_configuration("goal")?;
@@ -380,7 +428,7 @@ impl ManeuverInput {
             })
             .collect::<Result<_, _>>()?;
         Ok(Maneuver {
-            body: None,
+            body,
             radius,
             start,
             segments,
@@ -466,7 +514,7 @@ mod tests {
     fn struct_fields_are_read_from_serde() {
         assert_eq!(struct_fields::<ConfigDoc>(), &["position", "orientation"]);
         let fields = struct_fields::<RequestDoc>();
-        assert!(fields.contains(&"max_iterations") && fields.contains(&"id") && fields.len() == 10);
+        assert!(fields.contains(&"max_iterations") && fields.contains(&"id") && fields.len() == 11);
     }
 
     #[test]

@@ -28,3 +28,27 @@ pub fn bench_goals(n: usize, seed: u64) -> Vec<Configuration> {
         })
         .collect()
 }
+
+/// The benchmark set for non-round bodies: `n` start–goal pairs, both
+/// orientations uniform on SO(3), the start's contact point at the origin
+/// and the goal's uniform in `[-5, 5]²` body sizes (`size`).
+pub fn body_bench_pairs(n: usize, seed: u64, size: f64) -> Vec<(Configuration, Configuration)> {
+    let mut rng = SplitMix64(seed ^ 0x5EED_B0D1);
+    (0..n)
+        .map(|_| {
+            let start = Configuration {
+                position: Vector2::zeros(),
+                orientation: random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64()),
+            };
+            let orientation = random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64());
+            let position = Vector2::new(10.0 * rng.next_f64() - 5.0, 10.0 * rng.next_f64() - 5.0) * size;
+            (
+                start,
+                Configuration {
+                    position,
+                    orientation,
+                },
+            )
+        })
+        .collect()
+}

@@ -54,10 +54,10 @@ pub use format::{
     struct_fields, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, ManeuverInput,
     RequestDoc, SegmentDoc, SegmentMotion, MANEUVER_FORMAT,
 };
-pub use goals::{bench_goals, random_orientation};
+pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::Real;
 pub use planner::{
-    plan, ChartKind, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
+    plan, plan_on_surface, shared_surface, ChartKind, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
     DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_POSITION_RADII,
     MIN_ITERATIONS, MIN_TOLERANCE,
 };
@@ -66,3 +66,5 @@ pub use surface::{
     Meridian, Shape, ShapeError, Surface, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
     MIN_RELATIVE_CURVATURE,
 };
+mod lie;
+pub use lie::{analyse, analyse_at, contact_state, generic_state, montana_fields, triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH, DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE};

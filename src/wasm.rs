@@ -7,6 +7,7 @@
 use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, ManeuverInput, RequestDoc};
 use crate::planner::plan as plan_core;
 use crate::rolling::Maneuver;
+use crate::surface::{Shape, Surface};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -91,6 +92,7 @@ fn request_of(request: &JsValue) -> Result<RequestDoc, JsError> {
         Ok(doc) => {
             let options = [
                 doc.radius.is_some(),
+                doc.shape.is_some(),
                 doc.segments.is_some(),
                 doc.planner.is_some(),
                 doc.seed.is_some(),
@@ -134,6 +136,7 @@ fn check_request(request: &JsValue) -> Result<(), JsError> {
         )?;
     }
     for (name, kind) in [
+        ("shape", "object"),
         ("radius", "number"),
         ("tolerance", "number"),
         ("planner", "string"),
@@ -184,6 +187,8 @@ struct SampleDoc {
     orientation: [f64; 4],
     contact: [f64; 3],
     plate: [f64; 2],
+    centre: [f64; 3],
+    plate_height: f64,
 }
 
 /// The state of `maneuver` at time `t` (clamped to its duration).
@@ -198,6 +203,8 @@ pub fn sample(maneuver: JsValue, t: f64) -> Result<JsValue, JsError> {
         orientation: s.configuration.orientation_array(),
         contact: s.contact.into(),
         plate: s.plate.into(),
+        centre: s.centre.into(),
+        plate_height: s.plate_height,
     })
 }
 
@@ -217,6 +224,11 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
         .flat_map(|s| [s.contact.x, s.contact.y, s.contact.z])
         .collect();
     let segment: Vec<u32> = states.iter().map(|s| s.segment as u32).collect();
+    let centre: Vec<f64> = states
+        .iter()
+        .flat_map(|s| [s.centre.x, s.centre.y, s.centre.z])
+        .collect();
+    let height: Vec<f64> = states.iter().map(|s| s.plate_height).collect();
     let out = js_sys::Object::new();
     let set =
         |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
@@ -239,8 +251,122 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
                 &js_sys::Uint32Array::from(segment.as_slice()).into(),
             )
         })
+        .and_then(|_| set("centre", &js_sys::Float64Array::from(centre.as_slice()).into()))
+        .and_then(|_| {
+            set(
+                "plate_height",
+                &js_sys::Float64Array::from(height.as_slice()).into(),
+            )
+        })
         .map_err(|_| JsError::new("trace: could not build the result object"))?;
     Ok(out.into())
+}
+
+fn shape_of(value: JsValue) -> Result<Shape, JsError> {
+    if !is_plain_object(&value) {
+        return Err(error("shape", "expected an object such as {\"kind\":\"sphere\",\"radius\":1}"));
+    }
+    serde_wasm_bindgen::from_value(value).map_err(|e| {
+        let text = e.to_string();
+        error("shape", text.strip_prefix("Error: ").unwrap_or(&text))
+    })
+}
+
+/// Meridian samples per `shape_info`.
+const MERIDIAN_SAMPLES: usize = 129;
+
+#[derive(Serialize)]
+struct ShapeInfo {
+    kind: &'static str,
+    size: f64,
+    closed: bool,
+    plannable: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<String>,
+    range: [f64; 2],
+}
+
+/// What the page needs to draw a shape: `{kind, size, closed, plannable,
+/// error?, range, rho: Float64Array, h: Float64Array}` (meridian samples
+/// over the parameter range; the body point at longitude `u` is
+/// `(ρ cos u, ρ sin u, h)`).
+#[wasm_bindgen]
+pub fn shape_info(shape: JsValue) -> Result<JsValue, JsError> {
+    let shape = shape_of(shape)?;
+    let surface = Surface::analysable(&shape).map_err(|e| JsError::new(&e.to_string()))?;
+    let plannable = Surface::new(&shape).err().map(|e| e.to_string());
+    let (a, b) = surface.parameter_range();
+    let mut rho = Vec::with_capacity(MERIDIAN_SAMPLES);
+    let mut h = Vec::with_capacity(MERIDIAN_SAMPLES);
+    for i in 0..MERIDIAN_SAMPLES {
+        let v = a + (b - a) * i as f64 / (MERIDIAN_SAMPLES - 1) as f64;
+        let (r, z) = surface.meridian_in(v);
+        rho.push(r.max(0.0));
+        h.push(z);
+    }
+    let kind = match shape {
+        Shape::Sphere { .. } => "sphere",
+        Shape::Spheroid { .. } => "spheroid",
+        Shape::Egg { .. } => "egg",
+        Shape::Cylinder { .. } => "cylinder",
+        Shape::Cone { .. } => "cone",
+        Shape::Profile { .. } => "profile",
+    };
+    let info = ShapeInfo {
+        kind,
+        size: surface.size,
+        closed: surface.is_closed(),
+        plannable: plannable.is_none(),
+        error: plannable,
+        range: [a, b],
+    };
+    let out = to_js(&info)?;
+    let set = |k: &str, v: &[f64]| {
+        js_sys::Reflect::set(
+            &out,
+            &JsValue::from_str(k),
+            &js_sys::Float64Array::from(v).into(),
+        )
+    };
+    set("rho", &rho)
+        .and_then(|_| set("h", &h))
+        .map_err(|_| JsError::new("shape_info: could not build the result object"))?;
+    Ok(out)
+}
+
+#[derive(Serialize)]
+struct PoseDoc {
+    centre: [f64; 3],
+    contact: [f64; 3],
+    top_world: [f64; 3],
+    chart: [f64; 3],
+}
+
+/// Where a closed body is at `configuration` (`position` = the contact
+/// point): `{centre, contact (body coordinates), top_world (upper contact;
+/// its z is the plate height), chart: [u, v, ψ]}`.
+#[wasm_bindgen]
+pub fn pose(shape: JsValue, configuration: JsValue) -> Result<JsValue, JsError> {
+    let shape = shape_of(shape)?;
+    let surface = Surface::analysable(&shape).map_err(|e| JsError::new(&e.to_string()))?;
+    if !surface.is_closed() {
+        return Err(error(
+            "shape",
+            "pose() needs a closed body (a cylinder or cone has no single contact point)",
+        ));
+    }
+    check_keys::<ConfigDoc>(&configuration, "configuration")?;
+    let doc: ConfigDoc = from_js(configuration)?;
+    let c = doc
+        .to_configuration("configuration")
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    let p = surface.pose(&c);
+    to_js(&PoseDoc {
+        centre: p.centre.into(),
+        contact: p.contact.into(),
+        top_world: p.top_world.into(),
+        chart: p.chart,
+    })
 }
 
 /// The crate version.

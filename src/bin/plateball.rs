@@ -2,8 +2,9 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    bench_goals, integrate_rk4, plan, Configuration, ManeuverDoc, ManeuverInput, PlanRequest,
-    RequestDoc, DEFAULT_RK4_STEP, DEFAULT_TOLERANCE,
+    analyse, bench_goals, integrate_rk4, plan, unit_quaternion, Configuration, LieOptions,
+    ManeuverDoc, ManeuverInput, PlanRequest, RequestDoc, Shape, DEFAULT_RK4_STEP,
+    DEFAULT_TOLERANCE,
 };
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -14,7 +15,11 @@ use std::time::Instant;
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] plan a seeded goal set and print timing figures";
+  plateball bench [--n N] [--seed S] plan a seeded goal set and print timing figures
+  plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
+                                     controllability (Lie bracket growth vector) of a body:
+                                     one line per --state ([w,x,y,z] or {\"orientation\":[w,x,y,z]},
+                                     body -> world), or for a generic state without one";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -22,6 +27,7 @@ fn main() -> ExitCode {
         Some("plan") => cmd_plan(),
         Some("check") => cmd_check(args.get(1).map(String::as_str)),
         Some("bench") => cmd_bench(&args[1..]),
+        Some("lie") => cmd_lie(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(true)
@@ -243,4 +249,69 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     });
     println!("{report}");
     Ok(successes == n)
+}
+
+/// The orientation of a `lie --state`: `[w,x,y,z]` or `{"orientation":[w,x,y,z]}`.
+fn lie_state(text: &str) -> Result<nalgebra::UnitQuaternion<f64>, String> {
+    let value: Value =
+        serde_json::from_str(text).map_err(|e| format!("--state: not JSON: {e}"))?;
+    let quaternion = match &value {
+        Value::Object(map) if map.len() == 1 && map.contains_key("orientation") => {
+            &map["orientation"]
+        }
+        Value::Object(_) => {
+            return Err("--state: an object must have exactly one field, \"orientation\"".into())
+        }
+        other => other,
+    };
+    let q: [f64; 4] = serde_json::from_value(quaternion.clone())
+        .map_err(|_| "--state: orientation must be a quaternion [w, x, y, z] of numbers")?;
+    unit_quaternion(q, "--state").map_err(|e| e.to_string())
+}
+
+fn cmd_lie(args: &[String]) -> io::Result<bool> {
+    let mut shape = None;
+    let mut states = Vec::new();
+    let mut options = LieOptions::default();
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let value = it
+            .next()
+            .ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
+        match flag.as_str() {
+            "--shape" => {
+                let s: Shape = serde_json::from_str(value)
+                    .map_err(|e| io::Error::other(format!("--shape: {e}")))?;
+                shape = Some(s);
+            }
+            "--state" => states.push(Some(lie_state(value).map_err(io::Error::other)?)),
+            "--tolerance" => {
+                options.tolerance = value
+                    .parse()
+                    .map_err(|_| io::Error::other(format!("--tolerance: not a number: {value}")))?
+            }
+            "--max-depth" => {
+                options.max_depth = value.parse().map_err(|_| {
+                    io::Error::other(format!("--max-depth: not a whole number: {value}"))
+                })?
+            }
+            _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
+        }
+    }
+    let shape = shape.ok_or_else(|| io::Error::other("lie: --shape is required"))?;
+    if states.is_empty() {
+        states.push(None);
+    }
+    // Analyse every state before printing, so that bad input prints nothing.
+    let mut lines = Vec::with_capacity(states.len());
+    for state in &states {
+        let analysis = analyse(&shape, state.as_ref(), &options).map_err(io::Error::other)?;
+        lines.push(serde_json::to_string(&analysis).map_err(io::Error::other)?);
+    }
+    let mut out = BufWriter::new(io::stdout().lock());
+    for line in lines {
+        writeln!(out, "{line}")?;
+    }
+    out.flush()?;
+    Ok(true)
 }

@@ -792,7 +792,7 @@ fn empty_plan(request: &PlanRequest) -> Plan {
     }
 }
 
-fn exhausted(request: &PlanRequest) -> PlanError {
+pub(super) fn exhausted(request: &PlanRequest) -> PlanError {
     let flat = |c: &Configuration| {
         let q = c.orientation_array();
         [c.position.x, c.position.y, q[0], q[1], q[2], q[3]]

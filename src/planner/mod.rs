@@ -1,11 +1,14 @@
 //! Plan requests, options and errors, and [`plan`], which picks the method.
 
 mod alternating;
+mod body;
 mod canonical;
 mod lm;
 
 use crate::config::{validate_radius, Configuration, InputError};
 use crate::rolling::Maneuver;
+use crate::surface::{Shape, ShapeError, Surface};
+use std::sync::Arc;
 use thiserror::Error;
 
 pub use alternating::ChartKind;
@@ -89,8 +92,11 @@ pub struct PlanRequest {
     pub start: Configuration,
     /// Goal configuration.
     pub goal: Configuration,
-    /// Ball radius, world units.
+    /// Ball radius, world units (for a non-round body: ignored, its
+    /// length unit is [`Surface::size`]).
     pub radius: f64,
+    /// The rolling body; `None` is the ball of `radius`.
+    pub shape: Option<Shape>,
     /// Options.
     pub options: PlanOptions,
 }
@@ -102,6 +108,22 @@ impl PlanRequest {
             start,
             goal,
             radius,
+            shape: None,
+            options: PlanOptions::default(),
+        }
+    }
+
+    /// A request for `shape`, default options.
+    pub fn for_shape(start: Configuration, goal: Configuration, shape: Shape) -> Self {
+        let radius = match shape {
+            Shape::Sphere { radius } => radius,
+            _ => 1.0,
+        };
+        Self {
+            start,
+            goal,
+            radius,
+            shape: Some(shape),
             options: PlanOptions::default(),
         }
     }
@@ -113,6 +135,10 @@ pub enum PlanError {
     /// A configuration or the radius is invalid.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// The shape is invalid or cannot be planned for (cylinders, cones,
+    /// non-convex profiles).
+    #[error(transparent)]
+    Shape(#[from] ShapeError),
     /// An option is out of range; `option` names it.
     #[error("{option}: {message}")]
     BadOption {
@@ -180,8 +206,39 @@ pub struct Plan {
 /// through the world-frame segment flows and reaches the goal within
 /// `options.tolerance`.
 pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
-    validate(request)?;
-    alternating::plan(request)
+    match &request.shape {
+        None | Some(Shape::Sphere { .. }) => {
+            validate(request)?;
+            alternating::plan(request)
+        }
+        Some(shape) => {
+            let surface = shared_surface(shape)?;
+            plan_on_surface(request, surface)
+        }
+    }
+}
+
+/// Plans on any surface of revolution with the shape-agnostic planner,
+/// the sphere included (which [`plan`] sends to its faster special path).
+pub fn plan_on_surface(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan, PlanError> {
+    let mut unit = request.clone();
+    unit.radius = surface.size;
+    validate(&unit)?;
+    body::plan(&unit, surface)
+}
+
+/// The surface of `shape`, built once per shape in a row (a surface holds
+/// its arc-length table; the playground and batch runs reuse one shape).
+pub fn shared_surface(shape: &Shape) -> Result<Arc<Surface>, ShapeError> {
+    use std::sync::Mutex;
+    static LAST: Mutex<Option<Arc<Surface>>> = Mutex::new(None);
+    let mut last = LAST.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(s) = last.as_ref().filter(|s| &s.shape == shape) {
+        return Ok(s.clone());
+    }
+    let s = Arc::new(Surface::new(shape)?);
+    *last = Some(s.clone());
+    Ok(s)
 }
 
 fn validate(request: &PlanRequest) -> Result<(), PlanError> {

@@ -4,56 +4,22 @@
 // simple here because the eye always looks down on the lower plate:
 //   lower plate, shadows, centre trace, goal marker
 //   → (upper plate, when the eye is below it)
-//   → the two balls, farther one first; each ball is convex, so painting only
-//     its front-facing patches needs no sorting within it
-//   → contact curve on the ball → (upper plate, when the eye is above it).
+//   → the two bodies (the body and the ghost goal), farther one first; a
+//     convex body needs only its front-facing patches, in any order (a
+//     non-convex mesh is painter-sorted)
+//   → contact curve on the body → (upper plate, when the eye is above it).
+// Bodies are surfaces of revolution meshed from the core's meridian samples
+// (shapes.js); the ball is the same mesh as any other. The upper plate is
+// drawn at the height the sample gives (it rides up and down on an egg).
 // Nothing here changes the state or calls the planner.
 
 import { makeView, NEAR } from './camera.js';
 import { applyMatrix, dot3, normalize3, sub3, toMatrix } from './quat.js';
-import { kindColour, OCTANT_COLOURS, segmentColour } from './palette.js';
+import { kindColour, segmentColour } from './palette.js';
+import { curvatureSigns, rangeFraction, singularSets } from './shapes.js';
 import { segmentAt } from './state.js';
 
-const STEP = Math.PI / 12; // 15°: octant borders (multiples of 90°) fall on patch edges
-const POLE_CAP = '#2b2d42'; // marks the body +z pole
 const GHOST_ALPHA = 0.42;
-
-/** The unit sphere cut into latitude/longitude patches, in body coordinates. */
-function buildSphereMesh() {
-  const bands = Math.round(Math.PI / STEP);
-  const sectors = 2 * bands;
-  const vertices = [];
-  for (let i = 0; i <= bands; i++) {
-    const lat = -Math.PI / 2 + i * STEP;
-    for (let j = 0; j < sectors; j++) {
-      const lon = j * STEP;
-      vertices.push([Math.cos(lat) * Math.cos(lon), Math.cos(lat) * Math.sin(lon), Math.sin(lat)]);
-    }
-  }
-  const patches = [];
-  for (let i = 0; i < bands; i++) {
-    const lat = -Math.PI / 2 + (i + 0.5) * STEP;
-    for (let j = 0; j < sectors; j++) {
-      const lon = (j + 0.5) * STEP;
-      const normal = [Math.cos(lat) * Math.cos(lon), Math.cos(lat) * Math.sin(lon), Math.sin(lat)];
-      const octant = (normal[0] > 0 ? 1 : 0) + (normal[1] > 0 ? 2 : 0) + (normal[2] > 0 ? 4 : 0);
-      const j1 = (j + 1) % sectors;
-      patches.push({
-        corners: [i * sectors + j, i * sectors + j1, (i + 1) * sectors + j1, (i + 1) * sectors + j],
-        normal,
-        rgb: hexToRgb(i === bands - 1 ? POLE_CAP : OCTANT_COLOURS[octant]),
-      });
-    }
-  }
-  return { vertices, patches };
-}
-
-function hexToRgb(colour) {
-  const n = parseInt(colour.slice(1), 16);
-  return [(n >> 16) & 255, (n >> 8) & 255, n & 255];
-}
-
-const MESH = buildSphereMesh();
 
 /** Keep the part of a camera-space polygon in front of the near plane (Sutherland–Hodgman). */
 function clipNear(points) {

@@ -7,6 +7,7 @@
 
 import { distanceToFit } from './camera.js';
 import { IDENTITY, normalize } from './quat.js';
+import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
 
 const DEFAULT_START = Object.freeze({ position: [0, 0], orientation: IDENTITY });
 const DEFAULT_GOAL = Object.freeze({
@@ -31,13 +32,38 @@ export function createState() {
     planner: 'auto',
     segments: null,
 
+    // The body (see setShape): its shape, the core's description of it
+    // (shape_info), the drawing mesh, and the length unit (largest rho).
+    shape: copyShape(DEFAULT_SHAPE),
+    shapeInfo: sphereInfo(1),
+    mesh: buildMesh(sphereInfo(1)),
+    unit: 1,
+    // Set when the body cannot be steered at all (cylinder, cone): why.
+    // There is then no maneuver; the body is shown at the start.
+    unplannable: null,
+    // What the shape editor shows: the last shape asked for, which may be
+    // one the planner refused ({shape, info (null if invalid), error}).
+    draft: { shape: copyShape(DEFAULT_SHAPE), info: sphereInfo(1), error: null },
+    // The profile editor's view: its scale is frozen while a handle is dragged.
+    profileEditor: { scale: null, active: 0, dragging: false },
+
     // The last successful plan and what is derived from it.
     maneuver: null,
     trace: null,
+    contactFrames: null, // contact points lifted off the body, and normals (shapes.js)
     segmentStarts: [0], // maneuver time at which each segment starts, plus the end
     solveMs: 0,
     extent: { minX: -3, maxX: 3, minY: -3, maxY: 3 }, // plate area to draw
-    plateHalfSize: 3, // the upper plate must cover the ball all along the path
+    plateHalfSize: 3, // the upper plate must cover the body all along the path
+    topHeight: 2, // highest the upper plate gets
+
+    // Poses for drawing ({centre, top_world, ...}: planner.js poseOf).
+    goalPose: { centre: [2.5, 1.5, 1], top_world: [2.5, 1.5, 2] },
+
+    // The controllability analysis at the shown state (planner.js lieAt),
+    // and the shape and orientation it was made for.
+    lie: null,
+    lieFor: null,
 
     // Playback.
     t: 0,
@@ -51,6 +77,7 @@ export function createState() {
 
     goalGrabbed: false, // the goal ball is being dragged: draw it highlighted
     error: null, // message of the last failed plan, cleared by the next good one
+    errorKind: null, // 'goal' | 'shape': what was refused
     dirty: true,
   };
 }
@@ -86,24 +113,43 @@ export function parseConfiguration(value, what) {
   };
 }
 
-/** Adopt a freshly planned maneuver and derive what drawing needs from it. */
-export function setManeuver(state, maneuver, trace, ms) {
+/** Adopt a body: its shape, the core's shape_info and the mesh drawn for it. */
+export function setShape(state, shape, info) {
+  if (state.shapeInfo !== info) state.mesh = buildMesh(info);
+  state.shape = copyShape(shape);
+  state.shapeInfo = info;
+  state.unit = info.size || 1;
+  state.lie = null;
+  state.lieFor = null;
+  state.dirty = true;
+}
+
+/**
+ * Adopt a freshly planned maneuver and derive what drawing needs from it.
+ * `plateReach`: how far the upper plate's reference point gets from the
+ * body centre (horizontally); for the ball it follows from the trace.
+ */
+export function setManeuver(state, maneuver, trace, ms, plateReach = null) {
   state.maneuver = maneuver;
   state.trace = trace;
   state.solveMs = ms;
   state.error = null;
+  state.errorKind = null;
+  state.unplannable = null;
+  state.contactFrames = contactFrames(state.shapeInfo, trace.contact);
 
   const starts = [0];
   for (const s of maneuver.segments) starts.push(starts[starts.length - 1] + s.duration);
   state.segmentStarts = starts;
 
-  // Extent of everything on the lower plate: trace, start and goal.
+  // Extent of everything on the lower plate: trace, body centres, start and goal.
   const p = trace.position;
+  const c = trace.centre;
   let minX = Math.min(state.start.position[0], state.goal.position[0]);
   let maxX = Math.max(state.start.position[0], state.goal.position[0]);
   let minY = Math.min(state.start.position[1], state.goal.position[1]);
   let maxY = Math.max(state.start.position[1], state.goal.position[1]);
-  let farthest = 0; // largest distance of the centre from its start
+  let farthest = 0; // largest distance of the contact point from its start
   const [sx, sy] = maneuver.start.position;
   for (let i = 0; i < p.length; i += 2) {
     minX = Math.min(minX, p[i]);
@@ -112,13 +158,60 @@ export function setManeuver(state, maneuver, trace, ms) {
     maxY = Math.max(maxY, p[i + 1]);
     farthest = Math.max(farthest, Math.hypot(p[i] - sx, p[i + 1] - sy));
   }
+  if (c) {
+    for (let i = 0; i < c.length; i += 3) {
+      minX = Math.min(minX, c[i]);
+      maxX = Math.max(maxX, c[i]);
+      minY = Math.min(minY, c[i + 1]);
+      maxY = Math.max(maxY, c[i + 1]);
+    }
+  }
   state.extent = { minX, maxX, minY, maxY };
-  // The upper plate moves twice as far as the centre, so relative to the
-  // ball it is displaced by (centre - start). Sized to keep the ball under it.
-  const r = maneuver.radius;
-  state.plateHalfSize = Math.max(3 * r, Math.ceil((farthest + 2 * r) / r) * r);
+  const r = state.unit;
+  const bound = state.mesh.bound;
+  // The ball: the upper plate moves twice as far as the centre, so relative
+  // to the ball it is displaced by (centre - start). Sized to keep the body under it.
+  const reach = plateReach ?? farthest;
+  state.plateHalfSize = Math.max(3 * r, Math.ceil((reach + 2 * bound) / r) * r);
+  let top = 2 * r;
+  if (trace.plate_height) {
+    top = 0;
+    for (const z of trace.plate_height) top = Math.max(top, z);
+  }
+  state.topHeight = top;
 
   state.t = Math.min(state.t, maneuver.duration);
+  state.dirty = true;
+}
+
+/**
+ * No maneuver: the body cannot be steered (`reason`). It is shown at the
+ * start, `startPose` ({centre, top_world}), and playback is off.
+ */
+export function setUnplannable(state, reason, startPose) {
+  state.maneuver = null;
+  state.trace = null;
+  state.contactFrames = null;
+  state.unplannable = reason;
+  state.playing = false;
+  state.t = 0;
+  state.segmentStarts = [0];
+  state.current = {
+    t: 0,
+    segment: 0,
+    position: [...state.start.position],
+    orientation: [...state.start.orientation],
+    centre: [...startPose.centre],
+    plate: [startPose.top_world[0], startPose.top_world[1]],
+    plate_height: startPose.top_world[2],
+  };
+  const xs = [state.start.position[0], state.goal.position[0], startPose.centre[0], state.goalPose.centre[0]];
+  const ys = [state.start.position[1], state.goal.position[1], startPose.centre[1], state.goalPose.centre[1]];
+  state.extent = { minX: Math.min(...xs), maxX: Math.max(...xs), minY: Math.min(...ys), maxY: Math.max(...ys) };
+  const r = state.unit;
+  const apart = Math.hypot(startPose.top_world[0] - startPose.centre[0], startPose.top_world[1] - startPose.centre[1]);
+  state.plateHalfSize = Math.max(3 * r, Math.ceil((apart + 2 * state.mesh.bound) / r) * r);
+  state.topHeight = Math.max(startPose.top_world[2], state.goalPose.top_world[2]);
   state.dirty = true;
 }
 
@@ -139,10 +232,10 @@ export function setTime(state, t) {
 /** Let the camera glide to frame the whole maneuver (keeping its direction). */
 export function aimAtManeuver(state) {
   const { minX, maxX, minY, maxY } = state.extent;
-  const r = state.maneuver ? state.maneuver.radius : 1;
+  const r = state.mesh.bound;
   const half = Math.hypot(maxX - minX, maxY - minY) / 2 + r;
   state.aim = {
-    target: [(minX + maxX) / 2, (minY + maxY) / 2, r],
+    target: [(minX + maxX) / 2, (minY + maxY) / 2, state.topHeight / 2],
     distance: distanceToFit(half),
   };
   state.dirty = true;

@@ -1,0 +1,714 @@
+//! Controllability of a body of revolution rolling on the plate: the flag of
+//! Lie brackets of its two rolling vector fields at a state, by exact
+//! automatic differentiation (MATH.md §6; no finite differences).
+//!
+//! The chart is `q = (u, v, ψ, x, y)`. The fields of a surface of revolution
+//! do not depend on `u` (the body is invariant under rotation about its
+//! axis) nor on `(x, y)` (the plate is invariant under translation), only
+//! on `(v, ψ)`. So their components are [`Jet`]s in `(v, ψ)`, and with
+//! MATH.md's convention `[X, Y] = DY·X − DX·Y` the bracket is
+//! `[X, Y]ᵢ = Σ_{j ∈ {v, ψ}} (∂_j Yᵢ) X_j − (∂_j Xᵢ) Y_j`, again a field of
+//! `(v, ψ)` only, exact to one order less than its operands.
+//!
+//! Two pairs of fields span the same rolling distribution:
+//! * Montana's physical fields `X₁, X₂` (inputs `w = ω × e_z`, the body's
+//!   world angular velocity), which need the curvature form `K` to be
+//!   invertible: `α̇_o = M⁻¹K⁻¹R_ψ w`, `ψ̇ = T M α̇_o`, `α̇_f = R_ψ M α̇_o`;
+//! * the triangular fields `g₁, g₂` of Proposition 2 (after the feedback of
+//!   Proposition 1), defined for every `K`:
+//!   `g₁ = (1, 0, τ, ρ cos ψ, −ρ sin ψ)`, `g₂ = (0, 1, 0, −L sin ψ, −L cos ψ)`.
+//!
+//! `Xⱼ = g₁ A₁ⱼ + g₂ A₂ⱼ` with `A = diag(L/h′, 1/(Lκ)) R_ψ` invertible, so
+//! the two pairs generate the same flag: Montana's fields are used where `K`
+//! is invertible, the triangular ones where it is not (cylinders and cones,
+//! inflections of a user profile).
+
+pub use crate::jet::Jet;
+use crate::jet::{Real, JET_ORDER};
+use crate::surface::{Shape, ShapeError, Surface, MIN_RELATIVE_CURVATURE};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use serde::Serialize;
+use thiserror::Error;
+
+/// Default rank tolerance: a singular value counts if it exceeds this times
+/// the largest one (of the dimensionless bracket matrix).
+pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-9;
+/// Default number of bracket levels: `Γ₀ … Γ₅`, brackets of length ≤ 6.
+pub const DEFAULT_MAX_DEPTH: usize = 5;
+/// Most bracket levels the jets support (Montana's fields need two more
+/// derivatives of the meridian than there are levels).
+pub const MAX_DEPTH: usize = JET_ORDER - 2;
+/// A contact with `ρ < POLE_TOLERANCE · size` is at a tip of the body.
+pub const POLE_TOLERANCE: f64 = 1e-6;
+/// How far (rad) the contact normal of a cylinder or cone may be from a
+/// normal of its lateral surface.
+pub const LATERAL_TOLERANCE: f64 = 1e-6;
+
+/// Options of [`analyse`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LieOptions {
+    /// Relative rank tolerance, in `[1e-15, 1e-2]`
+    /// ([`DEFAULT_RANK_TOLERANCE`]).
+    pub tolerance: f64,
+    /// Bracket levels, `1 ..= MAX_DEPTH` ([`DEFAULT_MAX_DEPTH`]).
+    pub max_depth: usize,
+}
+
+impl Default for LieOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: DEFAULT_RANK_TOLERANCE,
+            max_depth: DEFAULT_MAX_DEPTH,
+        }
+    }
+}
+
+/// Why an analysis cannot be made.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LieError {
+    /// The shape is invalid (a non-convex profile is not an error here).
+    #[error(transparent)]
+    Shape(#[from] ShapeError),
+    /// The rank tolerance is not a number in `[1e-15, 1e-2]`.
+    #[error("tolerance: must be a number in [1e-15, 1e-2]")]
+    Tolerance,
+    /// `max_depth` is outside `1 ..= MAX_DEPTH`.
+    #[error("max_depth: must be 1 to {MAX_DEPTH}, got {0}")]
+    Depth(usize),
+    /// A chart state `(u, v, ψ)` is not finite, or `v` is outside the patch
+    /// of a cylinder or cone.
+    #[error("state: (u, v, psi) must be finite, with v in the patch of the {0}")]
+    State(&'static str),
+    /// A cylinder or cone would rest on a cap, an edge or its apex: only
+    /// the lateral surface is modelled.
+    #[error(
+        "orientation: the {kind} would rest on {on}, not on its lateral surface (the only \
+         part modelled); lay it on its side so that a generator touches the plate"
+    )]
+    NotLateral {
+        /// `cylinder` or `cone`.
+        kind: &'static str,
+        /// What it rests on instead.
+        on: &'static str,
+    },
+    /// The contact is at a tip of a non-spherical body, where the chart
+    /// `(u, v, ψ)` is singular (a singularity of the chart, not of the
+    /// rolling).
+    #[error(
+        "state: the contact is at a tip of the {0} (rho = 0), where the chart (u, v, psi) \
+         is singular; this is a singularity of the chart, not of the rolling: analyse a \
+         nearby orientation"
+    )]
+    Tip(&'static str),
+}
+
+/// The singular sets of Proposition 2 at the analysed state.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Singular {
+    /// The contact is at a tip (`ρ ≈ 0`): a singularity of the chart.
+    pub pole: bool,
+    /// `κ = 0` (equivalently `k = 0`): the curvature form is singular.
+    pub curvature_zero: bool,
+    /// `ρ`, distance of the contact from the axis (world units).
+    pub rho: f64,
+    /// Meridian normal curvature `κ` (1/length).
+    pub kappa: f64,
+    /// `k = (ρ′/L)′ = −h′κ`: `[g₁, g₂] = k ∂_ψ`.
+    pub k: f64,
+    /// `k′ = dk/dv`: `[g₂, [g₁, g₂]]` has `k′` in its `ψ` entry.
+    pub k_prime: f64,
+}
+
+/// The bracket flag at one state. Serialises to JSON as is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// `dim Γ₀, dim Γ₁, …`: until it reaches 5, else up to and including the
+    /// first repeat after the last growth within the depth.
+    pub growth_vector: Vec<usize>,
+    /// The brackets span all five directions at this state (Lie algebra
+    /// rank condition).
+    pub controllable: bool,
+    /// Why the fields or the answer are what they are, when it is not the
+    /// plain case (developable body, singular `K`, a tip).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// `"montana"` or `"triangular"`.
+    pub fields: &'static str,
+    /// `(u, v, ψ)` in the body's chart.
+    pub state: [f64; 3],
+    /// The singular sets at the state.
+    pub singular: Singular,
+    /// One or two plain sentences for a UI panel.
+    pub explanation: String,
+    /// Singular values (largest first) of `[Γ₀]`, `[Γ₁]`, … with the `x, y`
+    /// rows divided by the body size.
+    pub singular_values: Vec<Vec<f64>>,
+    /// The relative rank tolerance used.
+    pub tolerance: f64,
+}
+
+/// A vector field on `(u, v, ψ, x, y)` whose components are jets in `(v, ψ)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JetField(pub [Jet; 5]);
+
+const V: usize = 1;
+const PSI: usize = 2;
+
+impl JetField {
+    /// The field at the point.
+    pub fn value(&self) -> [f64; 5] {
+        self.0.map(|c| c.value())
+    }
+
+    /// The lowest order of its components.
+    pub fn order(&self) -> usize {
+        self.0.iter().map(Jet::order).min().unwrap_or(0)
+    }
+
+    /// `[self, other] = D other · self − D self · other`.
+    pub fn bracket(&self, other: &Self) -> Self {
+        let (a, b) = self.bracket_terms(other);
+        Self(std::array::from_fn(|i| a[i] - b[i]))
+    }
+
+    /// The two terms `D Y·X` and `D X·Y` of `[X, Y]`.
+    fn bracket_terms(&self, y: &Self) -> ([Jet; 5], [Jet; 5]) {
+        let x = self;
+        let along = |f: &Self, g: &Self| -> [Jet; 5] {
+            std::array::from_fn(|i| f.0[i].d_v() * g.0[V] + f.0[i].d_psi() * g.0[PSI])
+        };
+        (along(y, x), along(x, y))
+    }
+
+    /// Largest coefficient, with the `x, y` components divided by `size`.
+    fn norm(parts: &[Jet; 5], inv_size: f64) -> f64 {
+        parts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| c.max_abs() * if i >= 3 { inv_size } else { 1.0 })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Jets of the meridian forms at `(v, ψ)`.
+struct Forms {
+    rho: Jet,
+    rho1: Jet,
+    h1: Jet,
+    l: Jet,
+    /// `ρ′h″ − h′ρ″ = κL³`.
+    kappa_l3: Jet,
+    sin: Jet,
+    cos: Jet,
+}
+
+fn forms(surface: &Surface, v: f64, psi: f64, order: usize) -> Forms {
+    let (rho, h) = surface.meridian_in(Jet::v(v, order + 2));
+    let (rho1, h1) = (rho.d_v(), h.d_v());
+    let (rho2, h2) = (rho1.d_v(), h1.d_v());
+    let (sin, cos) = Jet::psi(psi, order).sin_cos();
+    Forms {
+        rho,
+        rho1,
+        h1,
+        l: (rho1 * rho1 + h1 * h1).sqrt(),
+        kappa_l3: rho1 * h2 - h1 * rho2,
+        sin,
+        cos,
+    }
+}
+
+/// The triangular fields `g₁, g₂` of Proposition 2 at `(v, ψ)`, exact to
+/// `order` (at most `JET_ORDER − 2`).
+pub fn triangular_fields(surface: &Surface, v: f64, psi: f64, order: usize) -> [JetField; 2] {
+    let f = forms(surface, v, psi, order);
+    let (zero, one) = (Jet::constant(0.0), Jet::constant(1.0));
+    let tau = -(f.rho1 / f.l);
+    [
+        JetField([one, zero, tau, f.rho * f.cos, -(f.rho * f.sin)]),
+        JetField([zero, one, zero, -(f.l * f.sin), -(f.l * f.cos)]),
+    ]
+}
+
+/// Montana's fields `X₁, X₂` (the columns for `w = e₁, e₂`, `w = ω × e_z`)
+/// at `(v, ψ)`, exact to `order` (at most `JET_ORDER − 2`). Needs `h′ ≠ 0`
+/// and `κ ≠ 0` (an invertible curvature form `K`).
+pub fn montana_fields(surface: &Surface, v: f64, psi: f64, order: usize) -> [JetField; 2] {
+    let f = forms(surface, v, psi, order);
+    let tau = -(f.rho1 / f.l);
+    // M⁻¹K⁻¹ = diag(L/h′, 1/(Lκ)) = diag(L/h′, L²/(κL³)).
+    let a1 = f.l / f.h1;
+    let a2 = f.l * f.l / f.kappa_l3;
+    let (s, c) = (f.sin, f.cos);
+    // R_ψ e₁ = (cos ψ, −sin ψ), R_ψ e₂ = (−sin ψ, −cos ψ).
+    [(c, -s), (-s, -c)].map(|(p1, p2)| {
+        let du = a1 * p1;
+        let dv = a2 * p2;
+        let (mu, mv) = (f.rho * du, f.l * dv);
+        // α̇_f = R_ψ M α̇_o.
+        JetField([du, dv, tau * du, c * mu - s * mv, -(s * mu) - c * mv])
+    })
+}
+
+/// Singular values, largest first, of the 5 × m matrix with these columns:
+/// one-sided Jacobi (Hestenes) on its transpose, whose five columns (the
+/// matrix rows) are rotated pairwise until mutually orthogonal; their norms
+/// are then the singular values. Accurate to about `ε σ_max`, and small
+/// (no general SVD code in the wasm module).
+fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
+    let mut rows: [Vec<f64>; 5] = std::array::from_fn(|i| columns.iter().map(|c| c[i]).collect());
+    for _sweep in 0..60 {
+        let mut rotated = false;
+        for p in 0..4 {
+            for q in p + 1..5 {
+                let (rp, rq) = (&rows[p], &rows[q]);
+                let alpha: f64 = rp.iter().map(|x| x * x).sum();
+                let beta: f64 = rq.iter().map(|x| x * x).sum();
+                let gamma: f64 = rp.iter().zip(rq).map(|(a, b)| a * b).sum();
+                if gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + zeta.hypot(1.0));
+                let cs = 1.0 / t.hypot(1.0);
+                let sn = cs * t;
+                let (head, tail) = rows.split_at_mut(q);
+                for (a, b) in head[p].iter_mut().zip(tail[0].iter_mut()) {
+                    (*a, *b) = (cs * *a - sn * *b, sn * *a + cs * *b);
+                }
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let mut s: Vec<f64> = rows
+        .iter()
+        .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .collect();
+    s.sort_by(|a, b| b.total_cmp(a));
+    s.truncate(columns.len().min(5));
+    s
+}
+
+/// Dimensions and singular values of `Γ₀ … Γ_d`.
+struct Flag {
+    dims: Vec<usize>,
+    singular_values: Vec<Vec<f64>>,
+}
+
+/// `Γ₀ = span{X₁, X₂}`, `Γ_{k+1} = Γ_k + [Xᵢ, new elements of Γ_k]`
+/// (left-normed brackets span the Lie algebra; `[X₂, X₁]` and, at each
+/// level, brackets equal up to sign to another one or cancelling to
+/// rounding are dropped). Stops at rank 5, at `max_depth`, or when a level
+/// has no non-zero bracket (then no later level can grow).
+fn filtration(generators: &[JetField; 2], inv_size: f64, options: &LieOptions) -> Flag {
+    let scaled = |f: &JetField| {
+        let mut x = f.value();
+        x[3] *= inv_size;
+        x[4] *= inv_size;
+        x
+    };
+    let rank = |s: &[f64]| s.iter().filter(|&&x| x > options.tolerance * s[0]).count();
+    let mut columns: Vec<[f64; 5]> = generators.iter().map(scaled).collect();
+    let s = singular_values(&columns);
+    let mut flag = Flag {
+        dims: vec![rank(&s)],
+        singular_values: vec![s],
+    };
+    let mut newest: Vec<JetField> = generators.to_vec();
+    let close = |a: &[Jet; 5], b: &[Jet; 5], sign: f64| {
+        let d: [Jet; 5] = std::array::from_fn(|i| a[i] - b[i].scale(sign));
+        let scale = JetField::norm(a, inv_size).max(JetField::norm(b, inv_size));
+        JetField::norm(&d, inv_size) <= 1e-12 * scale
+    };
+    for depth in 1..=options.max_depth {
+        if flag.dims.last() == Some(&5) {
+            break;
+        }
+        let mut next: Vec<JetField> = Vec::new();
+        for (n, y) in newest.iter().enumerate() {
+            for (i, x) in generators.iter().enumerate() {
+                if depth == 1 && i >= n {
+                    continue; // [X₁, X₁], [X₂, X₁] = −[X₁, X₂], [X₂, X₂]
+                }
+                let (a, b) = x.bracket_terms(y);
+                let z = JetField(std::array::from_fn(|k| a[k] - b[k]));
+                let size = JetField::norm(&a, inv_size) + JetField::norm(&b, inv_size);
+                if JetField::norm(&z.0, inv_size) <= 64.0 * f64::EPSILON * size {
+                    continue; // cancels to rounding: the zero field
+                }
+                if next
+                    .iter()
+                    .any(|w| close(&w.0, &z.0, 1.0) || close(&w.0, &z.0, -1.0))
+                {
+                    continue;
+                }
+                next.push(z);
+            }
+        }
+        if next.is_empty() {
+            let (d, s) = (flag.dims[depth - 1], flag.singular_values[depth - 1].clone());
+            flag.dims.push(d);
+            flag.singular_values.push(s);
+            break;
+        }
+        columns.extend(next.iter().map(scaled));
+        let s = singular_values(&columns);
+        flag.dims.push(rank(&s));
+        flag.singular_values.push(s);
+        newest = next;
+    }
+    // Until 5, or up to the first repeat after the last growth.
+    if flag.dims.last() != Some(&5) {
+        let last_growth = (1..flag.dims.len())
+            .rev()
+            .find(|&i| flag.dims[i] > flag.dims[i - 1])
+            .unwrap_or(0);
+        let keep = (last_growth + 2).min(flag.dims.len());
+        flag.dims.truncate(keep);
+        flag.singular_values.truncate(keep);
+    }
+    flag
+}
+
+fn kind_name(shape: &Shape) -> &'static str {
+    match shape {
+        Shape::Sphere { .. } => "sphere",
+        Shape::Spheroid { .. } => "spheroid",
+        Shape::Egg { .. } => "egg",
+        Shape::Cylinder { .. } => "cylinder",
+        Shape::Cone { .. } => "cone",
+        Shape::Profile { .. } => "profile",
+    }
+}
+
+/// The state used without an orientation: `u = 0.2`, `ψ = 0.5`, `v` at 37 %
+/// of the parameter range (away from tips, equators and cone apices).
+pub fn generic_state(surface: &Surface) -> [f64; 3] {
+    let (lo, hi) = surface.parameter_range();
+    [0.2, lo + 0.37 * (hi - lo), 0.5]
+}
+
+/// The chart state of a resting orientation (body → world). Closed bodies:
+/// the contact is the supporting point with outward normal `−Rᵀe_z`
+/// (MATH.md §6 chart). Cylinders and cones touch along a whole generator:
+/// `u` from the normal, `v` mid-patch; a normal that is not one of the
+/// lateral surface is [`LieError::NotLateral`].
+pub fn contact_state(surface: &Surface, orientation: &UnitQuaternion<f64>) -> Result<[f64; 3], LieError> {
+    let r = orientation.to_rotation_matrix().into_inner();
+    let n = -r.row(2).transpose();
+    let horizontal = n.x.hypot(n.y);
+    if surface.is_closed() {
+        let (u, mut v, psi) = surface.chart_of(&r);
+        if matches!(surface.shape, Shape::Profile { .. }) {
+            v = support_latitude(surface, horizontal, n.z, v);
+        }
+        return Ok([u, v, psi]);
+    }
+    let (lo, hi) = surface.parameter_range();
+    let mid = 0.5 * (lo + hi);
+    let lateral = surface.normal_elevation(mid);
+    let elevation = n.z.atan2(horizontal);
+    let kind = kind_name(&surface.shape);
+    if (elevation - lateral).abs() > LATERAL_TOLERANCE {
+        let on = match (kind, elevation > lateral) {
+            ("cone", true) => "its apex",
+            ("cone", false) => "its base or the rim of its base",
+            _ => "an end cap or the rim of one",
+        };
+        return Err(LieError::NotLateral { kind, on });
+    }
+    let u = n.y.atan2(n.x);
+    let (su, cu) = u.sin_cos();
+    let a = r * Vector3::new(-su, cu, 0.0);
+    Ok([u, mid, (-a.y).atan2(a.x)])
+}
+
+/// The latitude of the point a possibly non-convex meridian rests on, for
+/// the body direction `n = (horizontal (cos u, sin u), nz)`: the maximiser of
+/// the support function `s(v) = ρ(v)·horizontal + h(v)·nz`. `guess` (the
+/// inverse Gauss map) is kept unless a grid finds a higher point.
+fn support_latitude(surface: &Surface, horizontal: f64, nz: f64, guess: f64) -> f64 {
+    use std::f64::consts::FRAC_PI_2;
+    let support = |v: f64| {
+        let (rho, h) = surface.meridian_in(v);
+        rho * horizontal + h * nz
+    };
+    const N: usize = 256;
+    let grid = |i: usize| -FRAC_PI_2 + std::f64::consts::PI * i as f64 / N as f64;
+    let best = (0..=N)
+        .max_by(|&a, &b| support(grid(a)).total_cmp(&support(grid(b))))
+        .unwrap_or(0);
+    if support(grid(best)) <= support(guess) + 1e-12 * surface.size {
+        return guess;
+    }
+    // Newton on s′ = 0, kept inside the neighbouring grid cells (s′ > 0
+    // left of the maximum), bisecting when a step leaves them.
+    let (mut lo, mut hi) = (grid(best.saturating_sub(1)), grid((best + 1).min(N)));
+    let mut v = grid(best);
+    for _ in 0..60 {
+        let m = surface.meridian(v);
+        let slope = m.rho[1] * horizontal + m.h[1] * nz;
+        let curve = m.rho[2] * horizontal + m.h[2] * nz;
+        if slope > 0.0 {
+            lo = v;
+        } else {
+            hi = v;
+        }
+        let next = v - slope / curve;
+        let next = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (next - v).abs() <= 1e-15 {
+            return next;
+        }
+        v = next;
+    }
+    v
+}
+
+/// Analyses `shape` at `orientation` (body → world), or at
+/// [`generic_state`] without one.
+pub fn analyse(
+    shape: &Shape,
+    orientation: Option<&UnitQuaternion<f64>>,
+    options: &LieOptions,
+) -> Result<Analysis, LieError> {
+    let surface = Surface::analysable(shape)?;
+    let state = match orientation {
+        Some(q) => contact_state(&surface, q)?,
+        None => generic_state(&surface),
+    };
+    analyse_at(&surface, state, options)
+}
+
+fn format_growth(dims: &[usize]) -> String {
+    let items: Vec<String> = dims.iter().map(usize::to_string).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// Analyses `surface` at the chart state `(u, v, ψ)`.
+pub fn analyse_at(
+    surface: &Surface,
+    state: [f64; 3],
+    options: &LieOptions,
+) -> Result<Analysis, LieError> {
+    if !(options.tolerance >= 1e-15 && options.tolerance <= 1e-2) {
+        return Err(LieError::Tolerance);
+    }
+    if !(1..=MAX_DEPTH).contains(&options.max_depth) {
+        return Err(LieError::Depth(options.max_depth));
+    }
+    let kind = kind_name(&surface.shape);
+    let (lo, hi) = surface.parameter_range();
+    let [u, v, psi] = state;
+    let in_patch = surface.is_closed() || (lo..=hi).contains(&v);
+    if !(u.is_finite() && v.is_finite() && psi.is_finite() && in_patch) {
+        return Err(LieError::State(kind));
+    }
+    let m = surface.meridian(v);
+    let pole = m.rho[0].abs() < POLE_TOLERANCE * surface.size;
+    if pole {
+        if surface.sphere_radius().is_none() {
+            return Err(LieError::Tip(kind));
+        }
+        // A ball's equations are the same in every rotated chart (MATH.md
+        // §3): re-express the state in the chart with poles on body ±x.
+        let q = Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0);
+        let r = surface.rotation_of(u, v, psi) * q;
+        let (u2, v2, psi2) = surface.chart_of(&r);
+        let mut a = analyse_at(surface, [u2, v2, psi2], options)?;
+        a.state = state;
+        a.singular = singular_at(surface, v, true);
+        a.reason = Some(
+            "the contact is at a tip of the ball (rho = 0), where the chart (u, v, psi) is \
+             singular: a singularity of the chart, not of the system. In the world form \
+             (MATH.md §2) the brackets span all five directions at every orientation; the \
+             state was analysed in the rotated chart with its poles on body ±x, which has the \
+             same equations (§3)"
+                .into(),
+        );
+        return Ok(a);
+    }
+    let singular = singular_at(surface, v, false);
+    let size = surface.size;
+    let k_form = [m.h[1] / (m.rho[0] * m.speed()), m.kappa()];
+    let k_singular = k_form.iter().any(|x| x.abs() * size < MIN_RELATIVE_CURVATURE);
+    let fields = if k_singular {
+        triangular_fields(surface, v, psi, options.max_depth)
+    } else {
+        montana_fields(surface, v, psi, options.max_depth)
+    };
+    let flag = filtration(&fields, 1.0 / size, options);
+    let dims = flag.dims;
+    let controllable = dims.last() == Some(&5);
+    let growth = format_growth(&dims);
+    let longest = options.max_depth + 1;
+    let top = dims.last().copied().unwrap_or(0);
+    let developable = !surface.is_closed();
+    let reason = if developable {
+        Some(format!(
+            "a {kind} is developable (kappa = 0 along its generators): its curvature form K is \
+             singular, so Montana's fields and the feedback of Proposition 1 (both need K^-1) \
+             do not exist and the triangular fields g1, g2 of Proposition 2 are used. \
+             [g1, g2] = 0 identically, so {{g1, g2}} is involutive and, by Frobenius, the set \
+             reachable from any state is two-dimensional: not controllable (rolling without \
+             slip or spin is controllable only if the surfaces are not isometric, and a {kind} \
+             is isometric to the plane)"
+        ))
+    } else if k_singular {
+        let mut s = String::from(
+            "the curvature form K is singular at this state (kappa = 0: the meridian has an \
+             inflection or a flat point here), so Montana's fields, which need K^-1, are \
+             undefined; the triangular fields g1, g2 of Proposition 2, which span the same \
+             rolling distribution wherever both are defined, are used instead",
+        );
+        if !controllable {
+            s += &format!(
+                "; brackets up to length {longest} span only {top} of the five directions here"
+            );
+        }
+        Some(s)
+    } else if !controllable {
+        Some(format!(
+            "brackets up to length {longest} span only {top} of the five directions at this state"
+        ))
+    } else {
+        None
+    };
+    let (a, b) = if k_singular { ("g1", "g2") } else { ("X1", "X2") };
+    let everywhere = matches!(
+        surface.shape,
+        Shape::Sphere { .. } | Shape::Spheroid { .. }
+    );
+    let explanation = if developable {
+        format!(
+            "[g1, g2] = 0 on a {kind}: the two rolling directions never generate a third, so \
+             from any start the body reaches only a two-dimensional set of positions and \
+             orientations."
+        )
+    } else if dims == [2, 3, 5] {
+        let reach = if everywhere {
+            "as at every state of this body, so any position and orientation can be reached"
+        } else {
+            "so every nearby position and orientation can be reached from here"
+        };
+        format!(
+            "[{a}, {b}] spins the body about the vertical; [{a}, [{a}, {b}]] and \
+             [{b}, [{a}, {b}]] shift it sideways on the plate: five independent directions, \
+             {reach}."
+        )
+    } else if controllable {
+        format!(
+            "Here [{a}, {b}] adds little or nothing (k = 0: an inflection of the meridian), but \
+             longer brackets still give five independent directions (growth {growth}), so every \
+             nearby position and orientation can be reached, by slower bracket motions."
+        )
+    } else {
+        format!(
+            "Brackets up to length {longest} span only {top} of the five directions at this \
+             state (growth {growth}): the rank condition fails here."
+        )
+    };
+    Ok(Analysis {
+        growth_vector: dims,
+        controllable,
+        reason,
+        fields: if k_singular { "triangular" } else { "montana" },
+        state,
+        singular,
+        explanation,
+        singular_values: flag.singular_values,
+        tolerance: options.tolerance,
+    })
+}
+
+fn singular_at(surface: &Surface, v: f64, pole: bool) -> Singular {
+    let m = surface.meridian(v);
+    // k = −τ′ (τ = −ρ′/L), so k′ = −τ″; τ as a jet in v.
+    let (rho, h) = surface.meridian_in(Jet::v(v, 3));
+    let (rho1, h1) = (rho.d_v(), h.d_v());
+    let tau = -(rho1 / (rho1 * rho1 + h1 * h1).sqrt());
+    let kappa = m.kappa();
+    Singular {
+        pole,
+        curvature_zero: kappa.abs() * surface.size < MIN_RELATIVE_CURVATURE,
+        rho: m.rho[0],
+        kappa,
+        k: -tau.derivative(1, 0),
+        k_prime: -tau.derivative(2, 0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobi_singular_values_of_known_matrices() {
+        // Columns e₁, 2e₂, 3e₁ + 4e₃: singular values of [[1,0,3],[0,2,0],[0,0,4]].
+        let cols = [
+            [1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 2.0, 0.0, 0.0, 0.0],
+            [3.0, 0.0, 4.0, 0.0, 0.0],
+        ];
+        let s = singular_values(&cols);
+        // AᵀA eigenvalues: 4 and the roots of λ² − 26λ + 16 = 0.
+        let r = (169.0f64 - 16.0).sqrt();
+        let want = [(13.0 + r).sqrt(), 2.0, (13.0 - r).sqrt()];
+        for (a, b) in s.iter().zip(want) {
+            assert!((a - b).abs() < 1e-14, "{s:?}");
+        }
+        // Rank deficient: two equal columns.
+        let s = singular_values(&[[1.0, 2.0, 3.0, 4.0, 5.0]; 3]);
+        assert!((s[0] - 55f64.sqrt() * 3f64.sqrt()).abs() < 1e-13);
+        assert!(s[1] < 1e-14 && s[2] < 1e-14, "{s:?}");
+    }
+
+    #[test]
+    fn cancellation_drops_cylinder_brackets() {
+        let s = Surface::analysable(&Shape::Cylinder {
+            radius: 1.0,
+            height: 2.0,
+        })
+        .unwrap();
+        let f = triangular_fields(&s, 0.1, 0.3, 4);
+        let flag = filtration(&f, 1.0, &LieOptions::default());
+        assert_eq!(flag.dims, vec![2, 2]);
+    }
+
+    #[test]
+    fn growth_vector_stops_after_first_repeat() {
+        // Any closed convex body reaches 5 at Γ₂, before max_depth matters.
+        let s = Surface::sphere(1.0).unwrap();
+        let f = montana_fields(&s, 0.3, 0.1, 5);
+        let flag = filtration(&f, 1.0, &LieOptions::default());
+        assert_eq!(flag.dims, vec![2, 3, 5]);
+        assert_eq!(flag.singular_values.len(), 3);
+    }
+
+    #[test]
+    fn montana_fields_match_math_md_for_the_sphere() {
+        // Sphere r: M⁻¹K⁻¹ = diag(1/cos v, 1), τ = sin v (MATH.md §4, §6).
+        let (r, v, psi) = (1.5f64, 0.4f64, 0.7f64);
+        let s = Surface::sphere(r).unwrap();
+        let [x1, _] = montana_fields(&s, v, psi, 2);
+        let (sp, cp) = psi.sin_cos();
+        let du = cp / v.cos();
+        let dv = -sp;
+        let want = [
+            du,
+            dv,
+            v.sin() * du,
+            cp * r * v.cos() * du - sp * r * dv,
+            -sp * r * v.cos() * du - cp * r * dv,
+        ];
+        for (a, b) in x1.value().iter().zip(want) {
+            assert!((a - b).abs() < 1e-14, "{:?}", x1.value());
+        }
+    }
+}

@@ -15,16 +15,19 @@ fn main() {
     let surface = shared_surface(&shape).expect("shape");
     let mut times = vec![];
     let mut lengths = vec![];
+    let mut its: Vec<f64> = vec![];
     let mut failures = 0;
     let mut worst_rk: f64 = 0.0;
     for (i, (start, goal)) in body_bench_pairs(n, 1, surface.size).into_iter().enumerate() {
-        let req = PlanRequest::for_shape(start, goal, shape.clone());
+        let mut req = PlanRequest::for_shape(start, goal, shape.clone());
+        req.options.segments = std::env::var("PB_SEGS").ok().and_then(|s| s.parse().ok());
         let t0 = Instant::now();
         let result = plan(&req);
         times.push(t0.elapsed().as_secs_f64() * 1e6);
         match result {
             Ok(p) => {
                 lengths.push(p.maneuver.path_length() / surface.size);
+                its.push(p.iterations as f64);
                 if rk {
                     let end = integrate_body_rk4(&surface, &start, &p.maneuver.segments, 1e-3);
                     let e = (end.position_distance(&goal) / surface.size).max(end.rotation_distance(&goal));
@@ -40,12 +43,13 @@ fn main() {
         }
     }
     times.sort_by(f64::total_cmp);
+    its.sort_by(f64::total_cmp);
     lengths.sort_by(f64::total_cmp);
     let q = |v: &[f64], f: f64| v.get(((v.len() as f64 - 1.0) * f) as usize).copied().unwrap_or(f64::NAN);
     println!(
-        "n {n} success {:.4} median_us {:.1} p95_us {:.1} p99_us {:.1} max_us {:.1} median_path {:.2} p95_path {:.2} max_path {:.2} worst_rk4 {:.2e}",
+        "n {n} success {:.4} median_us {:.1} p95_us {:.1} p99_us {:.1} max_us {:.1} median_path {:.2} p95_path {:.2} max_path {:.2} worst_rk4 {:.2e} iterations median {} p95 {}",
         1.0 - failures as f64 / n as f64,
         q(&times, 0.5), q(&times, 0.95), q(&times, 0.99), q(&times, 1.0),
-        q(&lengths, 0.5), q(&lengths, 0.95), q(&lengths, 1.0), worst_rk
+        q(&lengths, 0.5), q(&lengths, 0.95), q(&lengths, 1.0), worst_rk, q(&its, 0.5), q(&its, 0.95)
     );
 }

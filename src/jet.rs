@@ -143,6 +143,18 @@ impl Jet {
             .fold(0.0, |m, x| m.max(x.abs()))
     }
 
+    /// Whether the two agree to `rel` coefficient by coefficient (up to the
+    /// lower order): `|a − b| ≤ rel (|a| + |b|)` for every term, so that
+    /// `a − b` is rounding noise for `rel` a few ε. Coefficient-wise, because
+    /// the terms of a jet may differ by many orders of magnitude.
+    pub fn agrees(&self, other: &Self, rel: f64) -> bool {
+        let n = terms(self.order.min(other.order));
+        self.c[..n]
+            .iter()
+            .zip(&other.c[..n])
+            .all(|(a, b)| (a - b).abs() <= rel * (a.abs() + b.abs()))
+    }
+
     fn partial(&self, along_v: bool) -> Self {
         let order = self.order.saturating_sub(1);
         let mut c = [0.0; LEN];

@@ -67,4 +67,4 @@ pub use surface::{
     MIN_RELATIVE_CURVATURE,
 };
 mod lie;
-pub use lie::{analyse, analyse_at, contact_state, generic_state, montana_fields, triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH, DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE};
+pub use lie::{analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields, triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH, DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE};

@@ -28,6 +28,8 @@ use crate::jet::{Real, JET_ORDER};
 use crate::surface::{Shape, ShapeError, Surface, MIN_RELATIVE_CURVATURE};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use serde::Serialize;
+use std::f64::consts::FRAC_1_SQRT_2;
+use std::sync::{Arc, Mutex};
 use thiserror::Error;
 
 /// Default rank tolerance: a singular value counts if it exceeds this times
@@ -38,8 +40,10 @@ pub const DEFAULT_MAX_DEPTH: usize = 5;
 /// Most bracket levels the jets support (Montana's fields need two more
 /// derivatives of the meridian than there are levels).
 pub const MAX_DEPTH: usize = JET_ORDER - 2;
-/// A contact with `ρ < POLE_TOLERANCE · size` is at a tip of the body.
-pub const POLE_TOLERANCE: f64 = 1e-6;
+/// A contact with `ρ < POLE_TOLERANCE · size` is at a tip of the body,
+/// where the chart degenerates (Montana's fields grow like `1/ρ`, their
+/// brackets lose about `|log₁₀ ρ|` digits per level: still good to `1e-4`).
+pub const POLE_TOLERANCE: f64 = 1e-4;
 /// How far (rad) the contact normal of a cylinder or cone may be from a
 /// normal of its lateral surface.
 pub const LATERAL_TOLERANCE: f64 = 1e-6;
@@ -180,14 +184,6 @@ impl JetField {
         (along(y, x), along(x, y))
     }
 
-    /// Largest coefficient, with the `x, y` components divided by `size`.
-    fn norm(parts: &[Jet; 5], inv_size: f64) -> f64 {
-        parts
-            .iter()
-            .enumerate()
-            .map(|(i, c)| c.max_abs() * if i >= 3 { inv_size } else { 1.0 })
-            .fold(0.0, f64::max)
-    }
 }
 
 /// Jets of the meridian forms at `(v, ψ)`.
@@ -251,21 +247,34 @@ pub fn montana_fields(surface: &Surface, v: f64, psi: f64, order: usize) -> [Jet
 }
 
 /// Singular values, largest first, of the 5 × m matrix with these columns:
-/// one-sided Jacobi (Hestenes) on its transpose, whose five columns (the
-/// matrix rows) are rotated pairwise until mutually orthogonal; their norms
-/// are then the singular values. Accurate to about `ε σ_max`, and small
-/// (no general SVD code in the wasm module).
+/// one-sided Jacobi (Hestenes). The vectors of the shorter side (the m
+/// columns, or the 5 rows if m > 5) are rotated pairwise until mutually
+/// orthogonal; their norms are then the singular values. Vectors below
+/// `ε‖A‖_F` count as zero (else rank-deficient inputs never settle).
+/// Accurate to about `ε σ_max`, and small (no general SVD code in the wasm
+/// module).
 fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
-    let mut rows: [Vec<f64>; 5] = std::array::from_fn(|i| columns.iter().map(|c| c[i]).collect());
+    let mut vectors: Vec<Vec<f64>> = if columns.len() <= 5 {
+        columns.iter().map(|c| c.to_vec()).collect()
+    } else {
+        (0..5)
+            .map(|i| columns.iter().map(|c| c[i]).collect())
+            .collect()
+    };
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let total: f64 = vectors.iter().map(|x| dot(x, x)).sum();
+    let floor = f64::EPSILON * f64::EPSILON * total;
+    let n = vectors.len();
     for _sweep in 0..60 {
         let mut rotated = false;
-        for p in 0..4 {
-            for q in p + 1..5 {
-                let (rp, rq) = (&rows[p], &rows[q]);
-                let alpha: f64 = rp.iter().map(|x| x * x).sum();
-                let beta: f64 = rq.iter().map(|x| x * x).sum();
-                let gamma: f64 = rp.iter().zip(rq).map(|(a, b)| a * b).sum();
-                if gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+        for p in 0..n {
+            for q in p + 1..n {
+                let (vp, vq) = (&vectors[p], &vectors[q]);
+                let (alpha, beta, gamma) = (dot(vp, vp), dot(vq, vq), dot(vp, vq));
+                if alpha <= floor
+                    || beta <= floor
+                    || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+                {
                     continue;
                 }
                 rotated = true;
@@ -273,7 +282,7 @@ fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
                 let t = zeta.signum() / (zeta.abs() + zeta.hypot(1.0));
                 let cs = 1.0 / t.hypot(1.0);
                 let sn = cs * t;
-                let (head, tail) = rows.split_at_mut(q);
+                let (head, tail) = vectors.split_at_mut(q);
                 for (a, b) in head[p].iter_mut().zip(tail[0].iter_mut()) {
                     (*a, *b) = (cs * *a - sn * *b, sn * *a + cs * *b);
                 }
@@ -283,12 +292,8 @@ fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
             break;
         }
     }
-    let mut s: Vec<f64> = rows
-        .iter()
-        .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
-        .collect();
+    let mut s: Vec<f64> = vectors.iter().map(|x| dot(x, x).sqrt()).collect();
     s.sort_by(|a, b| b.total_cmp(a));
-    s.truncate(columns.len().min(5));
     s
 }
 
@@ -318,10 +323,10 @@ fn filtration(generators: &[JetField; 2], inv_size: f64, options: &LieOptions) -
         singular_values: vec![s],
     };
     let mut newest: Vec<JetField> = generators.to_vec();
-    let close = |a: &[Jet; 5], b: &[Jet; 5], sign: f64| {
-        let d: [Jet; 5] = std::array::from_fn(|i| a[i] - b[i].scale(sign));
-        let scale = JetField::norm(a, inv_size).max(JetField::norm(b, inv_size));
-        JetField::norm(&d, inv_size) <= 1e-12 * scale
+    // Equal up to sign, coefficient by coefficient (a Jacobi identity).
+    let same = |a: &JetField, b: &JetField| {
+        let agree = |sign: f64| (0..5).all(|i| a.0[i].agrees(&b.0[i].scale(sign), 1e-12));
+        agree(1.0) || agree(-1.0)
     };
     for depth in 1..=options.max_depth {
         if flag.dims.last() == Some(&5) {
@@ -334,15 +339,11 @@ fn filtration(generators: &[JetField; 2], inv_size: f64, options: &LieOptions) -
                     continue; // [X₁, X₁], [X₂, X₁] = −[X₁, X₂], [X₂, X₂]
                 }
                 let (a, b) = x.bracket_terms(y);
-                let z = JetField(std::array::from_fn(|k| a[k] - b[k]));
-                let size = JetField::norm(&a, inv_size) + JetField::norm(&b, inv_size);
-                if JetField::norm(&z.0, inv_size) <= 64.0 * f64::EPSILON * size {
+                if (0..5).all(|k| a[k].agrees(&b[k], 64.0 * f64::EPSILON)) {
                     continue; // cancels to rounding: the zero field
                 }
-                if next
-                    .iter()
-                    .any(|w| close(&w.0, &z.0, 1.0) || close(&w.0, &z.0, -1.0))
-                {
+                let z = JetField(std::array::from_fn(|k| a[k] - b[k]));
+                if next.iter().any(|w| same(w, &z)) {
                     continue;
                 }
                 next.push(z);
@@ -478,12 +479,34 @@ pub fn analyse(
     orientation: Option<&UnitQuaternion<f64>>,
     options: &LieOptions,
 ) -> Result<Analysis, LieError> {
-    let surface = Surface::analysable(shape)?;
+    let surface = surface_of(shape)?;
     let state = match orientation {
         Some(q) => contact_state(&surface, q)?,
         None => generic_state(&surface),
     };
     analyse_at(&surface, state, options)
+}
+
+/// The analysable surface of `shape`, built once per shape in a row: a
+/// closed surface builds its arc-length table, which costs far more than the
+/// analysis (the analysis does not use it), and a UI re-analyses one shape
+/// at many orientations.
+fn surface_of(shape: &Shape) -> Result<Arc<Surface>, ShapeError> {
+    static LAST: Mutex<Option<Arc<Surface>>> = Mutex::new(None);
+    let mut last = LAST.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(s) = last.as_ref().filter(|s| &s.shape == shape) {
+        return Ok(s.clone());
+    }
+    let s = Arc::new(Surface::analysable(shape)?);
+    *last = Some(s.clone());
+    Ok(s)
+}
+
+/// The growth vector of the flag generated by two fields (any pair, e.g.
+/// [`montana_fields`] or [`triangular_fields`] at order `max_depth`), with
+/// the `x, y` components divided by `size`.
+pub fn growth_vector(fields: &[JetField; 2], size: f64, options: &LieOptions) -> Vec<usize> {
+    filtration(fields, 1.0 / size, options).dims
 }
 
 fn format_growth(dims: &[usize]) -> String {
@@ -512,27 +535,31 @@ pub fn analyse_at(
     }
     let m = surface.meridian(v);
     let pole = m.rho[0].abs() < POLE_TOLERANCE * surface.size;
-    if pole {
-        if surface.sphere_radius().is_none() {
-            return Err(LieError::Tip(kind));
-        }
+    if surface.sphere_radius().is_some() && m.rho[0].abs() < FRAC_1_SQRT_2 * surface.size {
         // A ball's equations are the same in every rotated chart (MATH.md
-        // §3): re-express the state in the chart with poles on body ±x.
+        // §3): nearer a pole than 45°, re-express the state in the chart
+        // with poles on body ±x, where the contact is within 45° of the
+        // equator and the chart is well conditioned.
         let q = Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0);
         let r = surface.rotation_of(u, v, psi) * q;
         let (u2, v2, psi2) = surface.chart_of(&r);
         let mut a = analyse_at(surface, [u2, v2, psi2], options)?;
         a.state = state;
-        a.singular = singular_at(surface, v, true);
-        a.reason = Some(
-            "the contact is at a tip of the ball (rho = 0), where the chart (u, v, psi) is \
-             singular: a singularity of the chart, not of the system. In the world form \
-             (MATH.md §2) the brackets span all five directions at every orientation; the \
-             state was analysed in the rotated chart with its poles on body ±x, which has the \
-             same equations (§3)"
-                .into(),
-        );
+        a.singular = singular_at(surface, v, pole);
+        if pole {
+            a.reason = Some(
+                "the contact is at a tip of the ball (rho = 0), where the chart (u, v, psi) is \
+                 singular: a singularity of the chart, not of the system. In the world form \
+                 (MATH.md §2) the brackets span all five directions at every orientation; the \
+                 state was analysed in the rotated chart with its poles on body ±x, which has \
+                 the same equations (§3)"
+                    .into(),
+            );
+        }
         return Ok(a);
+    }
+    if pole {
+        return Err(LieError::Tip(kind));
     }
     let singular = singular_at(surface, v, false);
     let size = surface.size;
@@ -637,10 +664,11 @@ fn singular_at(surface: &Surface, v: f64, pole: bool) -> Singular {
     Singular {
         pole,
         curvature_zero: kappa.abs() * surface.size < MIN_RELATIVE_CURVATURE,
-        rho: m.rho[0],
-        kappa,
-        k: -tau.derivative(1, 0),
-        k_prime: -tau.derivative(2, 0),
+        // `+ 0.0` turns −0 into 0 for the JSON.
+        rho: m.rho[0] + 0.0,
+        kappa: kappa + 0.0,
+        k: -tau.derivative(1, 0) + 0.0,
+        k_prime: -tau.derivative(2, 0) + 0.0,
     }
 }
 

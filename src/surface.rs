@@ -154,7 +154,9 @@ pub struct Meridian {
 impl Meridian {
     /// `L = √(ρ′² + h′²)`, speed of the meridian.
     pub fn speed(&self) -> f64 {
-        self.rho[1].hypot(self.h[1])
+        // Not `hypot`: the terms are O(size), and hypot costs ~4× more in the
+        // planner's inner loop.
+        (self.rho[1] * self.rho[1] + self.h[1] * self.h[1]).sqrt()
     }
     /// `τ = −ρ′/L`: `ψ̇ = τ u̇` along `g₁` (the geodesic curvature of the
     /// latitude circle times `ρ`).
@@ -697,11 +699,15 @@ impl PolarSpline {
 }
 
 /// Meridian arc length `S(v) = ∫_{−π/2}^{v} L` on `[−π/2, π/2]`, as quintic
-/// Hermite pieces (`S`, `S′ = L`, `S″ = L′` at each node) on panels refined
-/// until each matches 16-point Gauss–Legendre to ~1e-15 of the meridian.
+/// Hermite pieces (`S`, `S′ = L`, `S″ = L′` at each node) on equal panels,
+/// doubled until every panel matches 16-point Gauss–Legendre to ~1e-15 of
+/// the body size (equal panels: a lookup is one division, no search). For a
+/// user profile the panels subdivide the spline intervals, where `L″` jumps.
 #[derive(Debug, Clone, PartialEq)]
 struct ArcTable {
     nodes: Vec<[f64; 4]>,
+    /// Panel width.
+    width: f64,
     half: f64,
 }
 
@@ -747,46 +753,44 @@ impl ArcTable {
             let m = s.meridian(v);
             [v, length, m.speed(), m.speed_prime()]
         };
-        let breaks: Vec<f64> = match &s.profile {
-            Profile::Polar(sp) => (0..sp.samples())
-                .map(|i| -FRAC_PI_2 + i as f64 * sp.step)
-                .collect(),
-            _ => (0..=8).map(|i| -FRAC_PI_2 + PI * i as f64 / 8.0).collect(),
+        // Spline knots must fall on panel edges: start from their count.
+        let mut panels = match &s.profile {
+            Profile::Polar(sp) => sp.samples() - 1,
+            _ => 16,
         };
-        let scale = s.size.max(1e-300);
-        let tolerance = 2e-16 * scale * PI;
-        let mut nodes = vec![node(-FRAC_PI_2, 0.0)];
-        for w in breaks.windows(2) {
-            // Depth-first refinement of [w0, w1], left to right.
-            let mut stack = vec![(w[1], 0usize)];
-            let mut a = w[0];
-            while let Some((b, depth)) = stack.pop() {
-                let last = *nodes.last().expect("non-empty");
-                let whole = gauss_legendre(speed, a, b);
+        // ~20 ulps of the meridian's length: the floor that rounding in the
+        // sums themselves sets.
+        let rough = gauss_legendre(speed, -FRAC_PI_2, 0.0) + gauss_legendre(speed, 0.0, FRAC_PI_2);
+        let tolerance = 4e-15 * rough.max(1e-300);
+        loop {
+            let width = PI / panels as f64;
+            let mut nodes = Vec::with_capacity(panels + 1);
+            nodes.push(node(-FRAC_PI_2, 0.0));
+            let mut worst: f64 = 0.0;
+            for i in 0..panels {
+                let (a, b) = (-FRAC_PI_2 + i as f64 * width, -FRAC_PI_2 + (i + 1) as f64 * width);
+                let last = nodes[i];
                 let mid = 0.5 * (a + b);
-                let left = gauss_legendre(speed, a, mid);
-                let right = gauss_legendre(speed, mid, b);
+                let (left, right) = (gauss_legendre(speed, a, mid), gauss_legendre(speed, mid, b));
+                let whole = gauss_legendre(speed, a, b);
                 let end = node(b, last[1] + left + right);
                 let guess = hermite(&last, &end, mid) - last[1];
-                let error = (guess - left).abs().max((whole - left - right).abs());
-                if error > tolerance && depth < 16 {
-                    stack.push((b, depth + 1));
-                    stack.push((mid, depth + 1));
-                } else {
-                    nodes.push(end);
-                    a = b;
-                }
+                worst = worst.max((guess - left).abs()).max((whole - left - right).abs());
+                nodes.push(end);
             }
+            if worst <= tolerance || panels >= 1 << 12 {
+                let half = nodes[panels][1];
+                return Self { nodes, width, half };
+            }
+            panels *= 2;
         }
-        let half = nodes.last().expect("non-empty")[1];
-        Self { nodes, half }
     }
 
     /// `S(v)` on `[−π/2, π/2]`.
     fn base(&self, v: f64) -> f64 {
-        let i = self.nodes.partition_point(|n| n[0] <= v);
-        let i = i.clamp(1, self.nodes.len() - 1);
-        hermite(&self.nodes[i - 1], &self.nodes[i], v)
+        let last = self.nodes.len() - 2;
+        let i = (((v + FRAC_PI_2) / self.width).floor().max(0.0) as usize).min(last);
+        hermite(&self.nodes[i], &self.nodes[i + 1], v)
     }
 
     /// `S(v)` for any real `v`: period `2π` adds two meridians; beyond a tip
@@ -936,7 +940,7 @@ mod tests {
                     })
                     .sum();
                 assert!(
-                    (s.meridian_length(a, b) - direct).abs() < 2e-14 * s.size,
+                    (s.meridian_length(a, b) - direct).abs() < 1e-13 * s.size,
                     "{shape:?} [{a}, {b}]: {} vs {direct}",
                     s.meridian_length(a, b)
                 );
@@ -992,5 +996,22 @@ mod tests {
         );
         let e = serde_json::from_str::<Shape>(r#"{"kind":"sphere","radius":1,"r":2}"#);
         assert!(e.is_err());
+    }
+}
+#[cfg(test)]
+mod table_size {
+    /// Regression: a tolerance below the rounding floor refined the table
+    /// to its cap (16k panels, 18 ms to build, cache misses in the solver).
+    #[test]
+    fn arc_tables_stay_small() {
+        for (a, c) in [(1.0, 2.0), (1.0, 0.5), (1.0, 1.0), (1.0, 10.0), (1.0, 0.1)] {
+            let shape = super::Shape::Spheroid {
+                equatorial: a,
+                polar: c,
+            };
+            let surf = super::Surface::new(&shape).unwrap();
+            let panels = surf.arc.as_ref().unwrap().nodes.len() - 1;
+            assert!(panels <= 1024, "{c}: {panels} panels");
+        }
     }
 }

@@ -46,6 +46,8 @@ const FAR: f64 = 5.0;
 const MIN_TURN_TAU: f64 = 0.45;
 /// Seeds tried per local problem by direct LM, then by continuation.
 const DIRECT_SEEDS: usize = 6;
+/// Direct solutions collected before the shortest is taken.
+const FOUND_ENOUGH: usize = 1;
 const CONTINUATION_SEEDS: usize = 6;
 /// Continuation: first step, smallest step and iterations per step.
 const CONTINUATION_STEP: f64 = 0.25;
@@ -168,8 +170,27 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
     let n = request.options.segments.unwrap_or(7);
     let mut best: Option<Plan> = None;
     let mut iterations = 0;
-    for side in 0..if far { 3 } else { 1 } {
-        let st = stages(s, &d, &q_start, &q_goal, far, side);
+    // Attempts, cheapest first: the direct local solve (near goals only),
+    // then with the transfer tumble, which leaves a small local problem at
+    // the goal's latitude; seven segments, then nine.
+    let counts: Vec<usize> = match request.options.segments {
+        Some(n) => vec![n],
+        None => vec![7, 9],
+    };
+    // (tumble, side, segments, continuation)
+    let mut attempts: Vec<(bool, usize, usize, bool)> = vec![];
+    for continuation in [false, true] {
+        for &n in &counts {
+            if !far {
+                attempts.push((false, 0, n, continuation));
+            }
+            for side in 0..3 {
+                attempts.push((true, side, n, continuation));
+            }
+        }
+    }
+    for (tumble, side, n, continuation) in attempts {
+        let st = stages(s, &d, &q_start, &q_goal, tumble, side);
         // The local sequence must alternate with the stages around it.
         let firsts: &[Field] = match (st.prefix.last(), st.suffix) {
             (Some(_), _) | (None, Some(_)) => &[Field::G1],
@@ -177,7 +198,7 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
         };
         for &first in firsts {
             let problem = local_problem(&d, &st, first, request, size);
-            let Some((phi, its)) = solve(&problem, n, request, size) else {
+            let Some((phi, its)) = solve(&problem, n, request, size, continuation) else {
                 continue;
             };
             iterations += its;
@@ -204,8 +225,14 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
             }
         }
         if best.is_some() {
+            if std::env::var("PB_ATTEMPT").is_ok() {
+                eprintln!("ATTEMPT tumble={tumble} side={side} n={n} cont={continuation}");
+            }
             break;
         }
+    }
+    if best.is_none() && std::env::var("PB_FAIL").is_ok() {
+        eprintln!("FAIL far={far} dist={distance:.2} vs={:.2} vg={:.2} tip_s={} tip_g={}", q_start[V], q_goal[V], near_tip(s, q_start[V]), near_tip(s, q_goal[V]));
     }
     best.ok_or_else(|| super::alternating::exhausted(request))
 }
@@ -263,7 +290,13 @@ fn loop_scale(p: &Problem, size: f64) -> f64 {
     (dpsi.sqrt() + dp.cbrt()).clamp(0.2, 2.5)
 }
 
-fn solve(p: &Problem, n: usize, request: &PlanRequest, size: f64) -> Option<(Vec<f64>, usize)> {
+fn solve(
+    p: &Problem,
+    n: usize,
+    request: &PlanRequest,
+    size: f64,
+    continue_from_seeds: bool,
+) -> Option<(Vec<f64>, usize)> {
     let mut rng = SplitMix64(request.options.seed ^ 0xB0D1_5EED);
     let scale = loop_scale(p, size);
     let max_it = request.options.max_iterations;
@@ -281,13 +314,13 @@ fn solve(p: &Problem, n: usize, request: &PlanRequest, size: f64) -> Option<(Vec
     for _ in 0..DIRECT_SEEDS.max(CONTINUATION_SEEDS) {
         seeds.push(seed(p, n, &mut rng, scale));
     }
-    for s in seeds.iter().take(DIRECT_SEEDS) {
+    for s in seeds.iter().take(if continue_from_seeds { 0 } else { DIRECT_SEEDS }) {
         match p.solve(s, max_it) {
             Ok(sol) => {
                 used += sol.iterations;
                 if ok(&sol.phi) {
                     found.push((p.path_length(&sol.phi), sol.phi));
-                    if found.len() >= 2 {
+                    if found.len() >= FOUND_ENOUGH {
                         break;
                     }
                 } else if std::env::var("PB_DEBUG").is_ok() {
@@ -297,7 +330,7 @@ fn solve(p: &Problem, n: usize, request: &PlanRequest, size: f64) -> Option<(Vec
             Err(it) => used += it,
         }
     }
-    if found.is_empty() {
+    if continue_from_seeds {
         for s in seeds.iter().take(CONTINUATION_SEEDS) {
             let (result, it) = continuation(p, s, max_it);
             used += it;

@@ -3,12 +3,14 @@
 // element's shadow root. Events become calls on `actions`; update(state)
 // copies the state into the DOM, touching only what changed.
 //
-// Modes: "full" (everything), "minimal" (playback, timeline and one line of
-// readouts), "none" (only the status line, which reports errors).
+// Modes: "full" (everything, with the shape editor and the controllability
+// panel), "minimal" (playback, timeline and one line of readouts), "none"
+// (only the status line, which reports errors).
 
 import { segmentColour } from './palette.js';
 import { PRESETS } from './presets.js';
 import { fromAxisAngle, toAxisAngle } from './quat.js';
+import { presetIdOf, SHAPE_PARAMS, SHAPE_PRESETS } from './shapes.js';
 import { PLANNERS, SEGMENT_COUNTS, segmentAt } from './state.js';
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4];
@@ -39,8 +41,10 @@ function builder(doc) {
 /**
  * Build the controls into `container` (an element of the shadow root).
  * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoalPosition(x, y, {frame}),
- *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), presetGoal(id), randomGoal()}.
- * Returns {goalBall: the widget canvas or null, update(state)}.
+ *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), presetGoal(id), randomGoal(),
+ *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r)}.
+ * Returns {goalBall, profileEditor, meridian: canvases or null, wantsLie: whether
+ * the controllability analysis is shown, update(state)}.
  */
 export function createControls(container, mode, actions) {
   const h = builder(container.ownerDocument);
@@ -49,7 +53,13 @@ export function createControls(container, mode, actions) {
 
   if (mode === 'full' || mode === 'minimal') container.append(playbackSection(h, refs, actions, mode));
   if (mode === 'full') {
-    container.append(goalSection(h, refs, actions), plannerSection(h, refs, actions), readoutSection(h, refs));
+    container.append(
+      shapeSection(h, refs, actions),
+      controllabilitySection(h, refs),
+      goalSection(h, refs, actions),
+      plannerSection(h, refs, actions),
+      readoutSection(h, refs),
+    );
   } else if (mode === 'minimal') {
     refs.summary = h('p', { class: 'summary' });
     container.append(refs.summary);
@@ -66,12 +76,45 @@ export function createControls(container, mode, actions) {
   let timelineFor = null;
   let amplitudesFor = null;
 
+  // What the shape fields and the growth sparkline were built for.
+  let fieldsFor = null;
+  let sparkFor = null;
+
   function update(state) {
     const m = state.maneuver;
     const root = container.getRootNode();
-    write(refs.status, 'textContent', state.error ? `Cannot plan this goal: ${state.error}` : '');
-    write(refs.status, 'hidden', !state.error);
-    if (!m) return;
+    const focused = root.activeElement;
+    write(refs.status, 'textContent', statusText(state));
+    write(refs.status, 'hidden', !state.error && !state.unplannable);
+
+    if (refs.shape) {
+      const { shape, error } = state.draft;
+      write(refs.shape, 'value', presetIdOf(shape));
+      const layout = `${shape.kind}/${shape.kind === 'profile' ? shape.radii.length : ''}`;
+      if (fieldsFor !== layout) {
+        buildShapeFields(h, refs, actions, shape);
+        fieldsFor = layout;
+      }
+      for (const [key, input] of refs.shapeInputs) {
+        const value = key.startsWith('r') && shape.kind === 'profile' ? shape.radii[Number(key.slice(1))] : shape[key];
+        if (input !== focused && Number.isFinite(value)) write(input, 'value', String(+value.toFixed(3)));
+      }
+      write(refs.profileRow, 'hidden', shape.kind !== 'profile');
+      write(refs.shapeError, 'textContent', error ?? '');
+      write(refs.shapeError, 'hidden', !error);
+    }
+
+    if (refs.lie) updateControllability(h, refs, state, () => sparkFor, (v) => (sparkFor = v), write);
+
+    if (refs.play) {
+      // No maneuver (a body that cannot be steered): nothing to play.
+      for (const el of [refs.play, refs.next, refs.scrub]) write(el, 'disabled', !m);
+    }
+    if (!m) {
+      if (refs.time) write(refs.time, 'textContent', state.unplannable ? 'No maneuver: this body cannot be steered.' : '');
+      if (refs.summary) write(refs.summary, 'textContent', state.unplannable ? 'No maneuver: this body cannot be steered.' : '');
+      return;
+    }
 
     if (refs.play) {
       write(refs.playLabel, 'textContent', state.playing ? 'Pause' : 'Play');
@@ -101,7 +144,8 @@ export function createControls(container, mode, actions) {
     }
 
     if (refs.readouts) {
-      write(refs.pathLength, 'textContent', `${m.path_length.toFixed(3)} (radii: ${(m.path_length / m.radius).toFixed(2)})`);
+      const unit = state.shape.kind === 'sphere' ? 'radii' : 'body sizes';
+      write(refs.pathLength, 'textContent', `${m.path_length.toFixed(3)} (${unit}: ${(m.path_length / state.unit).toFixed(2)})`);
       write(refs.plateTravel, 'textContent', m.plate_travel.toFixed(3));
       write(refs.endError, 'textContent', errorText(m));
       const core = m.solve_time_us > 0 ? ` (core ${m.solve_time_us.toFixed(0)} µs)` : '';
@@ -124,7 +168,6 @@ export function createControls(container, mode, actions) {
 
     if (refs.goalX) {
       // Fields show the goal, except the one being typed in.
-      const focused = root.activeElement;
       const { axis, angle } = toAxisAngle(state.goal.orientation);
       const values = [
         [refs.goalX, state.goal.position[0].toFixed(2)],
@@ -140,7 +183,22 @@ export function createControls(container, mode, actions) {
     }
   }
 
-  return { goalBall: refs.goalBall ?? null, update };
+  return {
+    goalBall: refs.goalBall ?? null,
+    profileEditor: refs.profileEditor ?? null,
+    meridian: refs.meridian ?? null,
+    wantsLie: Boolean(refs.lie),
+    update,
+  };
+}
+
+/** The status line: why the last request was refused, or why this body cannot be planned for. */
+function statusText(state) {
+  if (state.error) {
+    return state.errorKind === 'shape' ? `Cannot plan for this shape: ${state.error}` : `Cannot plan this goal: ${state.error}`;
+  }
+  if (state.unplannable) return `Cannot plan for a ${state.shape.kind}: ${state.unplannable}`;
+  return '';
 }
 
 function playbackSection(h, refs, actions, mode) {
@@ -154,12 +212,12 @@ function playbackSection(h, refs, actions, mode) {
     refs.pauseIcon,
     refs.playLabel,
   );
-  const next = h(
+  const next = (refs.next = h(
     'button',
     { class: 'next', type: 'button', 'aria-label': 'Step to the next segment', onclick: actions.nextSegment },
     icon(h, 'next'),
     h('span', { class: 'wide-only' }, 'Next segment'),
-  );
+  ));
   const buttons = h('div', { class: 'buttons' }, refs.play, next);
   if (mode === 'full') {
     const speed = h(
@@ -285,6 +343,179 @@ function goalSection(h, refs, actions) {
       h('button', { class: 'random', type: 'button', onclick: actions.randomGoal }, 'Random goal'),
     ),
   );
+}
+
+function shapeSection(h, refs, actions) {
+  refs.shape = h(
+    'select',
+    { class: 'shape', onchange: (e) => actions.chooseShape(e.target.value) },
+    ...SHAPE_PRESETS.map((p) => h('option', { value: p.id }, p.label)),
+  );
+  refs.shapeFields = h('div', { class: 'fields shape-fields' });
+  refs.profileEditor = h('canvas', {
+    class: 'profile-editor',
+    tabindex: '0',
+    role: 'application',
+    'aria-roledescription': 'profile editor',
+    'aria-label':
+      'Profile editor: the body\'s meridian, half of its outline, with a handle per radius. Drag a handle in or out; ' +
+      'or Up and Down pick a handle, Right and Left make its radius larger or smaller (Shift: finer).',
+  });
+  refs.radii = h('div', { class: 'fields radii' });
+  refs.profileRow = h(
+    'div',
+    { class: 'profile-row', hidden: '' },
+    refs.profileEditor,
+    h(
+      'div',
+      { class: 'profile-side' },
+      h('p', { class: 'hint' }, 'Drag the handles. Radii at equal polar angles, south tip to north tip; the planner needs a strictly convex body.'),
+      h('details', {}, h('summary', {}, 'Radii'), refs.radii),
+    ),
+  );
+  refs.shapeError = h('p', { class: 'shape-error', role: 'alert', hidden: '' });
+  return h(
+    'section',
+    { class: 'shape-section', 'aria-label': 'Body shape' },
+    h('h3', {}, 'Body'),
+    h('label', { class: 'shape-label' }, h('span', {}, 'Shape'), refs.shape),
+    refs.shapeFields,
+    refs.profileRow,
+    refs.shapeError,
+  );
+}
+
+/** Number inputs for the shape's parameters (or a profile's radii), rebuilt when its kind changes. */
+function buildShapeFields(h, refs, actions, shape) {
+  refs.shapeInputs = new Map();
+  const field = (key, label, step, onchange) => {
+    const input = h('input', { type: 'number', step: String(step), min: '0', 'aria-label': label, onchange });
+    refs.shapeInputs.set(key, input);
+    return h('label', {}, h('span', {}, label), input);
+  };
+  refs.shapeFields.replaceChildren(
+    ...SHAPE_PARAMS[shape.kind].map(([key, label, step]) =>
+      field(key, label, step, (e) => {
+        const value = Number(e.target.value);
+        if (e.target.value !== '' && Number.isFinite(value)) actions.setShapeParam(key, value);
+      }),
+    ),
+  );
+  const radii = shape.kind === 'profile' ? shape.radii : [];
+  refs.radii.replaceChildren(
+    ...radii.map((_, i) => {
+      const deg = Math.round(-90 + (180 * i) / (radii.length - 1));
+      return field(`r${i}`, `r at ${deg}°`, 0.05, (e) => {
+        const value = Number(e.target.value);
+        if (e.target.value !== '' && Number.isFinite(value)) actions.setProfileRadius(i, value);
+      });
+    }),
+  );
+}
+
+function controllabilitySection(h, refs) {
+  refs.growth = h('span', { class: 'growth' });
+  refs.verdict = h('span', { class: 'verdict' });
+  refs.spark = h('span', { class: 'spark', 'aria-hidden': 'true' });
+  refs.marks = h('ul', { class: 'marks' });
+  refs.meridian = h('canvas', { class: 'meridian', 'aria-hidden': 'true' });
+  refs.explanation = h('p', { class: 'explanation' });
+  refs.reason = h('p', { class: 'reason', hidden: '' });
+  refs.chart = h('p', { class: 'chart-state' });
+  refs.singularValues = h('ol', { class: 'singular-values' });
+  refs.lie = h(
+    'section',
+    { class: 'controllability', 'aria-label': 'Controllability', 'aria-live': 'polite' },
+    h('h3', {}, 'Controllability'),
+    h(
+      'div',
+      { class: 'lie-row' },
+      refs.meridian,
+      h(
+        'div',
+        { class: 'lie-text' },
+        h('p', { class: 'growth-line' }, h('span', { class: 'label' }, 'Growth vector '), refs.growth, refs.spark),
+        h('p', {}, refs.verdict),
+        refs.marks,
+        refs.chart,
+      ),
+    ),
+    refs.reason,
+    refs.explanation,
+    h('details', {}, h('summary', {}, 'Singular values per bracket level'), refs.singularValues),
+  );
+  return refs.lie;
+}
+
+function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
+  const lie = state.lie;
+  const contact = state.current?.contact;
+  // The contact at a tip (rho = 0) of a closed body: where the chart (u, v, ψ) is singular.
+  const atTip =
+    state.shapeInfo.closed && Array.isArray(contact) && Math.hypot(contact[0], contact[1]) < 1e-6 * state.unit;
+  const marks = [];
+  if (atTip || lie?.singular?.pole) marks.push('at a tip (pole): the chart (u, v, ψ) is singular there');
+  if (lie?.singular?.curvature_zero || !state.shapeInfo.closed) marks.push('curvature zero (κ = 0, k = 0): a singular set');
+  const marksText = marks.join('|');
+  if (refs.marks.dataset.text !== marksText) {
+    refs.marks.replaceChildren(...marks.map((m) => h('li', {}, m)));
+    refs.marks.dataset.text = marksText;
+  }
+  if (!lie) {
+    write(refs.growth, 'textContent', state.lieError ? '—' : '…');
+    write(refs.verdict, 'textContent', '');
+    write(refs.verdict, 'className', 'verdict');
+    write(refs.chart, 'textContent', '');
+    write(refs.explanation, 'textContent', state.lieError ? `No analysis: ${state.lieError}` : '');
+    write(refs.reason, 'hidden', true);
+    return;
+  }
+  const growth = `[${lie.growth_vector.join(', ')}]`;
+  write(refs.growth, 'textContent', growth);
+  write(refs.verdict, 'textContent', lie.controllable ? 'controllable' : 'not controllable');
+  write(refs.verdict, 'className', `verdict ${lie.controllable ? 'yes' : 'no'}`);
+  if (sparkFor() !== growth) {
+    refs.spark.innerHTML = sparkline(lie.growth_vector);
+    setSparkFor(growth);
+  }
+  const [u, v, psi] = lie.state ?? [];
+  const deg = (x) => `${((x * 180) / Math.PI).toFixed(0)}°`;
+  const k = lie.singular && Number.isFinite(lie.singular.k) ? `, k = ${lie.singular.k.toFixed(3)}` : '';
+  const where = state.lieNote ? ` (${state.lieWhere})` : '';
+  write(
+    refs.chart,
+    'textContent',
+    lie.state ? `${lie.fields} fields at u = ${deg(u)}, v = ${deg(v)}, ψ = ${deg(psi)}${k}${where}` : `${lie.fields} fields`,
+  );
+  const note = state.lieNote ? `Shown state: ${state.lieNote}. ` : '';
+  write(refs.explanation, 'textContent', note + (lie.explanation ?? ''));
+  const reason = lie.reason ?? '';
+  write(refs.reason, 'textContent', reason);
+  write(refs.reason, 'hidden', !reason);
+  write(refs.reason, 'className', `reason ${lie.controllable ? 'note' : ''}`);
+  const values = (lie.singular_values ?? [])
+    .map((level, i) => `Γ${i}: ${level.map((x) => x.toExponential(1)).join(', ')}`)
+    .concat(Number.isFinite(lie.tolerance) ? [`relative rank tolerance ${lie.tolerance.toExponential(0)}`] : [])
+    .join('|');
+  if (refs.singularValues.dataset.text !== values) {
+    refs.singularValues.replaceChildren(...values.split('|').filter(Boolean).map((t) => h('li', {}, t)));
+    refs.singularValues.dataset.text = values;
+  }
+}
+
+/** Bars of the rank at each bracket level (out of the 5 dimensions of the configuration space). */
+function sparkline(growth) {
+  const w = 10;
+  const H = 20;
+  const bars = growth
+    .map((rank, i) => {
+      const hgt = (H * Math.min(rank, 5)) / 5;
+      const colour = rank >= 5 ? '#2f9e44' : '#868e96';
+      return `<rect x="${i * (w + 3)}" y="${H - hgt}" width="${w}" height="${hgt}" rx="1.5" fill="${colour}"/>`;
+    })
+    .join('');
+  const width = growth.length * (w + 3);
+  return `<svg viewBox="0 0 ${width} ${H}" width="${width}" height="${H}"><rect x="0" y="0" width="${width}" height="0.8" fill="#ced4da"/>${bars}</svg>`;
 }
 
 function plannerSection(h, refs, actions) {

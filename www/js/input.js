@@ -5,7 +5,8 @@
 
 import { clampCamera, makeView } from './camera.js';
 import { fromAxisAngle, fromTwoVectors, multiply, normalize, normalize3 } from './quat.js';
-import { goalBallView } from './render.js';
+import { goalBallView, handleAngle, profileScale, profileView } from './render.js';
+import { PROFILE_MAX, PROFILE_MIN } from './shapes.js';
 
 const ORBIT_PER_PIXEL = 0.008; // radians of camera turn per pixel dragged
 const ORBIT_PER_KEY = (10 * Math.PI) / 180;
@@ -33,17 +34,16 @@ export function attachViewInput(canvas, state, actions) {
   const view = () => makeView(state.camera, canvas.clientWidth, canvas.clientHeight);
 
   function overGoal(x, y) {
-    if (!state.maneuver) return false;
-    const r = state.maneuver.radius;
+    if (!state.current) return false;
+    const r = state.mesh.bound;
     const v = view();
-    const [sx, sy, depth] = v.project([state.goal.position[0], state.goal.position[1], r]);
+    const [sx, sy, depth] = v.project(state.goalPose.centre);
     return depth > 0 && Math.hypot(x - sx, y - sy) <= 1.1 * v.pixelRadius(r, depth);
   }
 
-  /** The ball is dragged in the plane of its centre, so it stays under the pointer. */
+  /** The body is dragged in the plane of its centre, so it stays under the pointer. */
   function planePoint(x, y) {
-    const r = state.maneuver ? state.maneuver.radius : 1;
-    return view().pointOnPlane(x, y, r);
+    return view().pointOnPlane(x, y, state.goalPose.centre[2]);
   }
 
   function userMovesCamera() {
@@ -118,7 +118,7 @@ export function attachViewInput(canvas, state, actions) {
     const ahead = normalize3([v.forward[0], v.forward[1], 0]);
     const side = normalize3([v.right[0], v.right[1], 0]);
     const moveGoal = (a, s) => {
-      const r = state.maneuver ? state.maneuver.radius : 1;
+      const r = state.unit;
       const [x, y] = state.goal.position;
       actions.setGoalPosition(x + r * (a * ahead[0] + s * side[0]), y + r * (a * ahead[1] + s * side[1]));
     };
@@ -246,6 +246,127 @@ export function attachGoalBallInput(canvas, state, actions) {
     ['pointerup', onPointerUp],
     ['pointercancel', onPointerUp],
     ['keydown', onKeyDown],
+  ];
+  for (const [type, fn] of listeners) canvas.addEventListener(type, fn);
+  return () => {
+    for (const [type, fn] of listeners) canvas.removeEventListener(type, fn);
+  };
+}
+
+/**
+ * The profile editor: drag a handle along its ray to change that radius.
+ * Keys: Up/Down pick the next handle to the north or south (Home/End: the
+ * tips), Right/Left make the radius 0.05 larger or smaller (Shift: 0.01).
+ * The frame's scale is frozen while a handle is dragged, so the handle
+ * stays under the pointer. actions: {setProfileRadius(i, r)}.
+ * Returns a function that removes the listeners.
+ */
+export function attachProfileInput(canvas, state, actions) {
+  let drag = null; // {pointerId, index}
+  const editor = state.profileEditor;
+  const radii = () => (state.draft.shape.kind === 'profile' ? state.draft.shape.radii : null);
+  const view = () => {
+    const r = radii();
+    return profileView(editor.scale ?? profileScale(r), canvas.clientWidth, canvas.clientHeight);
+  };
+  const clamp = (r) => Math.min(PROFILE_MAX, Math.max(PROFILE_MIN, Math.round(r * 1000) / 1000));
+
+  function nearest(x, y) {
+    const r = radii();
+    const v = view();
+    let best = 0;
+    let bestD = Infinity;
+    r.forEach((ri, i) => {
+      const a = handleAngle(i, r.length);
+      const [hx, hy] = v.toScreen(ri * Math.cos(a), ri * Math.sin(a));
+      const d = Math.hypot(hx - x, hy - y);
+      if (d < bestD) [best, bestD] = [i, d];
+    });
+    return { index: best, distance: bestD };
+  }
+
+  /** Radius of handle i under the pointer: the pointer projected on the handle's ray. */
+  function radiusAt(i, x, y) {
+    const r = radii();
+    const [rho, h] = view().fromScreen(x, y);
+    const a = handleAngle(i, r.length);
+    return clamp(rho * Math.cos(a) + h * Math.sin(a));
+  }
+
+  function onPointerDown(e) {
+    if (!radii() || (e.button !== 0 && e.pointerType === 'mouse')) return;
+    const [x, y] = localPoint(canvas, e);
+    const hit = nearest(x, y);
+    if (hit.distance > 28) return;
+    canvas.setPointerCapture(e.pointerId);
+    editor.scale = profileScale(radii());
+    editor.active = hit.index;
+    editor.dragging = true;
+    drag = { pointerId: e.pointerId, index: hit.index };
+    state.dirty = true;
+    e.preventDefault();
+  }
+
+  function onPointerMove(e) {
+    const [x, y] = localPoint(canvas, e);
+    if (!drag) {
+      canvas.style.cursor = radii() && nearest(x, y).distance <= 28 ? 'grab' : 'default';
+      return;
+    }
+    if (e.pointerId !== drag.pointerId) return;
+    canvas.style.cursor = 'grabbing';
+    const r = radiusAt(drag.index, x, y);
+    if (r !== radii()[drag.index]) actions.setProfileRadius(drag.index, r);
+  }
+
+  function onPointerUp(e) {
+    if (!drag || e.pointerId !== drag.pointerId) return;
+    drag = null;
+    editor.dragging = false;
+    editor.scale = null; // re-fit the frame
+    state.dirty = true;
+  }
+
+  function onKeyDown(e) {
+    const r = radii();
+    if (!r) return;
+    const step = e.shiftKey ? 0.01 : 0.05;
+    const i = Math.min(editor.active, r.length - 1);
+    switch (e.key) {
+      case 'ArrowUp':
+        editor.active = Math.min(r.length - 1, i + 1);
+        break;
+      case 'ArrowDown':
+        editor.active = Math.max(0, i - 1);
+        break;
+      case 'Home':
+        editor.active = 0;
+        break;
+      case 'End':
+        editor.active = r.length - 1;
+        break;
+      case 'ArrowRight':
+        actions.setProfileRadius(i, clamp(r[i] + step));
+        break;
+      case 'ArrowLeft':
+        actions.setProfileRadius(i, clamp(r[i] - step));
+        break;
+      default:
+        return;
+    }
+    state.dirty = true;
+    e.preventDefault();
+  }
+
+  const redraw = () => (state.dirty = true);
+  const listeners = [
+    ['pointerdown', onPointerDown],
+    ['pointermove', onPointerMove],
+    ['pointerup', onPointerUp],
+    ['pointercancel', onPointerUp],
+    ['keydown', onKeyDown],
+    ['focus', redraw],
+    ['blur', redraw],
   ];
   for (const [type, fn] of listeners) canvas.addEventListener(type, fn);
   return () => {

@@ -55,27 +55,6 @@ export function traceOf(maneuver, samplesPerSegment) {
 }
 
 /**
- * How far the upper plate's reference point gets from the body centre
- * (horizontally) during the maneuver, sampled `perSegment` times per
- * segment. The ball's is known in closed form (|centre − start centre|);
- * other bodies are sampled, which is why this is not done per frame.
- */
-export function plateReach(maneuver, perSegment) {
-  let reach = 0;
-  let t = 0;
-  const times = [0];
-  for (const s of maneuver.segments) {
-    for (let k = 1; k <= perSegment; k++) times.push(t + (s.duration * k) / perSegment);
-    t += s.duration;
-  }
-  for (const time of times) {
-    const s = sample(maneuver, time);
-    reach = Math.max(reach, Math.hypot(s.plate[0] - s.centre[0], s.plate[1] - s.centre[1]));
-  }
-  return reach;
-}
-
-/**
  * What the core says about a shape: {kind, size, closed, plannable, error?,
  * range, rho, h} (meridian samples). Throws on invalid dimensions.
  */
@@ -99,9 +78,14 @@ export function lieAt(shape, orientation) {
   return wasm.lie(shape ?? { kind: 'sphere', radius: 1 }, orientation);
 }
 
-/** Whether the loaded module has the body functions (shape_info, pose, lie). */
+/** Whether the loaded module has the body functions shape_info and pose. */
 export function hasShapes() {
-  return typeof wasm.shape_info === 'function' && typeof wasm.lie === 'function' && typeof wasm.pose === 'function';
+  return typeof wasm.shape_info === 'function' && typeof wasm.pose === 'function';
+}
+
+/** Whether the loaded module has the controllability analysis, lie. */
+export function hasLie() {
+  return typeof wasm.lie === 'function';
 }
 
 export function plannerVersion() {

@@ -3,29 +3,56 @@
 // defines it; any number of instances may share a page.
 //
 // Attributes
-//   start, goal   configuration JSON {"position":[x,y],"orientation":[w,x,y,z]}
+//   start, goal   configuration JSON {"position":[x,y],"orientation":[w,x,y,z]}; for a
+//                 body other than the ball, position is its contact point on the lower plate
+//   shape         the rolling body as JSON (default {"kind":"sphere","radius":1}):
+//                 {"kind":"spheroid","equatorial":a,"polar":c}, {"kind":"egg","equatorial":a,
+//                 "polar":c,"taper":e}, {"kind":"cylinder","radius":r,"height":h},
+//                 {"kind":"cone","radius":r,"height":h}, {"kind":"profile","radii":[r0,…,rN]}
+//                 (radii at equal polar angles from the south tip to the north tip).
+//                 Cylinders and cones cannot be steered: the element shows the body at
+//                 the start, says why, and has no maneuver (playback is disabled).
 //   planner       "auto" | "alternating"          segments  5 | 7 | 9 (default: per goal)
 //   autoplay      play once the first plan is ready (not with prefers-reduced-motion)
-//   controls      "full" | "minimal" (default) | "none"
+//   controls      "full" (with the shape editor and the controllability panel)
+//                 | "minimal" (default) | "none"
 // Properties and methods
-//   .goal (get/set a configuration), .maneuver, .camera (get/set),
+//   .goal (get/set a configuration), .shape (get/set a shape object), .maneuver
+//   (null while the body cannot be steered), .camera (get/set),
 //   .play(), .pause(), .seek(t), .ready (resolves when the wasm is loaded and
-//   the first plan is made; setting .goal before that is fine)
+//   the first plan is made; setting .goal or .shape before that is fine)
 // Events (bubbling, composed)
 //   plateball-plan  detail: the maneuver          plateball-end  detail: {position, orientation}
-//   plateball-error detail: {message}; the element keeps its last good plan
+//   plateball-error detail: {message}; a refused goal or shape: the element keeps its last
+//                   good plan (and body). detail {message, unplannable: true}: the body was
+//                   adopted, but it cannot be steered (cylinder, cone); message says why.
 //
 // Each instance has one state object (state.js) and one animation loop, which
 // runs only while the element is connected and on screen. Input (input.js,
 // controls.js) changes the state or asks this element to re-plan; planning
-// goes through planner.js; the loop samples the maneuver and draws (render.js).
+// goes through planner.js; the loop samples the maneuver (and, when the panel
+// shows it, the controllability analysis of the sampled state, once per
+// changed orientation) and draws (render.js).
 
 import { clampCamera } from './camera.js';
 import { createControls } from './controls.js';
-import { attachGoalBallInput, attachViewInput } from './input.js';
-import { loadPlanner, planManeuver, sampleAt, traceOf } from './planner.js';
+import { attachGoalBallInput, attachProfileInput, attachViewInput } from './input.js';
+import {
+  describeShape,
+  hasLie,
+  hasShapes,
+  lieAt,
+  loadPlanner,
+  planManeuver,
+  poseOf,
+  sampleAt,
+  sphereRadius,
+  traceOf,
+} from './planner.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
-import { createGoalBallRenderer, createRenderer } from './render.js';
+import { multiply } from './quat.js';
+import { createGoalBallRenderer, createMeridianRenderer, createProfileEditorRenderer, createRenderer } from './render.js';
+import { buildMesh, copyShape, parseShape, profileFrom, restingPose, SHAPE_PRESETS, sphereInfo } from './shapes.js';
 import {
   aimAtManeuver,
   copyConfiguration,
@@ -33,9 +60,18 @@ import {
   parseConfiguration,
   PLAYBACK_RATE,
   setManeuver,
+  setShape,
   setTime,
+  setUnplannable,
   TRACE_SAMPLES,
 } from './state.js';
+
+/**
+ * Trace samples per segment of a body other than the ball: its trace costs
+ * about 0.4 ms per sample (the ball's 0.3 µs), and it is redone on every
+ * re-plan while the goal is dragged.
+ */
+const BODY_TRACE_SAMPLES = 24;
 
 const STYLESHEET = new URL('../css/playground.css', import.meta.url);
 const CONTROL_MODES = ['full', 'minimal', 'none'];
@@ -45,22 +81,27 @@ const VIEW_LABEL =
   'use the wheel or a pinch to zoom. Keys: arrows move the goal (Shift+arrows orbit), + and − zoom, Space plays or pauses.';
 
 class PlateBallPlayground extends HTMLElement {
-  static observedAttributes = ['start', 'goal', 'planner', 'segments', 'controls'];
+  static observedAttributes = ['start', 'goal', 'shape', 'planner', 'segments', 'controls'];
 
   #state = createState();
   // What the user or the page asked for. It becomes the state's start/goal/
-  // options only when the planner accepts it.
+  // shape/options only when the planner accepts it.
   #wanted = {
     start: this.#state.start,
     goal: this.#state.goal,
+    shape: this.#state.shape,
     planner: this.#state.planner,
     segments: this.#state.segments,
   };
+  #shapeAsked = false; // a new shape was asked for: the editor shows it, accepted or not
+  #shapeInfos = new Map(); // shape JSON → shape_info, for the few shapes of a session
   #wasmLoaded = false;
   #ready;
   #canvas;
   #renderer;
   #goalBallRenderer = null;
+  #profileRenderer = null;
+  #meridianRenderer = null;
   #controls = null;
   #detach = []; // listener removers of the current controls
   #observers = [];
@@ -124,7 +165,7 @@ class PlateBallPlayground extends HTMLElement {
 
     // A page may have set .goal or .camera on the element before this class
     // was defined; those own properties would hide the setters: replay them.
-    for (const name of ['goal', 'camera']) {
+    for (const name of ['goal', 'shape', 'camera']) {
       if (Object.hasOwn(this, name)) {
         const value = this[name];
         delete this[name];
@@ -160,6 +201,8 @@ class PlateBallPlayground extends HTMLElement {
       if (name === 'start' || name === 'goal') {
         if (value === null) return;
         this.#request({ [name]: parseConfiguration(value, name) }, { frame: true });
+      } else if (name === 'shape') {
+        this.#request({ shape: value ? parseShape(value) : copyShape(SHAPE_PRESETS[0].shape) }, { frame: true });
       } else if (name === 'planner') {
         this.#request({ planner: value || 'auto' });
       } else if (name === 'segments') {
@@ -168,7 +211,7 @@ class PlateBallPlayground extends HTMLElement {
         this.#buildControls();
       }
     } catch (e) {
-      this.#fail(e.message);
+      this.#fail(e.message, name === 'shape' ? 'shape' : 'goal');
     }
   }
 
@@ -188,6 +231,19 @@ class PlateBallPlayground extends HTMLElement {
       this.#request({ goal: parseConfiguration(value, 'goal') }, { frame: true });
     } catch (e) {
       this.#fail(e.message);
+    }
+  }
+
+  /** The body (a shape object, see the header); setting it re-plans. */
+  get shape() {
+    return copyShape(this.#wanted.shape);
+  }
+
+  set shape(value) {
+    try {
+      this.#request({ shape: parseShape(value) }, { frame: true });
+    } catch (e) {
+      this.#fail(e.message, 'shape');
     }
   }
 
@@ -213,7 +269,8 @@ class PlateBallPlayground extends HTMLElement {
 
   play() {
     const s = this.#state;
-    if (s.maneuver && s.t >= s.maneuver.duration) s.t = 0;
+    if (!s.maneuver) return; // nothing to play (a body that cannot be steered)
+    if (s.t >= s.maneuver.duration) s.t = 0;
     s.playing = true;
     s.dirty = true;
   }
@@ -230,22 +287,62 @@ class PlateBallPlayground extends HTMLElement {
 
   // ---- planning ----------------------------------------------------------
 
-  /** Ask for new start/goal/options; planned now, or as soon as the wasm is ready. */
+  /** Ask for new start/goal/shape/options; planned now, or as soon as the wasm is ready. */
   #request(changes, { frame = false } = {}) {
     this.#wanted = { ...this.#wanted, ...changes };
+    if ('shape' in changes) this.#shapeAsked = true;
     if (this.#wasmLoaded) this.#plan({ frame });
   }
 
-  /** Plan what is wanted. On failure keep the last good plan and report why. */
+  /** The core's description of a shape (cached); throws its message for an invalid one. */
+  #describe(shape) {
+    const key = JSON.stringify(shape);
+    let info = this.#shapeInfos.get(key);
+    if (!info) {
+      const r = sphereRadius(shape);
+      if (hasShapes()) info = describeShape(shape);
+      else if (r !== null) info = sphereInfo(r);
+      else throw new Error('this build of the planner has no body shapes (shape_info is missing)');
+      if (this.#shapeInfos.size > 16) this.#shapeInfos.clear();
+      this.#shapeInfos.set(key, info);
+    }
+    return info;
+  }
+
+  /**
+   * Plan what is wanted. On failure keep the last good plan and report why.
+   * A body that can never be steered (an open patch: cylinder, cone) is
+   * adopted without a plan, and the reason is reported.
+   */
   #plan({ frame }) {
     const s = this.#state;
     const w = this.#wanted;
-    let result;
+    const shapeChanged = JSON.stringify(w.shape) !== JSON.stringify(s.shape);
+    const asked = this.#shapeAsked;
+    this.#shapeAsked = false;
+    let info = null;
+    let result = null;
+    let startPose = null;
+    let goalPose;
     try {
-      result = planManeuver(w.start, w.goal, { planner: w.planner, segments: w.segments });
+      info = this.#describe(w.shape);
+      if (asked) s.draft = { shape: copyShape(w.shape), info, error: null };
+      if (!info.closed) {
+        // No plan, and the core has no pose for an open patch: the body rests where it lies.
+        const mesh = buildMesh(info);
+        startPose = restingPose(mesh, w.start);
+        goalPose = restingPose(mesh, w.goal);
+      } else if (!info.plannable) {
+        throw new Error(info.error || 'this shape cannot be planned for');
+      } else {
+        result = planManeuver(w.start, w.goal, { planner: w.planner, segments: w.segments, shape: w.shape });
+        goalPose = poseOf(w.shape, w.goal);
+      }
     } catch (e) {
-      this.#wanted = { start: s.start, goal: s.goal, planner: s.planner, segments: s.segments };
-      this.#fail(e.message);
+      const kind = shapeChanged ? 'shape' : 'goal';
+      if (asked) s.draft = { shape: copyShape(w.shape), info, error: e.message };
+      this.#wanted = { start: s.start, goal: s.goal, shape: s.shape, planner: s.planner, segments: s.segments };
+      this.#fail(e.message, kind);
       return false;
     }
     const previous = s.maneuver;
@@ -254,15 +351,27 @@ class PlateBallPlayground extends HTMLElement {
     const finished = previous && !s.playing && s.t >= previous.duration;
     const fraction = previous ? s.t / previous.duration : 0;
     Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments });
-    setManeuver(s, result.maneuver, traceOf(result.maneuver, TRACE_SAMPLES), result.ms);
+    if (shapeChanged) setShape(s, w.shape, info);
+    s.goalPose = goalPose;
+    if (!result) {
+      setUnplannable(s, info.error || `a ${info.kind} cannot be steered`, startPose);
+      s.error = null;
+      s.errorKind = null;
+      if (frame || shapeChanged) aimAtManeuver(s);
+      this.#emit('plateball-error', { message: s.unplannable, unplannable: true });
+      return true;
+    }
+    const samples = sphereRadius(s.shape) === null ? BODY_TRACE_SAMPLES : TRACE_SAMPLES;
+    setManeuver(s, result.maneuver, traceOf(result.maneuver, samples), result.ms);
     s.t = finished ? 0 : fraction * result.maneuver.duration;
-    if (frame) aimAtManeuver(s);
+    if (frame || shapeChanged) aimAtManeuver(s);
     this.#emit('plateball-plan', result.maneuver);
     return true;
   }
 
-  #fail(message) {
+  #fail(message, kind = 'goal') {
     this.#state.error = message;
+    this.#state.errorKind = kind;
     this.#state.dirty = true;
     this.#emit('plateball-error', { message });
   }
@@ -274,6 +383,29 @@ class PlateBallPlayground extends HTMLElement {
 
   #setGoalOrientation(q) {
     this.#request({ goal: { position: this.#wanted.goal.position, orientation: q } });
+  }
+
+  /** A shape from the selector: a preset, or a custom profile shaped like the current body. */
+  #chooseShape(id) {
+    const preset = SHAPE_PRESETS.find((p) => p.id === id);
+    if (!preset) return;
+    const s = this.#state;
+    const shape = preset.shape ? copyShape(preset.shape) : profileFrom(s.draft.info ?? s.shapeInfo);
+    this.#request({ shape }, { frame: true });
+  }
+
+  /** One number of the shape being edited (the draft, which may be one the planner refused). */
+  #setShapeParam(key, value) {
+    const shape = { ...copyShape(this.#state.draft.shape), [key]: value };
+    this.#request({ shape }, { frame: true });
+  }
+
+  #setProfileRadius(i, r) {
+    const draft = this.#state.draft.shape;
+    if (draft.kind !== 'profile' || !(i >= 0 && i < draft.radii.length)) return;
+    const radii = [...draft.radii];
+    radii[i] = r;
+    this.#request({ shape: { kind: 'profile', radii } });
   }
 
   #emit(type, detail) {
@@ -305,14 +437,25 @@ class PlateBallPlayground extends HTMLElement {
       setSegments: (segments) => this.#request({ segments }),
       presetGoal: (id) => {
         const preset = PRESETS.find((p) => p.id === id);
-        this.#request({ goal: presetGoal(preset, s.start, s.maneuver?.radius) }, { frame: true });
+        this.#request({ goal: presetGoal(preset, s.start, s.unit) }, { frame: true });
       },
-      randomGoal: () => this.#request({ goal: randomGoal(s.start, s.maneuver?.radius) }, { frame: true }),
+      randomGoal: () => this.#request({ goal: randomGoal(s.start, s.unit) }, { frame: true }),
+      chooseShape: (id) => this.#chooseShape(id),
+      setShapeParam: (key, value) => this.#setShapeParam(key, value),
+      setProfileRadius: (i, r) => this.#setProfileRadius(i, r),
     });
-    const widget = this.#controls.goalBall;
-    this.#goalBallRenderer = widget ? createGoalBallRenderer(widget) : null;
-    if (widget) {
-      this.#detach.push(attachGoalBallInput(widget, s, { setGoalOrientation: (q) => this.#setGoalOrientation(q) }));
+    const { goalBall, profileEditor, meridian } = this.#controls;
+    this.#goalBallRenderer = goalBall ? createGoalBallRenderer(goalBall) : null;
+    this.#profileRenderer = profileEditor ? createProfileEditorRenderer(profileEditor) : null;
+    this.#meridianRenderer = meridian ? createMeridianRenderer(meridian) : null;
+    if (goalBall) {
+      this.#detach.push(attachGoalBallInput(goalBall, s, { setGoalOrientation: (q) => this.#setGoalOrientation(q) }));
+    }
+    if (profileEditor) {
+      this.#detach.push(attachProfileInput(profileEditor, s, { setProfileRadius: (i, r) => this.#setProfileRadius(i, r) }));
+    }
+    for (const widget of [goalBall, profileEditor, meridian]) {
+      if (!widget) continue;
       const observer = new ResizeObserver(() => this.#resize());
       observer.observe(widget);
       this.#detach.push(() => observer.disconnect());
@@ -333,8 +476,12 @@ class PlateBallPlayground extends HTMLElement {
   #resize() {
     const dpr = globalThis.devicePixelRatio || 1;
     this.#renderer.resize(this.#canvas.clientWidth, this.#canvas.clientHeight, dpr);
-    const widget = this.#controls?.goalBall;
-    if (widget && this.#goalBallRenderer) this.#goalBallRenderer.resize(widget.clientWidth, dpr);
+    const { goalBall, profileEditor, meridian } = this.#controls ?? {};
+    if (goalBall && this.#goalBallRenderer) this.#goalBallRenderer.resize(goalBall.clientWidth, dpr);
+    if (profileEditor && this.#profileRenderer) {
+      this.#profileRenderer.resize(profileEditor.clientWidth, profileEditor.clientHeight, dpr);
+    }
+    if (meridian && this.#meridianRenderer) this.#meridianRenderer.resize(meridian.clientWidth, meridian.clientHeight, dpr);
     this.#state.dirty = true;
   }
 
@@ -378,8 +525,11 @@ class PlateBallPlayground extends HTMLElement {
     s.dirty = false;
 
     if (s.maneuver) s.current = sampleAt(s.maneuver, s.t);
+    if (this.#controls.wantsLie) this.#updateLie();
     this.#renderer.render(s);
     this.#goalBallRenderer?.render(s);
+    this.#profileRenderer?.render(s);
+    this.#meridianRenderer?.render(s);
     this.#controls.update(s);
 
     if (this.#announceEnd) {
@@ -388,6 +538,49 @@ class PlateBallPlayground extends HTMLElement {
       this.#emit('plateball-end', { position: [...position], orientation: [...orientation] });
     }
   };
+
+  /**
+   * The controllability analysis of the shown state, redone only when the
+   * body or its orientation changed. Where the core cannot analyse the
+   * orientation itself (the contact at a tip of a non-round body, where the
+   * chart is singular; a cylinder standing on a cap), the analysis is made
+   * at a nearby orientation, or at a generic state, and `lieNote` says why.
+   */
+  #updateLie() {
+    const s = this.#state;
+    if (!s.current) return;
+    const q = s.current.orientation;
+    const f = s.lieFor;
+    if (f && f.shape === s.shape && f.orientation.every((x, i) => x === q[i])) return;
+    s.lieFor = { shape: s.shape, orientation: [...q] };
+    s.lie = null;
+    s.lieNote = null;
+    s.lieError = null;
+    if (!hasLie()) {
+      s.lieError = 'not available in this build of the planner';
+      return;
+    }
+    try {
+      s.lie = lieAt(s.shape, q);
+      return;
+    } catch (e) {
+      s.lieNote = e.message;
+    }
+    // 1 mrad about a horizontal axis moves the contact off a tip.
+    const tilted = multiply([Math.cos(5e-4), Math.sin(5e-4), 0, 0], q);
+    for (const [orientation, where] of [
+      [tilted, 'at an orientation 1 mrad away'],
+      [undefined, 'at a generic state of the body'],
+    ]) {
+      try {
+        s.lie = lieAt(s.shape, orientation);
+        s.lieWhere = where;
+        return;
+      } catch (e) {
+        s.lieError = e.message;
+      }
+    }
+  }
 
   /** Ease the camera towards its aim; about 90% of the way in a quarter second. */
   #glideCamera(dt) {

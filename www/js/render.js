@@ -16,7 +16,7 @@
 import { makeView, NEAR } from './camera.js';
 import { applyMatrix, dot3, normalize3, sub3, toMatrix } from './quat.js';
 import { kindColour, segmentColour } from './palette.js';
-import { curvatureSigns, rangeFraction, singularSets } from './shapes.js';
+import { curvatureSigns, singularSets } from './shapes.js';
 import { segmentAt } from './state.js';
 
 const GHOST_ALPHA = 0.42;
@@ -87,30 +87,65 @@ function horizontalCircle(x, y, z, radius, n = 32) {
   return pts;
 }
 
-/**
- * Paint a ball: centre c (world), rotation matrix m (body→world), radius r.
- * The light comes from the viewer's upper left, so shading reads the same
- * however the camera is turned.
- */
-function paintBall(ctx, view, c, m, r) {
-  const light = normalize3([
+/** The view's light: from the viewer's upper left, so shading reads the same however the camera is turned. */
+function lightOf(view) {
+  return normalize3([
     -0.45 * view.right[0] + 0.75 * view.up[0] - 0.5 * view.forward[0],
     -0.45 * view.right[1] + 0.75 * view.up[1] - 0.5 * view.forward[1],
     -0.45 * view.right[2] + 0.75 * view.up[2] - 0.5 * view.forward[2],
   ]);
-  const screen = MESH.vertices.map((v) => {
-    const w = applyMatrix(m, v);
-    return view.project([c[0] + r * w[0], c[1] + r * w[1], c[2] + r * w[2]]);
-  });
-  if (screen.some((s) => s[2] < NEAR)) return; // the eye is too close to draw it
+}
+
+/**
+ * World positions of a body mesh's vertices, placed at origin `c` (world)
+ * with rotation matrix `m` (body→world), scaled by `scale`; and their
+ * screen positions. Null when the eye is too close to draw the body.
+ */
+function placeBody(view, mesh, c, m, scale = 1) {
+  const world = new Array(mesh.vertices.length);
+  const screen = new Array(mesh.vertices.length);
+  let x0 = Infinity;
+  let y0 = Infinity;
+  let x1 = -Infinity;
+  let y1 = -Infinity;
+  for (let k = 0; k < mesh.vertices.length; k++) {
+    const w = applyMatrix(m, mesh.vertices[k]);
+    const p = [c[0] + scale * w[0], c[1] + scale * w[1], c[2] + scale * w[2]];
+    const s = view.project(p);
+    if (s[2] < NEAR) return null;
+    world[k] = p;
+    screen[k] = s;
+    if (s[0] < x0) x0 = s[0];
+    if (s[0] > x1) x1 = s[0];
+    if (s[1] < y0) y0 = s[1];
+    if (s[1] > y1) y1 = s[1];
+  }
+  return { world, screen, box: [x0, y0, x1, y1] };
+}
+
+/**
+ * Paint a body: mesh (shapes.js buildMesh) at origin c (world), rotation
+ * matrix m (body→world), scaled by `scale`. Only patches facing the eye
+ * are painted; a non-convex mesh is painted back to front.
+ */
+function paintBody(ctx, view, mesh, c, m, scale = 1, placed = placeBody(view, mesh, c, m, scale)) {
+  if (!placed) return; // the eye is too close to draw it
+  const light = lightOf(view);
+  const { screen } = placed;
+  const visible = [];
+  for (const patch of mesh.patches) {
+    const n = applyMatrix(m, patch.normal);
+    const a = applyMatrix(m, patch.anchor);
+    const p = [c[0] + scale * a[0], c[1] + scale * a[1], c[2] + scale * a[2]];
+    const toEye = normalize3(sub3(view.eye, p));
+    if (dot3(n, toEye) <= 0) continue; // faces away from the eye
+    visible.push({ patch, n, toEye, depth: mesh.convex ? 0 : dot3(sub3(p, view.eye), view.forward) });
+  }
+  if (!mesh.convex) visible.sort((x, y) => y.depth - x.depth);
 
   ctx.lineWidth = 0.8;
   ctx.lineJoin = 'round';
-  for (const patch of MESH.patches) {
-    const n = applyMatrix(m, patch.normal);
-    const p = [c[0] + r * n[0], c[1] + r * n[1], c[2] + r * n[2]];
-    const toEye = normalize3(sub3(view.eye, p));
-    if (dot3(n, toEye) <= 0) continue; // faces away from the eye
+  for (const { patch, n, toEye } of visible) {
     const diffuse = Math.max(0, dot3(n, light));
     const half = normalize3([light[0] + toEye[0], light[1] + toEye[1], light[2] + toEye[2]]);
     const specular = 0.35 * Math.pow(Math.max(0, dot3(n, half)), 24);
@@ -133,20 +168,40 @@ function paintBall(ctx, view, c, m, r) {
   }
 }
 
-/** The contact curve (body coordinates) drawn on the ball at its current pose. */
+/** Convex hull (monotone chain) of 2D points [[x, y, ...]], counter-clockwise. */
+function hull(points) {
+  const p = [...points].sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+  if (p.length < 3) return p;
+  const cross = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  const lower = [];
+  for (const q of p) {
+    while (lower.length >= 2 && cross(lower[lower.length - 2], lower[lower.length - 1], q) <= 0) lower.pop();
+    lower.push(q);
+  }
+  const upper = [];
+  for (let i = p.length - 1; i >= 0; i--) {
+    const q = p[i];
+    while (upper.length >= 2 && cross(upper[upper.length - 2], upper[upper.length - 1], q) <= 0) upper.pop();
+    upper.push(q);
+  }
+  return lower.slice(0, -1).concat(upper.slice(0, -1));
+}
+
+/** The contact curve (body coordinates) drawn on the body at its current pose. */
 function paintContactCurve(ctx, view, state, c, m) {
-  const { trace } = state;
-  const body = trace.contact;
+  const { trace, contactFrames } = state;
+  if (!contactFrames) return;
+  const { points, normals } = contactFrames;
   const n = trace.t.length;
-  const r = state.maneuver.radius;
   const t = state.t;
   // Each visible piece of the curve is drawn twice: a white casing so it
   // reads on every octant colour, then the segment colour on top.
   const pieces = [];
   let piece = null;
   for (let i = 0; i < n; i++) {
-    const d = applyMatrix(m, [body[3 * i] / r, body[3 * i + 1] / r, body[3 * i + 2] / r]);
-    const p = [c[0] + 1.01 * r * d[0], c[1] + 1.01 * r * d[1], c[2] + 1.01 * r * d[2]];
+    const d = applyMatrix(m, [normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]]);
+    const q = applyMatrix(m, [points[3 * i], points[3 * i + 1], points[3 * i + 2]]);
+    const p = [c[0] + q[0], c[1] + q[1], c[2] + q[2]];
     const visible = dot3(d, sub3(view.eye, p)) > 0;
     const seg = trace.segment[i];
     const past = trace.t[i] <= t;
@@ -163,10 +218,10 @@ function paintContactCurve(ctx, view, state, c, m) {
   ctx.lineCap = 'round';
   ctx.lineJoin = 'round';
   for (const casing of [true, false]) {
-    for (const { seg, past, points } of pieces) {
-      if (points.length < 2) continue;
+    for (const { seg, past, points: pts } of pieces) {
+      if (pts.length < 2) continue;
       ctx.beginPath();
-      points.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+      pts.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
       const width = past ? 3 : 1.6;
       ctx.globalAlpha = past ? 1 : 0.75;
       ctx.lineWidth = casing ? width + 2.5 : width;
@@ -177,10 +232,15 @@ function paintContactCurve(ctx, view, state, c, m) {
   ctx.globalAlpha = 1;
 }
 
+/** World position of the body origin in a sample (the ball's centre when the module gives none). */
+function centreOf(sample, unit) {
+  return sample.centre ? sample.centre : [sample.position[0], sample.position[1], unit];
+}
+
 /** Creates the renderer of one playground; it owns the canvases it draws on. */
 export function createRenderer(canvas) {
   const ctx = canvas.getContext('2d');
-  // The ghost ball is painted opaque here, then copied translucent onto the
+  // The ghost body is painted opaque here, then copied translucent onto the
   // main canvas: painting translucent patches directly would darken every seam.
   const ghostLayer = new OffscreenCanvas(1, 1);
   const ghostCtx = ghostLayer.getContext('2d');
@@ -204,63 +264,67 @@ export function createRenderer(canvas) {
     sky.addColorStop(1, '#e4e9ef');
     ctx.fillStyle = sky;
     ctx.fillRect(0, 0, width, height);
-    if (!state.maneuver || !state.current) return;
+    if (!state.current) return;
 
-    const r = state.maneuver.radius;
+    const { mesh } = state;
     const cur = state.current;
-    const centre = [cur.position[0], cur.position[1], r];
-    const goalCentre = [state.goal.position[0], state.goal.position[1], r];
-    const eyeAbovePlate = view.eye[2] > 2 * r;
-
-    paintLowerPlate(ctx, view, state);
-    paintShadow(ctx, view, goalCentre, r, 0.05);
-    paintShadow(ctx, view, centre, r, 0.14);
-    paintTrace(ctx, view, state);
-    paintMarkers(ctx, view, state);
-    if (!eyeAbovePlate) paintUpperPlate(ctx, view, state);
+    const centre = centreOf(cur, state.unit);
+    const goalCentre = state.goalPose.centre;
+    const plateZ = cur.plate_height ?? 2 * state.unit;
+    const eyeAbovePlate = view.eye[2] > plateZ;
 
     const m = toMatrix(cur.orientation);
-    const paintActualBall = () => {
-      paintBall(ctx, view, centre, m, r);
-      paintContactCurve(ctx, view, state, centre, m);
+    const gm = toMatrix(state.goal.orientation);
+    const body = placeBody(view, mesh, centre, m);
+    const ghost = placeBody(view, mesh, goalCentre, gm);
+
+    paintLowerPlate(ctx, view, state);
+    paintShadow(ctx, view, ghost, goalCentre, 0.05);
+    paintShadow(ctx, view, body, centre, 0.14);
+    if (state.trace) paintTrace(ctx, view, state);
+    paintMarkers(ctx, view, state);
+    if (!eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ);
+
+    const paintActual = () => {
+      paintBody(ctx, view, mesh, centre, m, 1, body);
+      if (state.trace) paintContactCurve(ctx, view, state, centre, m);
     };
     const paintGhost = () => {
-      paintGhostBody(view, state, goalCentre);
-      paintGhostOutline(view, state, goalCentre);
+      paintGhostBody(view, state, ghost, goalCentre, gm);
+      paintGhostOutline(view, state, ghost, goalCentre);
     };
-    const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * r;
+    const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * mesh.bound;
     if (apart) {
-      // Two separate spheres of equal size: the farther one is painted first.
+      // Two separate bodies: the farther one is painted first.
       const ghostFirst = view.toCamera(goalCentre)[2] > view.toCamera(centre)[2];
       if (ghostFirst) paintGhost();
-      paintActualBall();
+      paintActual();
       if (!ghostFirst) paintGhost();
     } else {
       // Overlapping (e.g. a goal in place, or the end of the maneuver): a
-      // translucent ghost over the ball would blend two orientations into
-      // one confusing picture, so the ball hides the ghost's body and only
+      // translucent ghost over the body would blend two orientations into
+      // one confusing picture, so the body hides the ghost's and only
       // the ghost's outline is drawn over it.
-      paintGhostBody(view, state, goalCentre);
-      paintActualBall();
-      paintGhostOutline(view, state, goalCentre);
+      paintGhostBody(view, state, ghost, goalCentre, gm);
+      paintActual();
+      paintGhostOutline(view, state, ghost, goalCentre);
     }
 
-    if (eyeAbovePlate) paintUpperPlate(ctx, view, state);
-    paintLegend(ctx, state);
+    if (eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ);
+    if (state.maneuver) paintLegend(ctx, state);
   }
 
-  /** The ghost's projected centre and outline radius, or null when behind the eye. */
-  function ghostDisc(view, state, centre) {
-    const [sx, sy, depth] = view.project(centre);
-    return depth < NEAR ? null : { sx, sy, radius: view.pixelRadius(state.maneuver.radius, depth) };
-  }
-
-  /** A dashed outline says "the ball should end up here"; solid while dragged. */
-  function paintGhostOutline(view, state, centre) {
-    const disc = ghostDisc(view, state, centre);
-    if (!disc) return;
+  /** A dashed outline says "the body should end up here"; solid while dragged. */
+  function paintGhostOutline(view, state, ghost, centre) {
+    if (!ghost) return;
     ctx.beginPath();
-    ctx.arc(disc.sx, disc.sy, disc.radius, 0, 2 * Math.PI);
+    if (state.mesh.sphere) {
+      const [sx, sy, depth] = view.project(centre);
+      ctx.arc(sx, sy, view.pixelRadius(state.mesh.bound, depth), 0, 2 * Math.PI);
+    } else {
+      hull(ghost.screen).forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+      ctx.closePath();
+    }
     ctx.setLineDash(state.goalGrabbed ? [] : [5, 4]);
     ctx.lineWidth = state.goalGrabbed ? 2.5 : 1.5;
     ctx.strokeStyle = state.goalGrabbed ? '#c2255c' : 'rgba(60,60,80,0.75)';
@@ -268,21 +332,20 @@ export function createRenderer(canvas) {
     ctx.setLineDash([]);
   }
 
-  /** The goal ball itself, translucent. */
-  function paintGhostBody(view, state, centre) {
-    const disc = ghostDisc(view, state, centre);
-    if (!disc) return;
-    const { sx, sy } = disc;
-    const pr = disc.radius + 4; // margin for anti-aliasing
+  /** The goal body itself, translucent. */
+  function paintGhostBody(view, state, ghost, centre, gm) {
+    if (!ghost) return;
+    const [bx0, by0, bx1, by1] = ghost.box;
+    const margin = 4; // for anti-aliasing
     // Work on the ghost's bounding box only, in device pixels.
-    const x0 = Math.max(0, Math.floor((sx - pr) * dpr));
-    const y0 = Math.max(0, Math.floor((sy - pr) * dpr));
-    const x1 = Math.min(ghostLayer.width, Math.ceil((sx + pr) * dpr));
-    const y1 = Math.min(ghostLayer.height, Math.ceil((sy + pr) * dpr));
+    const x0 = Math.max(0, Math.floor((bx0 - margin) * dpr));
+    const y0 = Math.max(0, Math.floor((by0 - margin) * dpr));
+    const x1 = Math.min(ghostLayer.width, Math.ceil((bx1 + margin) * dpr));
+    const y1 = Math.min(ghostLayer.height, Math.ceil((by1 + margin) * dpr));
     if (x1 <= x0 || y1 <= y0) return;
     ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ghostCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
-    paintBall(ghostCtx, view, centre, toMatrix(state.goal.orientation), state.maneuver.radius);
+    paintBody(ghostCtx, view, state.mesh, centre, gm, 1, ghost);
     ctx.save();
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.globalAlpha = GHOST_ALPHA;
@@ -304,7 +367,7 @@ function gridStep(span, r) {
 }
 
 function paintLowerPlate(ctx, view, state) {
-  const r = state.maneuver.radius;
+  const r = state.unit;
   // The plate covers the maneuver with a margin, and always the region
   // around the origin, on whole grid cells of one radius.
   const { minX, maxX, minY, maxY } = state.extent;
@@ -334,14 +397,21 @@ function paintLowerPlate(ctx, view, state) {
   ctx.stroke();
 }
 
-function paintShadow(ctx, view, centre, r, alpha) {
+/** A soft shadow: the body's outline seen from above, shrunk a little towards its centre. */
+function paintShadow(ctx, view, placed, centre, alpha) {
+  if (!placed) return;
+  const outline = hull(placed.world).map(([x, y]) => [
+    centre[0] + 0.9 * (x - centre[0]),
+    centre[1] + 0.9 * (y - centre[1]),
+    0,
+  ]);
   ctx.beginPath();
-  polygonPath(ctx, view, horizontalCircle(centre[0], centre[1], 0, 0.9 * r));
+  polygonPath(ctx, view, outline);
   ctx.fillStyle = `rgba(20,30,50,${alpha})`;
   ctx.fill();
 }
 
-/** The centre's path on the lower plate: thick where the ball has been, thin ahead. */
+/** The contact point's path on the lower plate (the ball's centre's): thick where the body has been, thin ahead. */
 function paintTrace(ctx, view, state) {
   const { trace, maneuver, t, current } = state;
   const pos = trace.position;
@@ -399,7 +469,7 @@ function strokePolyline(ctx, view, points, colour, width, alpha) {
 
 /** Where the ball started and where it must go, marked on the lower plate. */
 function paintMarkers(ctx, view, state) {
-  const r = state.maneuver.radius;
+  const r = state.unit;
   const [sx, sy] = state.start.position;
   const [gx, gy] = state.goal.position;
   ctx.beginPath();
@@ -417,10 +487,9 @@ function paintMarkers(ctx, view, state) {
   ctx.stroke();
 }
 
-/** The translucent upper plate, with its own grid so its motion shows. */
-function paintUpperPlate(ctx, view, state) {
-  const r = state.maneuver.radius;
-  const z = 2 * r;
+/** The translucent upper plate at height z, with its own grid so its motion shows. */
+function paintUpperPlate(ctx, view, state, z) {
+  const r = state.unit;
   const [px, py] = state.current.plate;
   const h = state.plateHalfSize;
   ctx.beginPath();
@@ -442,7 +511,7 @@ function paintUpperPlate(ctx, view, state) {
   ctx.stroke();
 
   // A handle on the plate, at the point that was above the start: it
-  // travels twice as far as the ball.
+  // travels twice as far as the ball (and other bodies at other rates).
   ctx.beginPath();
   polygonPath(ctx, view, horizontalCircle(px, py, z, 0.22 * r));
   ctx.fillStyle = 'rgba(28,95,168,0.55)';
@@ -472,12 +541,13 @@ function paintLegend(ctx, state) {
   ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, y);
 }
 
-/** Eye distance that makes a unit ball fill most of the goal-ball widget. */
+/** Eye distance that makes a unit ball (any body scaled to fit one) fill most of the goal-ball widget. */
 const GOAL_BALL_DISTANCE = 3.4;
 
 /**
- * The goal-ball widget: the goal orientation seen from the main camera's
- * direction, so turning it here matches what the 3D view shows.
+ * The goal-ball widget: the goal orientation of the body (scaled to the
+ * unit ball) seen from the main camera's direction, so turning it here
+ * matches what the 3D view shows.
  */
 export function createGoalBallRenderer(canvas) {
   const ctx = canvas.getContext('2d');
@@ -493,7 +563,8 @@ export function createGoalBallRenderer(canvas) {
       const view = goalBallView(state.camera, size);
       ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
       ctx.clearRect(0, 0, size, size);
-      paintBall(ctx, view, [0, 0, 0], toMatrix(state.goal.orientation), 1);
+      const { mesh } = state;
+      paintBody(ctx, view, mesh, [0, 0, 0], toMatrix(state.goal.orientation), 1 / mesh.bound);
     },
   };
 }
@@ -501,4 +572,215 @@ export function createGoalBallRenderer(canvas) {
 /** The view used by the goal-ball widget (shared with its arcball input). */
 export function goalBallView(camera, size) {
   return makeView({ yaw: camera.yaw, pitch: camera.pitch, distance: GOAL_BALL_DISTANCE, target: [0, 0, 0] }, size, size);
+}
+
+// ---- shape diagrams (the profile editor, the controllability panel) ------
+
+/** The radius the profile editor's frame shows: the largest radius with a margin, in steps of 0.5. */
+export function profileScale(radii) {
+  return Math.max(1.5, Math.ceil((Math.max(...radii) * 1.15) / 0.5) * 0.5);
+}
+
+/**
+ * The profile editor's mapping between body meridian coordinates (rho to
+ * the right, h up; the symmetry axis is the vertical through the middle)
+ * and canvas CSS pixels, for a frame of radius `scale`. Shared with its input.
+ */
+export function profileView(scale, width, height) {
+  const pad = 12;
+  const k = Math.min((width - 2 * pad) / (2 * scale), (height - 2 * pad) / (2 * scale));
+  const cx = width / 2;
+  const cy = height / 2;
+  return {
+    k,
+    toScreen: (rho, h) => [cx + k * rho, cy - k * h],
+    fromScreen: (x, y) => [(x - cx) / k, (cy - y) / k],
+  };
+}
+
+/** Polar angle of handle i of n (−90° … 90°). */
+export function handleAngle(i, n) {
+  return -Math.PI / 2 + (Math.PI * i) / (n - 1);
+}
+
+/** Paint a meridian (and its mirror image, faint) from shape_info samples; concave parts red. */
+function paintMeridian(ctx, view, info, { mirror = true, width = 2, singular = null } = {}) {
+  const { rho, h } = info;
+  if (mirror) {
+    ctx.beginPath();
+    for (let i = 0; i < rho.length; i++) {
+      const [x, y] = view.toScreen(-rho[i], h[i]);
+      if (i === 0) ctx.moveTo(x, y);
+      else ctx.lineTo(x, y);
+    }
+    ctx.lineWidth = 1;
+    ctx.strokeStyle = 'rgba(73,80,87,0.35)';
+    ctx.stroke();
+  }
+  const signs = info.closed ? curvatureSigns(info) : null;
+  const bad = (i) => (singular?.everywhere ? true : signs ? signs[i] < 0 : false);
+  ctx.lineCap = 'round';
+  for (let i = 0; i < rho.length - 1; i++) {
+    const [x0, y0] = view.toScreen(rho[i], h[i]);
+    const [x1, y1] = view.toScreen(rho[i + 1], h[i + 1]);
+    ctx.beginPath();
+    ctx.moveTo(x0, y0);
+    ctx.lineTo(x1, y1);
+    ctx.lineWidth = bad(i) ? width + 1 : width;
+    ctx.strokeStyle = bad(i) ? '#e03131' : '#1971c2';
+    ctx.stroke();
+  }
+}
+
+/** The symmetry axis and the equatorial line through the body origin. */
+function paintMeridianAxes(ctx, view, scale) {
+  ctx.beginPath();
+  const [ax0, ay0] = view.toScreen(0, -scale);
+  const [ax1, ay1] = view.toScreen(0, scale);
+  ctx.moveTo(ax0, ay0);
+  ctx.lineTo(ax1, ay1);
+  const [ex0, ey0] = view.toScreen(-scale, 0);
+  const [ex1, ey1] = view.toScreen(scale, 0);
+  ctx.moveTo(ex0, ey0);
+  ctx.lineTo(ex1, ey1);
+  ctx.setLineDash([3, 3]);
+  ctx.lineWidth = 1;
+  ctx.strokeStyle = 'rgba(73,80,87,0.35)';
+  ctx.stroke();
+  ctx.setLineDash([]);
+}
+
+/**
+ * The profile editor: the draft profile's meridian (the core's spline, from
+ * shape_info; red where it is not convex), and its radius handles at equally
+ * spaced polar angles. The active handle is ringed while the editor has focus.
+ */
+export function createProfileEditorRenderer(canvas) {
+  const ctx = canvas.getContext('2d');
+  let width = 1;
+  let height = 1;
+  let dpr = 1;
+  return {
+    resize(cssWidth, cssHeight, pixelRatio) {
+      width = Math.max(1, cssWidth);
+      height = Math.max(1, cssHeight);
+      dpr = pixelRatio;
+      canvas.width = Math.round(width * dpr);
+      canvas.height = Math.round(height * dpr);
+    },
+    render(state) {
+      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      ctx.clearRect(0, 0, width, height);
+      const { shape, info } = state.draft;
+      if (shape.kind !== 'profile') return;
+      const radii = shape.radii;
+      const editor = state.profileEditor;
+      const scale = editor.scale ?? profileScale(radii);
+      const view = profileView(scale, width, height);
+      paintMeridianAxes(ctx, view, scale);
+      const n = radii.length;
+      if (info) {
+        paintMeridian(ctx, view, info);
+      } else {
+        // No spline (the radii were refused): straight lines between the handles.
+        ctx.beginPath();
+        radii.forEach((r, i) => {
+          const a = handleAngle(i, n);
+          const [x, y] = view.toScreen(r * Math.cos(a), r * Math.sin(a));
+          if (i === 0) ctx.moveTo(x, y);
+          else ctx.lineTo(x, y);
+        });
+        ctx.lineWidth = 2;
+        ctx.strokeStyle = '#e03131';
+        ctx.stroke();
+      }
+      const focused = canvas.getRootNode().activeElement === canvas;
+      radii.forEach((r, i) => {
+        const a = handleAngle(i, n);
+        const [x, y] = view.toScreen(r * Math.cos(a), r * Math.sin(a));
+        // The ray the handle slides on.
+        const [ox, oy] = view.toScreen(0, 0);
+        ctx.beginPath();
+        ctx.moveTo(ox, oy);
+        ctx.lineTo(x, y);
+        ctx.lineWidth = 1;
+        ctx.strokeStyle = 'rgba(73,80,87,0.12)';
+        ctx.stroke();
+        ctx.beginPath();
+        ctx.arc(x, y, 5.5, 0, 2 * Math.PI);
+        ctx.fillStyle = '#fff';
+        ctx.fill();
+        ctx.lineWidth = 2;
+        ctx.strokeStyle = '#212529';
+        ctx.stroke();
+        if (i === editor.active && (focused || editor.dragging)) {
+          ctx.beginPath();
+          ctx.arc(x, y, 9, 0, 2 * Math.PI);
+          ctx.lineWidth = 2;
+          ctx.strokeStyle = '#c2255c';
+          ctx.stroke();
+        }
+      });
+    },
+  };
+}
+
+/**
+ * The controllability panel's diagram: the body's meridian with its
+ * singular sets in red (tips, latitudes where k = 0; all of a cylinder or
+ * cone), and the current lower contact point.
+ */
+export function createMeridianRenderer(canvas) {
+  const ctx = canvas.getContext('2d');
+  let width = 1;
+  let height = 1;
+  let dpr = 1;
+  let drawn = null; // [info, contact x, y, z] of the last drawing: redraw only on change
+  return {
+    resize(cssWidth, cssHeight, pixelRatio) {
+      width = Math.max(1, cssWidth);
+      height = Math.max(1, cssHeight);
+      dpr = pixelRatio;
+      canvas.width = Math.round(width * dpr);
+      canvas.height = Math.round(height * dpr);
+      drawn = null;
+    },
+    render(state) {
+      const info = state.shapeInfo;
+      const contact = state.current?.contact;
+      const key = [info, ...(contact ?? [])];
+      if (drawn && drawn.length === key.length && drawn.every((x, i) => x === key[i])) return;
+      drawn = key;
+      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      ctx.clearRect(0, 0, width, height);
+      let scale = 0;
+      for (let i = 0; i < info.rho.length; i++) scale = Math.max(scale, Math.abs(info.rho[i]), Math.abs(info.h[i]));
+      scale *= 1.1;
+      const view = profileView(scale, width, height);
+      paintMeridianAxes(ctx, view, scale);
+      const singular = singularSets(info);
+      paintMeridian(ctx, view, info, { singular });
+      const n = info.rho.length - 1;
+      const dot = (s, colour, radius) => {
+        const i = Math.round(s * n);
+        const [x, y] = view.toScreen(info.rho[i], info.h[i]);
+        ctx.beginPath();
+        ctx.arc(x, y, radius, 0, 2 * Math.PI);
+        ctx.fillStyle = colour;
+        ctx.fill();
+      };
+      for (const s of [...singular.tips, ...singular.circles]) dot(s, '#e03131', 4);
+      if (contact) {
+        // The contact point in its meridian plane: (distance from the axis, height).
+        const [x, y] = view.toScreen(Math.hypot(contact[0], contact[1]), contact[2]);
+        ctx.beginPath();
+        ctx.arc(x, y, 5, 0, 2 * Math.PI);
+        ctx.fillStyle = '#212529';
+        ctx.fill();
+        ctx.lineWidth = 2;
+        ctx.strokeStyle = '#fff';
+        ctx.stroke();
+      }
+    },
+  };
 }

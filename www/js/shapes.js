@@ -8,6 +8,7 @@
 // (rho(v)·cos u, rho(v)·sin u, h(v)) in body coordinates (symmetry axis = body z).
 
 import { OCTANT_COLOURS } from './palette.js';
+import { applyMatrix, toMatrix } from './quat.js';
 
 export const DEFAULT_SHAPE = Object.freeze({ kind: 'sphere', radius: 1 });
 
@@ -371,4 +372,38 @@ export function profileFrom(info, count = PROFILE_HANDLES) {
     radii.push(Math.min(PROFILE_MAX, Math.max(PROFILE_MIN, Math.round(r * 100) / 100)));
   }
   return { kind: 'profile', radii };
+}
+
+/**
+ * Where a body of `mesh` rests on the lower plate at `configuration`, for
+ * bodies the core has no pose for (cylinder, cone: they touch along a
+ * generator or a face, not at one point). The body is lowered onto the
+ * plate, and `position` is the middle of its lowest mesh points (of its
+ * highest ones for the upper plate): {centre, contact (body), top_world}.
+ */
+export function restingPose(mesh, configuration) {
+  const m = toMatrix(configuration.orientation);
+  const z = mesh.vertices.map((v) => applyMatrix(m, v)[2]);
+  const lo = Math.min(...z);
+  const hi = Math.max(...z);
+  const eps = 1e-6 * (mesh.size || 1);
+  const mean = (pick) => {
+    const sum = [0, 0, 0];
+    let n = 0;
+    mesh.vertices.forEach((v, k) => {
+      if (!pick(z[k])) return;
+      sum[0] += v[0];
+      sum[1] += v[1];
+      sum[2] += v[2];
+      n++;
+    });
+    return sum.map((x) => x / n);
+  };
+  const contact = mean((zk) => zk < lo + eps);
+  const top = mean((zk) => zk > hi - eps);
+  const c = applyMatrix(m, contact);
+  const [x, y] = configuration.position;
+  const centre = [x - c[0], y - c[1], -c[2]];
+  const t = applyMatrix(m, top);
+  return { centre, contact, top_world: [centre[0] + t[0], centre[1] + t[1], centre[2] + t[2]], chart: null };
 }

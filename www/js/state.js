@@ -64,6 +64,9 @@ export function createState() {
     // and the shape and orientation it was made for.
     lie: null,
     lieFor: null,
+    lieError: null, // why there is no analysis at all
+    lieNote: null, // why the analysis is not of the shown state itself (then lieWhere says where)
+    lieWhere: null,
 
     // Playback.
     t: 0,
@@ -124,12 +127,8 @@ export function setShape(state, shape, info) {
   state.dirty = true;
 }
 
-/**
- * Adopt a freshly planned maneuver and derive what drawing needs from it.
- * `plateReach`: how far the upper plate's reference point gets from the
- * body centre (horizontally); for the ball it follows from the trace.
- */
-export function setManeuver(state, maneuver, trace, ms, plateReach = null) {
+/** Adopt a freshly planned maneuver and derive what drawing needs from it. */
+export function setManeuver(state, maneuver, trace, ms) {
   state.maneuver = maneuver;
   state.trace = trace;
   state.solveMs = ms;
@@ -144,19 +143,19 @@ export function setManeuver(state, maneuver, trace, ms, plateReach = null) {
 
   // Extent of everything on the lower plate: trace, body centres, start and goal.
   const p = trace.position;
-  const c = trace.centre;
   let minX = Math.min(state.start.position[0], state.goal.position[0]);
   let maxX = Math.max(state.start.position[0], state.goal.position[0]);
   let minY = Math.min(state.start.position[1], state.goal.position[1]);
   let maxY = Math.max(state.start.position[1], state.goal.position[1]);
-  let farthest = 0; // largest distance of the contact point from its start
-  const [sx, sy] = maneuver.start.position;
+  let farthest = 0; // largest distance of the body centre from where it started
+  const c = trace.centre ?? null;
+  const [sx, sy] = c ? [c[0], c[1]] : maneuver.start.position;
   for (let i = 0; i < p.length; i += 2) {
     minX = Math.min(minX, p[i]);
     maxX = Math.max(maxX, p[i]);
     minY = Math.min(minY, p[i + 1]);
     maxY = Math.max(maxY, p[i + 1]);
-    farthest = Math.max(farthest, Math.hypot(p[i] - sx, p[i + 1] - sy));
+    if (!c) farthest = Math.max(farthest, Math.hypot(p[i] - sx, p[i + 1] - sy));
   }
   if (c) {
     for (let i = 0; i < c.length; i += 3) {
@@ -164,14 +163,17 @@ export function setManeuver(state, maneuver, trace, ms, plateReach = null) {
       maxX = Math.max(maxX, c[i]);
       minY = Math.min(minY, c[i + 1]);
       maxY = Math.max(maxY, c[i + 1]);
+      farthest = Math.max(farthest, Math.hypot(c[i] - sx, c[i + 1] - sy));
     }
   }
   state.extent = { minX, maxX, minY, maxY };
   const r = state.unit;
   const bound = state.mesh.bound;
   // The ball: the upper plate moves twice as far as the centre, so relative
-  // to the ball it is displaced by (centre - start). Sized to keep the body under it.
-  const reach = plateReach ?? farthest;
+  // to the ball it is displaced by (centre - start centre); so it is for
+  // any centrally symmetric body (spheroids), and nearly so for others
+  // (within 5% for the egg): a 15% margin. Sized to keep the body under it.
+  const reach = state.mesh.sphere ? farthest : 1.15 * farthest;
   state.plateHalfSize = Math.max(3 * r, Math.ceil((reach + 2 * bound) / r) * r);
   let top = 2 * r;
   if (trace.plate_height) {
@@ -202,6 +204,7 @@ export function setUnplannable(state, reason, startPose) {
     position: [...state.start.position],
     orientation: [...state.start.orientation],
     centre: [...startPose.centre],
+    contact: startPose.contact ? [...startPose.contact] : null,
     plate: [startPose.top_world[0], startPose.top_world[1]],
     plate_height: startPose.top_world[2],
   };

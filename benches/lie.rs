@@ -5,7 +5,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{criterion_group, Criterion};
-    use plateball::{analyse, analyse_at, LieOptions, Shape, Surface};
+    use plateball::{analyse, analyse_at, generic_state, LieOptions, Shape, Surface};
     use std::hint::black_box;
 
     fn shapes() -> Vec<(&'static str, Shape)> {
@@ -37,15 +37,22 @@ mod native {
     fn lie_analyse(c: &mut Criterion) {
         let options = LieOptions::default();
         for (name, shape) in shapes() {
-            // What a caller pays: the surface (with its arc-length table) is built too.
+            // Repeated calls on one shape (the surface is cached).
             c.bench_function(&format!("lie/analyse/{name}"), |b| {
                 b.iter(|| black_box(analyse(black_box(&shape), None, &options).is_ok()))
             });
             // The brackets alone, on a prebuilt surface.
             let surface = Surface::analysable(&shape).unwrap();
-            let state = plateball::generic_state(&surface);
+            let state = generic_state(&surface);
             c.bench_function(&format!("lie/analyse_at/{name}"), |b| {
                 b.iter(|| black_box(analyse_at(&surface, black_box(state), &options).is_ok()))
+            });
+            // A new shape: building the surface (its arc-length table) too.
+            c.bench_function(&format!("lie/cold/{name}"), |b| {
+                b.iter(|| {
+                    let s = Surface::analysable(black_box(&shape)).unwrap();
+                    black_box(analyse_at(&s, generic_state(&s), &options).is_ok())
+                })
             });
         }
     }

@@ -110,7 +110,8 @@ fn classify(surface: &Surface, chart: [f64; 3], seg: &Segment) -> Flow {
     if side.abs() <= tol * speed && m.rho[0].abs() > 1e-9 * surface.size {
         let delta = ahead / m.rho[0];
         let expected = -m.tau() * delta;
-        if (seg.turn_rate - expected).abs() <= tol * (seg.turn_rate.abs() + expected.abs()) + 1e-14 {
+        if (seg.turn_rate - expected).abs() <= tol * (seg.turn_rate.abs() + expected.abs()) + 1e-14
+        {
             return Flow::Arc(delta);
         }
     }
@@ -121,7 +122,12 @@ fn classify(surface: &Surface, chart: [f64; 3], seg: &Segment) -> Flow {
 }
 
 /// The configuration after executing `seg` for time `t` from `start`.
-pub(crate) fn advance(surface: &Surface, start: &Configuration, seg: &Segment, t: f64) -> Configuration {
+pub(crate) fn advance(
+    surface: &Surface,
+    start: &Configuration,
+    seg: &Segment,
+    t: f64,
+) -> Configuration {
     let r0 = rotation(&start.orientation);
     let (u, v, mut psi) = surface.chart_of(&r0);
     let mut u = u;
@@ -277,7 +283,11 @@ mod tests {
             let chart = s.chart_of(&rotation(&end.orientation));
             assert!((chart.1 - q[1]).abs() < 1e-12);
             let rk = integrate_body_rk4(&s, &start, &m.segments, 1e-3);
-            assert!(end.position_distance(&rk) < 1e-10, "{}", end.position_distance(&rk));
+            assert!(
+                end.position_distance(&rk) < 1e-10,
+                "{}",
+                end.position_distance(&rk)
+            );
             assert!(end.rotation_distance(&rk) < 1e-10);
         }
     }
@@ -326,6 +336,9 @@ mod tests {
         let (disp, _) = plate_displacement(&s, &lying, &seg, 1.0);
         let end = advance(&s, &lying, &seg, 1.0);
         let dc = s.pose(&end).centre - s.pose(&lying).centre;
-        assert!((disp - 2.0 * Vector2::new(dc.x, dc.y)).norm() < 1e-10, "{disp} {dc}");
+        assert!(
+            (disp - 2.0 * Vector2::new(dc.x, dc.y)).norm() < 1e-10,
+            "{disp} {dc}"
+        );
     }
 }

@@ -116,7 +116,9 @@ pub(crate) mod body_step {
     }
 
     fn matrix(q: &Quaternion<f64>) -> Matrix3<f64> {
-        *UnitQuaternion::new_normalize(*q).to_rotation_matrix().matrix()
+        *UnitQuaternion::new_normalize(*q)
+            .to_rotation_matrix()
+            .matrix()
     }
 
     impl State {

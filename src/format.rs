@@ -388,7 +388,10 @@ impl ManeuverInput {
             None => None,
             Some(Shape::Sphere { radius: r }) => {
                 if *r != radius {
-                    return Err(field("radius", format!("{radius} disagrees with shape.radius {r}")));
+                    return Err(field(
+                        "radius",
+                        format!("{radius} disagrees with shape.radius {r}"),
+                    ));
                 }
                 None
             }

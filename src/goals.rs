@@ -41,7 +41,8 @@ pub fn body_bench_pairs(n: usize, seed: u64, size: f64) -> Vec<(Configuration, C
                 orientation: random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64()),
             };
             let orientation = random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64());
-            let position = Vector2::new(10.0 * rng.next_f64() - 5.0, 10.0 * rng.next_f64() - 5.0) * size;
+            let position =
+                Vector2::new(10.0 * rng.next_f64() - 5.0, 10.0 * rng.next_f64() - 5.0) * size;
             (
                 start,
                 Configuration {

@@ -28,8 +28,8 @@
 //! assert!(end.rotation_distance(&goal) < 1e-9);
 //! ```
 
-mod chart;
 mod body;
+mod chart;
 mod check;
 mod config;
 mod flows;
@@ -42,8 +42,8 @@ mod surface;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
 
-pub use chart::{axis_charts, contact_of, pair_chart, Chart, ChartPoint};
 pub use body::BodyPose;
+pub use chart::{axis_charts, contact_of, pair_chart, Chart, ChartPoint};
 pub use check::{integrate_body_rk4, integrate_rk4, DEFAULT_RK4_STEP};
 pub use config::{
     unit_quaternion, validate_radius, Configuration, InputError, MAX_RADIUS, MIN_RADIUS,
@@ -57,9 +57,9 @@ pub use format::{
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::Real;
 pub use planner::{
-    plan, plan_on_surface, shared_surface, ChartKind, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Timing,
-    DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_POSITION_RADII,
-    MIN_ITERATIONS, MIN_TOLERANCE,
+    plan, plan_on_surface, shared_surface, ChartKind, Plan, PlanError, PlanOptions, PlanRequest,
+    PlannerKind, Timing, DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE,
+    MAX_POSITION_RADII, MIN_ITERATIONS, MIN_TOLERANCE,
 };
 pub use rolling::{sinc, sinc_prime, Maneuver, RollingState, Segment};
 pub use surface::{
@@ -67,4 +67,8 @@ pub use surface::{
     MIN_RELATIVE_CURVATURE,
 };
 mod lie;
-pub use lie::{analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields, triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH, DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE};
+pub use lie::{
+    analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
+    triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH,
+    DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE,
+};

@@ -183,7 +183,6 @@ impl JetField {
         };
         (along(y, x), along(x, y))
     }
-
 }
 
 /// Jets of the meridian forms at `(v, ψ)`.
@@ -350,7 +349,10 @@ fn filtration(generators: &[JetField; 2], inv_size: f64, options: &LieOptions) -
             }
         }
         if next.is_empty() {
-            let (d, s) = (flag.dims[depth - 1], flag.singular_values[depth - 1].clone());
+            let (d, s) = (
+                flag.dims[depth - 1],
+                flag.singular_values[depth - 1].clone(),
+            );
             flag.dims.push(d);
             flag.singular_values.push(s);
             break;
@@ -397,7 +399,10 @@ pub fn generic_state(surface: &Surface) -> [f64; 3] {
 /// (MATH.md §6 chart). Cylinders and cones touch along a whole generator:
 /// `u` from the normal, `v` mid-patch; a normal that is not one of the
 /// lateral surface is [`LieError::NotLateral`].
-pub fn contact_state(surface: &Surface, orientation: &UnitQuaternion<f64>) -> Result<[f64; 3], LieError> {
+pub fn contact_state(
+    surface: &Surface,
+    orientation: &UnitQuaternion<f64>,
+) -> Result<[f64; 3], LieError> {
     let r = orientation.to_rotation_matrix().into_inner();
     let n = -r.row(2).transpose();
     let horizontal = n.x.hypot(n.y);
@@ -564,7 +569,9 @@ pub fn analyse_at(
     let singular = singular_at(surface, v, false);
     let size = surface.size;
     let k_form = [m.h[1] / (m.rho[0] * m.speed()), m.kappa()];
-    let k_singular = k_form.iter().any(|x| x.abs() * size < MIN_RELATIVE_CURVATURE);
+    let k_singular = k_form
+        .iter()
+        .any(|x| x.abs() * size < MIN_RELATIVE_CURVATURE);
     let fields = if k_singular {
         triangular_fields(surface, v, psi, options.max_depth)
     } else {
@@ -607,11 +614,12 @@ pub fn analyse_at(
     } else {
         None
     };
-    let (a, b) = if k_singular { ("g1", "g2") } else { ("X1", "X2") };
-    let everywhere = matches!(
-        surface.shape,
-        Shape::Sphere { .. } | Shape::Spheroid { .. }
-    );
+    let (a, b) = if k_singular {
+        ("g1", "g2")
+    } else {
+        ("X1", "X2")
+    };
+    let everywhere = matches!(surface.shape, Shape::Sphere { .. } | Shape::Spheroid { .. });
     let explanation = if developable {
         format!(
             "[g1, g2] = 0 on a {kind}: the two rolling directions never generate a third, so \
@@ -626,8 +634,9 @@ pub fn analyse_at(
         };
         format!(
             "[{a}, {b}] spins the body about the vertical; [{a}, [{a}, {b}]] and \
-             [{b}, [{a}, {b}]] shift it sideways on the plate: five independent directions, \
-             {reach}."
+             [{b}, [{a}, {b}]] displace it on the plate without turning it: five independent \
+             directions, \
+{reach}."
         )
     } else if controllable {
         format!(
@@ -646,7 +655,7 @@ pub fn analyse_at(
         controllable,
         reason,
         fields: if k_singular { "triangular" } else { "montana" },
-        state,
+        state: state.map(|x| x + 0.0), // −0 → 0 for the JSON
         singular,
         explanation,
         singular_values: flag.singular_values,
@@ -717,6 +726,25 @@ mod tests {
         let flag = filtration(&f, 1.0, &LieOptions::default());
         assert_eq!(flag.dims, vec![2, 3, 5]);
         assert_eq!(flag.singular_values.len(), 3);
+    }
+
+    #[test]
+    fn support_latitude_leaves_a_concave_guess() {
+        // A dented profile: its concave equator (v = 0) has a horizontal
+        // normal too, but the body rests on a lobe, where ρ′ = 0 and κ > 0.
+        let s = Surface::analysable(&Shape::Profile {
+            radii: vec![1.0, 1.0, 1.0, 0.6, 1.0, 1.0, 1.0],
+        })
+        .unwrap();
+        assert!(s.meridian(0.0).kappa() < 0.0);
+        let v = support_latitude(&s, 1.0, 0.0, 0.0);
+        let m = s.meridian(v);
+        assert!(
+            v.abs() > 0.4 && m.rho[1].abs() < 1e-12 && m.kappa() > 0.0,
+            "{v}"
+        );
+        // A supporting guess is kept.
+        assert_eq!(support_latitude(&s, 1.0, 0.0, v), v);
     }
 
     #[test]

@@ -526,17 +526,55 @@ impl Surface {
         }
     }
 
-    /// The parameter `v₁` with `meridian_length(v0, v₁) = s`.
+    /// The parameter `v₁` with `meridian_length(v0, v₁) = s`: Newton on the
+    /// increasing `S`, kept inside a bracket (bisection when a step leaves
+    /// it), since `L` varies a lot on flat or slender bodies.
     pub fn advance_along_meridian(&self, v0: f64, s: f64) -> f64 {
-        let l0 = self.meridian(v0).speed();
-        let mut v = v0 + s / l0;
-        for _ in 0..60 {
-            let f = self.meridian_length(v0, v) - s;
-            let step = f / self.meridian(v).speed();
-            v -= step;
-            if step.abs() <= 1e-15 * (1.0 + v.abs()) {
-                break;
+        if s == 0.0 {
+            return v0;
+        }
+        let f = |v: f64| self.meridian_length(v0, v) - s;
+        // Bracket the root: S is increasing with slope L > 0.
+        let guess = s / self.meridian(v0).speed();
+        let (mut lo, mut hi) = if s > 0.0 {
+            (v0, v0 + guess)
+        } else {
+            (v0 + guess, v0)
+        };
+        let mut width = (hi - lo).max(1e-3);
+        while f(hi) < 0.0 {
+            lo = hi;
+            hi += width;
+            width *= 2.0;
+        }
+        while f(lo) > 0.0 {
+            hi = lo;
+            lo -= width;
+            width *= 2.0;
+        }
+        let mut v = 0.5 * (lo + hi);
+        for _ in 0..200 {
+            let fv = f(v);
+            if fv == 0.0 {
+                return v;
             }
+            if fv < 0.0 {
+                lo = v;
+            } else {
+                hi = v;
+            }
+            let next = v - fv / self.meridian(v).speed();
+            let next = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - v).abs() <= 4.0 * f64::EPSILON * (1.0 + v.abs())
+                || hi - lo <= 4.0 * f64::EPSILON * (1.0 + v.abs())
+            {
+                return next;
+            }
+            v = next;
         }
         v
     }
@@ -768,14 +806,19 @@ impl ArcTable {
             nodes.push(node(-FRAC_PI_2, 0.0));
             let mut worst: f64 = 0.0;
             for i in 0..panels {
-                let (a, b) = (-FRAC_PI_2 + i as f64 * width, -FRAC_PI_2 + (i + 1) as f64 * width);
+                let (a, b) = (
+                    -FRAC_PI_2 + i as f64 * width,
+                    -FRAC_PI_2 + (i + 1) as f64 * width,
+                );
                 let last = nodes[i];
                 let mid = 0.5 * (a + b);
                 let (left, right) = (gauss_legendre(speed, a, mid), gauss_legendre(speed, mid, b));
                 let whole = gauss_legendre(speed, a, b);
                 let end = node(b, last[1] + left + right);
                 let guess = hermite(&last, &end, mid) - last[1];
-                worst = worst.max((guess - left).abs()).max((whole - left - right).abs());
+                worst = worst
+                    .max((guess - left).abs())
+                    .max((whole - left - right).abs());
                 nodes.push(end);
             }
             if worst <= tolerance || panels >= 1 << 12 {

@@ -251,7 +251,12 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
                 &js_sys::Uint32Array::from(segment.as_slice()).into(),
             )
         })
-        .and_then(|_| set("centre", &js_sys::Float64Array::from(centre.as_slice()).into()))
+        .and_then(|_| {
+            set(
+                "centre",
+                &js_sys::Float64Array::from(centre.as_slice()).into(),
+            )
+        })
         .and_then(|_| {
             set(
                 "plate_height",
@@ -264,7 +269,10 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
 
 fn shape_of(value: JsValue) -> Result<Shape, JsError> {
     if !is_plain_object(&value) {
-        return Err(error("shape", "expected an object such as {\"kind\":\"sphere\",\"radius\":1}"));
+        return Err(error(
+            "shape",
+            "expected an object such as {\"kind\":\"sphere\",\"radius\":1}",
+        ));
     }
     serde_wasm_bindgen::from_value(value).map_err(|e| {
         let text = e.to_string();

@@ -253,8 +253,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
 
 /// The orientation of a `lie --state`: `[w,x,y,z]` or `{"orientation":[w,x,y,z]}`.
 fn lie_state(text: &str) -> Result<nalgebra::UnitQuaternion<f64>, String> {
-    let value: Value =
-        serde_json::from_str(text).map_err(|e| format!("--state: not JSON: {e}"))?;
+    let value: Value = serde_json::from_str(text).map_err(|e| format!("--state: not JSON: {e}"))?;
     let quaternion = match &value {
         Value::Object(map) if map.len() == 1 && map.contains_key("orientation") => {
             &map["orientation"]

@@ -44,6 +44,8 @@ const ESCAPE_LATITUDE: f64 = 0.95;
 const FAR: f64 = 5.0;
 /// `|τ|` below which the heading turn is made at another latitude.
 const MIN_TURN_TAU: f64 = 0.45;
+/// Largest LM step (rad of amplitude).
+const MAX_STEP: f64 = 1.0;
 /// Seeds tried per local problem by direct LM, then by continuation.
 const DIRECT_SEEDS: usize = 6;
 /// Direct solutions collected before the shortest is taken.
@@ -75,7 +77,7 @@ fn standard(q: &State) -> State {
     let mut out = *q;
     let w = q[V] - std::f64::consts::TAU * (q[V] / std::f64::consts::TAU).round();
     out[V] = w;
-    if w > FRAC_PI_2 || w < -FRAC_PI_2 {
+    if !(-FRAC_PI_2..=FRAC_PI_2).contains(&w) {
         out[V] = if w > 0.0 { PI - w } else { -PI - w };
         out[U] += PI;
         out[PSI] += PI;
@@ -96,7 +98,14 @@ fn near_tip(s: &Surface, v: f64) -> bool {
 
 /// The stages for one choice of transfer (`tumble_side` picks which of the
 /// two nearest goal-latitude crossings the tumble stops at).
-fn stages(s: &Surface, d: &Dynamics, q_start: &State, q_goal: &State, far: bool, side: usize) -> Stages {
+fn stages(
+    s: &Surface,
+    d: &Dynamics,
+    q_start: &State,
+    q_goal: &State,
+    far: bool,
+    side: usize,
+) -> Stages {
     let mut prefix = vec![];
     let mut q = *q_start;
     let mut target = *q_goal;
@@ -107,7 +116,13 @@ fn stages(s: &Surface, d: &Dynamics, q_start: &State, q_goal: &State, far: bool,
         suffix = Some(-back);
     }
     let escape = near_tip(s, q[V]);
-    let turn_at = |v: f64| if v >= 0.0 { ESCAPE_LATITUDE } else { -ESCAPE_LATITUDE };
+    let turn_at = |v: f64| {
+        if v >= 0.0 {
+            ESCAPE_LATITUDE
+        } else {
+            -ESCAPE_LATITUDE
+        }
+    };
     if far {
         // Roll to a latitude where g₁ turns the heading briskly, turn so that
         // g₂ runs towards the goal, tumble.
@@ -136,7 +151,8 @@ fn stages(s: &Surface, d: &Dynamics, q_start: &State, q_goal: &State, far: bool,
             crossings.push(vg + std::f64::consts::TAU * k);
             crossings.push(PI - vg + std::f64::consts::TAU * k);
         }
-        let mut ranked: Vec<(f64, f64)> = crossings.iter().map(|&c| ((c - v_end).abs(), c)).collect();
+        let mut ranked: Vec<(f64, f64)> =
+            crossings.iter().map(|&c| ((c - v_end).abs(), c)).collect();
         sort_by_score(&mut ranked);
         let phi = ranked[side.min(ranked.len() - 1)].1 - q[V];
         prefix.push((Field::G2, phi));
@@ -167,7 +183,6 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
     let q_goal = chart_state(s, goal);
     let distance = start.position_distance(goal) / size;
     let far = distance > FAR;
-    let n = request.options.segments.unwrap_or(7);
     let mut best: Option<Plan> = None;
     let mut iterations = 0;
     // Attempts, cheapest first: the direct local solve (near goals only),
@@ -225,19 +240,19 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
             }
         }
         if best.is_some() {
-            if std::env::var("PB_ATTEMPT").is_ok() {
-                eprintln!("ATTEMPT tumble={tumble} side={side} n={n} cont={continuation}");
-            }
             break;
         }
-    }
-    if best.is_none() && std::env::var("PB_FAIL").is_ok() {
-        eprintln!("FAIL far={far} dist={distance:.2} vs={:.2} vg={:.2} tip_s={} tip_g={}", q_start[V], q_goal[V], near_tip(s, q_start[V]), near_tip(s, q_goal[V]));
     }
     best.ok_or_else(|| super::alternating::exhausted(request))
 }
 
-fn local_problem(d: &Dynamics, st: &Stages, first: Field, request: &PlanRequest, size: f64) -> Problem {
+fn local_problem(
+    d: &Dynamics,
+    st: &Stages,
+    first: Field,
+    request: &PlanRequest,
+    size: f64,
+) -> Problem {
     let w = 1.0 / size;
     Problem {
         dynamics: d.clone(),
@@ -245,7 +260,7 @@ fn local_problem(d: &Dynamics, st: &Stages, first: Field, request: &PlanRequest,
         q0: st.q0,
         target: st.target,
         scale: Matrix5::from_diagonal(&Vector5::new(1.0, 1.0, 1.0, w, w)),
-        max_step: std::env::var("PB_STEP").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0),
+        max_step: MAX_STEP,
         tolerance: 0.1 * request.options.tolerance * size.min(1.0),
     }
 }
@@ -263,9 +278,13 @@ fn seed(p: &Problem, n: usize, rng: &mut SplitMix64, scale: f64) -> Vec<f64> {
             Field::G2 => twos += 1,
         }
     }
-    let mut loops: Vec<f64> = (0..n).map(|_| scale * (2.0 * rng.next_f64() - 1.0)).collect();
+    let mut loops: Vec<f64> = (0..n)
+        .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
+        .collect();
     for field in [Field::G1, Field::G2] {
-        let idx: Vec<usize> = (0..n).filter(|&i| Field::alternating(p.first, i) == field).collect();
+        let idx: Vec<usize> = (0..n)
+            .filter(|&i| Field::alternating(p.first, i) == field)
+            .collect();
         let mean = idx.iter().map(|&i| loops[i]).sum::<f64>() / idx.len() as f64;
         for &i in &idx {
             loops[i] -= mean;
@@ -304,9 +323,8 @@ fn solve(
     let ok = |phi: &[f64]| {
         // g₁ arcs must run off the tips (the chart degenerates there).
         let knots = p.knots(phi);
-        (0..phi.len()).all(|i| {
-            Field::alternating(p.first, i) == Field::G2 || p_rho(p, knots[i][V]) >= margin
-        })
+        (0..phi.len())
+            .all(|i| Field::alternating(p.first, i) == Field::G2 || p_rho(p, knots[i][V]) >= margin)
     };
     let mut used = 0;
     let mut found: Vec<(f64, Vec<f64>)> = vec![];
@@ -314,7 +332,10 @@ fn solve(
     for _ in 0..DIRECT_SEEDS.max(CONTINUATION_SEEDS) {
         seeds.push(seed(p, n, &mut rng, scale));
     }
-    for s in seeds.iter().take(if continue_from_seeds { 0 } else { DIRECT_SEEDS }) {
+    for s in seeds
+        .iter()
+        .take(if continue_from_seeds { 0 } else { DIRECT_SEEDS })
+    {
         match p.solve(s, max_it) {
             Ok(sol) => {
                 used += sol.iterations;
@@ -323,8 +344,6 @@ fn solve(
                     if found.len() >= FOUND_ENOUGH {
                         break;
                     }
-                } else if std::env::var("PB_DEBUG").is_ok() {
-                    eprintln!("  converged near tip: {:?}", sol.phi);
                 }
             }
             Err(it) => used += it,
@@ -341,9 +360,6 @@ fn solve(
                 }
             }
         }
-    }
-    if std::env::var("PB_DEBUG").is_ok() {
-        eprintln!("solve first={:?} q0={:?} target={:?} found={} used={used}", p.first, p.q0, p.target, found.len());
     }
     sort_by_score(&mut found);
     found.into_iter().next().map(|(_, phi)| (phi, used))
@@ -378,7 +394,11 @@ fn continuation(p: &Problem, seed: &[f64], max_iterations: usize) -> (Option<Vec
         }
         let last = t1 >= 1.0;
         sub.tolerance = if last { p.tolerance } else { 1e-6 };
-        let cap = if last { max_iterations } else { CONTINUATION_ITERATIONS };
+        let cap = if last {
+            max_iterations
+        } else {
+            CONTINUATION_ITERATIONS
+        };
         match sub.solve(&phi, cap) {
             Ok(sol) => {
                 used += sol.iterations;
@@ -413,22 +433,22 @@ fn finish(
     let mut amplitudes = vec![];
     let mut first = None;
     for (from, piece) in pieces {
-      let mut q = *from;
-      for &(field, phi) in piece {
-        first.get_or_insert(field);
-        amplitudes.push(phi);
-        let duration = match request.options.timing {
-            Timing::Equal => 1.0,
-            Timing::Length => (d.length(field, &q, phi) / size).max(1e-12),
-        };
-        let (velocity, turn_rate) = d.segment(field, &q, phi, duration, 1.0);
-        segments.push(Segment {
-            duration,
-            velocity,
-            turn_rate,
-        });
-        q = d.flow(field, &q, phi);
-      }
+        let mut q = *from;
+        for &(field, phi) in piece {
+            first.get_or_insert(field);
+            amplitudes.push(phi);
+            let duration = match request.options.timing {
+                Timing::Equal => 1.0,
+                Timing::Length => (d.length(field, &q, phi) / size).max(1e-12),
+            };
+            let (velocity, turn_rate) = d.segment(field, &q, phi, duration, 1.0);
+            segments.push(Segment {
+                duration,
+                velocity,
+                turn_rate,
+            });
+            q = d.flow(field, &q, phi);
+        }
     }
     let first = first.unwrap_or(Field::G1);
     let maneuver = Maneuver {

@@ -14,7 +14,6 @@ use std::f64::consts::{PI, TAU};
 const STALL_WINDOW: usize = 4;
 /// A run whose cost fell by less than this factor over the window stalls.
 const STALL_RATIO: f64 = 0.6;
-fn stall_ratio() -> f64 { std::env::var("PB_STALL").ok().and_then(|s| s.parse().ok()).unwrap_or(STALL_RATIO) }
 
 /// One alternating-flow boundary-value problem in a chart.
 #[derive(Debug, Clone)]
@@ -135,7 +134,7 @@ impl Problem {
                 return Ok(done(&phi, it));
             }
             let slot = it % STALL_WINDOW;
-            if it >= STALL_WINDOW && cost > stall_ratio() * history[slot] && f.amax() > 1e-6 {
+            if it >= STALL_WINDOW && cost > STALL_RATIO * history[slot] && f.amax() > 1e-6 {
                 return Err(it);
             }
             history[slot] = cost;

@@ -100,7 +100,7 @@ export function createControls(container, mode, actions) {
         if (input !== focused && Number.isFinite(value)) write(input, 'value', String(+value.toFixed(3)));
       }
       write(refs.profileRow, 'hidden', shape.kind !== 'profile');
-      write(refs.shapeError, 'textContent', error ?? '');
+      write(refs.shapeError, 'textContent', error ? `Not planned: ${shapeMessage(error)}` : '');
       write(refs.shapeError, 'hidden', !error);
     }
 
@@ -109,7 +109,13 @@ export function createControls(container, mode, actions) {
     if (refs.play) {
       // No maneuver (a body that cannot be steered): nothing to play.
       for (const el of [refs.play, refs.next, refs.scrub]) write(el, 'disabled', !m);
+      if (!m && timelineFor) {
+        refs.blocks.replaceChildren();
+        write(refs.scrub, 'value', '0');
+        timelineFor = null;
+      }
     }
+    if (refs.readoutSection) write(refs.readoutSection, 'hidden', !m);
     if (!m) {
       if (refs.time) write(refs.time, 'textContent', state.unplannable ? 'No maneuver: this body cannot be steered.' : '');
       if (refs.summary) write(refs.summary, 'textContent', state.unplannable ? 'No maneuver: this body cannot be steered.' : '');
@@ -192,12 +198,19 @@ export function createControls(container, mode, actions) {
   };
 }
 
+/** A core message about the shape without its field prefix ("shape: …"), which the sentence around it says. */
+function shapeMessage(message) {
+  return message.replace(/^shape: /, '');
+}
+
 /** The status line: why the last request was refused, or why this body cannot be planned for. */
 function statusText(state) {
   if (state.error) {
-    return state.errorKind === 'shape' ? `Cannot plan for this shape: ${state.error}` : `Cannot plan this goal: ${state.error}`;
+    return state.errorKind === 'shape'
+      ? `Cannot plan for this shape: ${shapeMessage(state.error)}`
+      : `Cannot plan this goal: ${state.error}`;
   }
-  if (state.unplannable) return `Cannot plan for a ${state.shape.kind}: ${state.unplannable}`;
+  if (state.unplannable) return `Cannot plan: ${shapeMessage(state.unplannable)}.`;
   return '';
 }
 
@@ -420,6 +433,7 @@ function controllabilitySection(h, refs) {
   refs.marks = h('ul', { class: 'marks' });
   refs.meridian = h('canvas', { class: 'meridian', 'aria-hidden': 'true' });
   refs.explanation = h('p', { class: 'explanation' });
+  refs.impossible = h('p', { class: 'impossible', hidden: '' });
   refs.reason = h('p', { class: 'reason', hidden: '' });
   refs.chart = h('p', { class: 'chart-state' });
   refs.singularValues = h('ol', { class: 'singular-values' });
@@ -427,6 +441,7 @@ function controllabilitySection(h, refs) {
     'section',
     { class: 'controllability', 'aria-label': 'Controllability', 'aria-live': 'polite' },
     h('h3', {}, 'Controllability'),
+    refs.impossible,
     h(
       'div',
       { class: 'lie-row' },
@@ -449,6 +464,11 @@ function controllabilitySection(h, refs) {
 
 function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
   const lie = state.lie;
+  const impossible = state.unplannable
+    ? `Planning is impossible: ${shapeMessage(state.unplannable)}. It is shown laid on its side, the only contact its model has; the play controls are off.`
+    : '';
+  write(refs.impossible, 'textContent', impossible);
+  write(refs.impossible, 'hidden', !impossible);
   const contact = state.current?.contact;
   // The contact at a tip (rho = 0) of a closed body: where the chart (u, v, ψ) is singular.
   const atTip =
@@ -554,7 +574,7 @@ function readoutSection(h, refs) {
     h('dt', {}, 'Solver'),
     dd('solver'),
   );
-  return h(
+  refs.readoutSection = h(
     'section',
     { class: 'readout', 'aria-label': 'Plan readouts' },
     h('h3', {}, 'This plan'),
@@ -562,6 +582,7 @@ function readoutSection(h, refs) {
     h('h4', {}, 'Segment amplitudes'),
     refs.amplitudes,
   );
+  return refs.readoutSection;
 }
 
 function errorText(m) {

@@ -3,9 +3,13 @@
 //
 //   embed.html#goal=2,1,0.707107,0,0,0.707107&start=0,0,1,0,0,0&planner=auto
 //             &segments=5&controls=minimal&camera=-60,32,12,1,0.5,1&autoplay
+//             &shape=spheroid,1,1.6
 //
 // goal, start: x,y,w,qx,qy,qz (position, then the quaternion [w,x,y,z]);
-// camera: yaw°,pitch°,distance,targetX,targetY,targetZ. All keys are optional.
+// camera: yaw°,pitch°,distance,targetX,targetY,targetZ;
+// shape: the kind, then its numbers in the order of the element's shape JSON:
+//   sphere,r  spheroid,a,c  egg,a,c,e  cylinder,r,h  cone,r,h  profile,r0,r1,…,rN
+// (absent: the ball of radius 1). All keys are optional.
 // This is page code, not part of the element: it drives the element through
 // its attributes and public API only.
 
@@ -35,6 +39,30 @@ function configurationFromText(text) {
   return v && { position: v.slice(0, 2), orientation: v.slice(2) };
 }
 
+/** The numbers of each shape kind, in hash order. */
+const SHAPE_FIELDS = {
+  sphere: ['radius'],
+  spheroid: ['equatorial', 'polar'],
+  egg: ['equatorial', 'polar', 'taper'],
+  cylinder: ['radius', 'height'],
+  cone: ['radius', 'height'],
+};
+
+function shapeToText(shape) {
+  const values = shape.kind === 'profile' ? shape.radii : SHAPE_FIELDS[shape.kind].map((k) => shape[k]);
+  return [shape.kind, ...values.map((x) => num(x))].join(',');
+}
+
+function shapeFromText(text) {
+  const [kind, ...rest] = (text ?? '').split(',');
+  const values = rest.map(Number);
+  if (!values.every(Number.isFinite)) return null;
+  if (kind === 'profile') return values.length >= 3 ? { kind, radii: values } : null;
+  const fields = SHAPE_FIELDS[kind];
+  if (!fields || fields.length !== values.length) return null;
+  return Object.fromEntries([['kind', kind], ...fields.map((k, i) => [k, values[i]])]);
+}
+
 /** Apply the hash to the element. Unreadable entries are reported and skipped. */
 function applyHash() {
   const params = new URLSearchParams(location.hash.slice(1));
@@ -44,6 +72,11 @@ function applyHash() {
     const c = configurationFromText(params.get(key));
     if (c) el.setAttribute(key, JSON.stringify(c));
     else problems.push(key);
+  }
+  if (params.has('shape')) {
+    const shape = shapeFromText(params.get('shape'));
+    if (shape) el.setAttribute('shape', JSON.stringify(shape));
+    else problems.push('shape');
   }
   for (const key of ['planner', 'segments', 'controls']) {
     if (params.has(key)) el.setAttribute(key, params.get(key));
@@ -64,6 +97,8 @@ function currentHash() {
   params.set('goal', configurationToText(el.goal));
   const start = el.maneuver?.start;
   if (start) params.set('start', configurationToText(start));
+  const shape = el.shape;
+  if (!(shape.kind === 'sphere' && shape.radius === 1)) params.set('shape', shapeToText(shape));
   for (const key of ['planner', 'segments', 'controls']) {
     if (el.hasAttribute(key)) params.set(key, el.getAttribute(key));
   }
@@ -80,12 +115,15 @@ function writeHash() {
 }
 
 // Dragging the goal plans on every pointer move; rewriting the URL that often
-// would trip the browser's history rate limit, so wait for a pause.
+// would trip the browser's history rate limit, so wait for a pause. A body
+// that cannot be steered is adopted with an error event instead of a plan.
 let pending = 0;
-el.addEventListener('plateball-plan', () => {
-  clearTimeout(pending);
-  pending = setTimeout(writeHash, 300);
-});
+for (const type of ['plateball-plan', 'plateball-error']) {
+  el.addEventListener(type, () => {
+    clearTimeout(pending);
+    pending = setTimeout(writeHash, 300);
+  });
+}
 
 shareButton.addEventListener('click', async () => {
   writeHash();

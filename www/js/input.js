@@ -267,7 +267,7 @@ export function attachProfileInput(canvas, state, actions) {
   const radii = () => (state.draft.shape.kind === 'profile' ? state.draft.shape.radii : null);
   const view = () => {
     const r = radii();
-    return profileView(editor.scale ?? profileScale(r), canvas.clientWidth, canvas.clientHeight);
+    return profileView(editor.scale ?? profileScale(r), canvas.clientWidth, canvas.clientHeight, { half: true });
   };
   const clamp = (r) => Math.min(PROFILE_MAX, Math.max(PROFILE_MIN, Math.round(r * 1000) / 1000));
 

@@ -52,7 +52,16 @@ import {
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
 import { multiply } from './quat.js';
 import { createGoalBallRenderer, createMeridianRenderer, createProfileEditorRenderer, createRenderer } from './render.js';
-import { buildMesh, copyShape, parseShape, profileFrom, restingPose, SHAPE_PRESETS, sphereInfo } from './shapes.js';
+import {
+  buildMesh,
+  copyShape,
+  lyingOrientation,
+  parseShape,
+  profileFrom,
+  restingPose,
+  SHAPE_PRESETS,
+  sphereInfo,
+} from './shapes.js';
 import {
   aimAtManeuver,
   copyConfiguration,
@@ -328,10 +337,12 @@ class PlateBallPlayground extends HTMLElement {
       info = this.#describe(w.shape);
       if (asked) s.draft = { shape: copyShape(w.shape), info, error: null };
       if (!info.closed) {
-        // No plan, and the core has no pose for an open patch: the body rests where it lies.
+        // No plan, and the core has no pose for an open patch: it is shown
+        // laid on its side (its model's only contact), resting on the plate.
         const mesh = buildMesh(info);
-        startPose = restingPose(mesh, w.start);
-        goalPose = restingPose(mesh, w.goal);
+        const lying = (c) => ({ position: c.position, orientation: lyingOrientation(info, c.orientation) });
+        startPose = restingPose(mesh, lying(w.start));
+        goalPose = restingPose(mesh, lying(w.goal));
       } else if (!info.plannable) {
         throw new Error(info.error || 'this shape cannot be planned for');
       } else {

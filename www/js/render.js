@@ -232,6 +232,15 @@ function paintContactCurve(ctx, view, state, c, m) {
   ctx.globalAlpha = 1;
 }
 
+/** The numbers a camera's view depends on. */
+function viewKey(camera) {
+  return [camera.yaw, camera.pitch, camera.distance, ...camera.target];
+}
+
+function sameKey(a, b) {
+  return b !== null && a.length === b.length && a.every((x, i) => x === b[i]);
+}
+
 /** World position of the body origin in a sample (the ball's centre when the module gives none). */
 function centreOf(sample, unit) {
   return sample.centre ? sample.centre : [sample.position[0], sample.position[1], unit];
@@ -247,6 +256,9 @@ export function createRenderer(canvas) {
   let width = 1;
   let height = 1;
   let dpr = 1;
+  let ghostFor = null; // what the ghost was placed for (see render)
+  let ghostPlaced = null;
+  let ghostPainted = null; // the device-pixel box of the ghost layer, once painted
 
   function resize(cssWidth, cssHeight, pixelRatio) {
     width = Math.max(1, cssWidth);
@@ -254,6 +266,7 @@ export function createRenderer(canvas) {
     dpr = pixelRatio;
     canvas.width = ghostLayer.width = Math.round(width * dpr);
     canvas.height = ghostLayer.height = Math.round(height * dpr);
+    ghostFor = null;
   }
 
   function render(state) {
@@ -274,9 +287,17 @@ export function createRenderer(canvas) {
     const eyeAbovePlate = view.eye[2] > plateZ;
 
     const m = toMatrix(cur.orientation);
-    const gm = toMatrix(state.goal.orientation);
+    const gm = toMatrix(state.goalPose.orientation ?? state.goal.orientation);
     const body = placeBody(view, mesh, centre, m);
-    const ghost = placeBody(view, mesh, goalCentre, gm);
+    // The ghost stands still while the body plays: placed (and painted, see
+    // paintGhostBody) again only when it or the camera moved.
+    const ghostKey = [mesh, ...gm, ...goalCentre, ...viewKey(state.camera), width, height, dpr];
+    if (!sameKey(ghostKey, ghostFor)) {
+      ghostFor = ghostKey;
+      ghostPlaced = placeBody(view, mesh, goalCentre, gm);
+      ghostPainted = null;
+    }
+    const ghost = ghostPlaced;
 
     paintLowerPlate(ctx, view, state);
     paintShadow(ctx, view, ghost, goalCentre, 0.05);
@@ -343,9 +364,12 @@ export function createRenderer(canvas) {
     const x1 = Math.min(ghostLayer.width, Math.ceil((bx1 + margin) * dpr));
     const y1 = Math.min(ghostLayer.height, Math.ceil((by1 + margin) * dpr));
     if (x1 <= x0 || y1 <= y0) return;
-    ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    ghostCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
-    paintBody(ghostCtx, view, state.mesh, centre, gm, 1, ghost);
+    if (!ghostPainted) {
+      ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      ghostCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
+      paintBody(ghostCtx, view, state.mesh, centre, gm, 1, ghost);
+      ghostPainted = true;
+    }
     ctx.save();
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.globalAlpha = GHOST_ALPHA;
@@ -553,18 +577,25 @@ export function createGoalBallRenderer(canvas) {
   const ctx = canvas.getContext('2d');
   let size = 1;
   let dpr = 1;
+  let drawn = null;
   return {
     resize(cssSize, pixelRatio) {
       size = Math.max(1, cssSize);
       dpr = pixelRatio;
       canvas.width = canvas.height = Math.round(size * dpr);
+      drawn = null;
     },
     render(state) {
+      const { mesh } = state;
+      const q = state.goalPose.orientation ?? state.goal.orientation;
+      // Redrawn only when the goal, the body or the camera's direction changed (not while playing).
+      const key = [mesh, ...q, state.camera.yaw, state.camera.pitch, size, dpr];
+      if (sameKey(key, drawn)) return;
+      drawn = key;
       const view = goalBallView(state.camera, size);
       ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
       ctx.clearRect(0, 0, size, size);
-      const { mesh } = state;
-      paintBody(ctx, view, mesh, [0, 0, 0], toMatrix(state.goal.orientation), 1 / mesh.bound);
+      paintBody(ctx, view, mesh, [0, 0, 0], toMatrix(q), 1 / mesh.bound);
     },
   };
 }
@@ -576,9 +607,9 @@ export function goalBallView(camera, size) {
 
 // ---- shape diagrams (the profile editor, the controllability panel) ------
 
-/** The radius the profile editor's frame shows: the largest radius with a margin, in steps of 0.5. */
+/** The radius the profile editor's frame shows: the largest radius with a margin, in steps of 0.25. */
 export function profileScale(radii) {
-  return Math.max(1.5, Math.ceil((Math.max(...radii) * 1.15) / 0.5) * 0.5);
+  return Math.max(1, Math.ceil((Math.max(...radii) * 1.2) / 0.25) * 0.25);
 }
 
 /**
@@ -586,10 +617,12 @@ export function profileScale(radii) {
  * the right, h up; the symmetry axis is the vertical through the middle)
  * and canvas CSS pixels, for a frame of radius `scale`. Shared with its input.
  */
-export function profileView(scale, width, height) {
+export function profileView(scale, width, height, { half = false } = {}) {
   const pad = 12;
-  const k = Math.min((width - 2 * pad) / (2 * scale), (height - 2 * pad) / (2 * scale));
-  const cx = width / 2;
+  // A half view shows the right half (rho ≥ 0) large and a strip of the mirror image.
+  const left = half ? 0.35 : 1;
+  const k = Math.min((width - 2 * pad) / ((1 + left) * scale), (height - 2 * pad) / (2 * scale));
+  const cx = pad + (width - 2 * pad - (1 + left) * scale * k) / 2 + left * scale * k;
   const cy = height / 2;
   return {
     k,
@@ -601,6 +634,20 @@ export function profileView(scale, width, height) {
 /** Polar angle of handle i of n (−90° … 90°). */
 export function handleAngle(i, n) {
   return -Math.PI / 2 + (Math.PI * i) / (n - 1);
+}
+
+const SIGNS = new WeakMap();
+const SINGULAR = new WeakMap();
+
+/** Curvature signs of a shape_info's meridian, computed once per info. */
+function signsOf(info) {
+  if (!SIGNS.has(info)) SIGNS.set(info, curvatureSigns(info));
+  return SIGNS.get(info);
+}
+
+function singularOf(info) {
+  if (!SINGULAR.has(info)) SINGULAR.set(info, singularSets(info));
+  return SINGULAR.get(info);
 }
 
 /** Paint a meridian (and its mirror image, faint) from shape_info samples; concave parts red. */
@@ -617,7 +664,7 @@ function paintMeridian(ctx, view, info, { mirror = true, width = 2, singular = n
     ctx.strokeStyle = 'rgba(73,80,87,0.35)';
     ctx.stroke();
   }
-  const signs = info.closed ? curvatureSigns(info) : null;
+  const signs = info.closed ? signsOf(info) : null;
   const bad = (i) => (singular?.everywhere ? true : signs ? signs[i] < 0 : false);
   ctx.lineCap = 'round';
   for (let i = 0; i < rho.length - 1; i++) {
@@ -676,7 +723,7 @@ export function createProfileEditorRenderer(canvas) {
       const radii = shape.radii;
       const editor = state.profileEditor;
       const scale = editor.scale ?? profileScale(radii);
-      const view = profileView(scale, width, height);
+      const view = profileView(scale, width, height, { half: true });
       paintMeridianAxes(ctx, view, scale);
       const n = radii.length;
       if (info) {
@@ -758,7 +805,7 @@ export function createMeridianRenderer(canvas) {
       scale *= 1.1;
       const view = profileView(scale, width, height);
       paintMeridianAxes(ctx, view, scale);
-      const singular = singularSets(info);
+      const singular = singularOf(info);
       paintMeridian(ctx, view, info, { singular });
       const n = info.rho.length - 1;
       const dot = (s, colour, radius) => {

@@ -8,7 +8,7 @@
 // (rho(v)·cos u, rho(v)·sin u, h(v)) in body coordinates (symmetry axis = body z).
 
 import { OCTANT_COLOURS } from './palette.js';
-import { applyMatrix, toMatrix } from './quat.js';
+import { applyMatrix, cross3, fromAxisAngle, multiply, normalize, normalize3, toMatrix } from './quat.js';
 
 export const DEFAULT_SHAPE = Object.freeze({ kind: 'sphere', radius: 1 });
 
@@ -379,7 +379,8 @@ export function profileFrom(info, count = PROFILE_HANDLES) {
  * bodies the core has no pose for (cylinder, cone: they touch along a
  * generator or a face, not at one point). The body is lowered onto the
  * plate, and `position` is the middle of its lowest mesh points (of its
- * highest ones for the upper plate): {centre, contact (body), top_world}.
+ * highest ones for the upper plate): {centre, contact (body), top_world,
+ * orientation (the one drawn)}.
  */
 export function restingPose(mesh, configuration) {
   const m = toMatrix(configuration.orientation);
@@ -390,8 +391,11 @@ export function restingPose(mesh, configuration) {
   const mean = (pick) => {
     const sum = [0, 0, 0];
     let n = 0;
+    const seen = new Set(); // a tip is one vertex per longitude: count it once
     mesh.vertices.forEach((v, k) => {
-      if (!pick(z[k])) return;
+      const key = v.map((x) => x.toFixed(9)).join();
+      if (!pick(z[k]) || seen.has(key)) return;
+      seen.add(key);
       sum[0] += v[0];
       sum[1] += v[1];
       sum[2] += v[2];
@@ -405,5 +409,36 @@ export function restingPose(mesh, configuration) {
   const [x, y] = configuration.position;
   const centre = [x - c[0], y - c[1], -c[2]];
   const t = applyMatrix(m, top);
-  return { centre, contact, top_world: [centre[0] + t[0], centre[1] + t[1], centre[2] + t[2]], chart: null };
+  return {
+    centre,
+    contact,
+    top_world: [centre[0] + t[0], centre[1] + t[1], centre[2] + t[2]],
+    chart: null,
+    orientation: [...configuration.orientation],
+  };
+}
+
+/**
+ * The orientation nearest to q (a tilt about a horizontal axis) in which an
+ * open patch (cylinder, cone) lies on its side, a generator on the plate:
+ * the only contact its model has. Closed bodies: q itself.
+ */
+export function lyingOrientation(info, q) {
+  if (info.closed) return q;
+  const n = info.rho.length - 1;
+  const dr = info.rho[n] - info.rho[0];
+  const dh = info.h[n] - info.h[0];
+  // The lateral normal makes angle acos(nz) with the body axis; lying, that
+  // normal points straight down, so the axis makes that angle with −e_z.
+  const nz = -dr / Math.hypot(dr, dh);
+  const want = Math.acos(Math.min(1, Math.max(-1, nz)));
+  const axis = applyMatrix(toMatrix(q), [0, 0, 1]);
+  const now = Math.acos(Math.min(1, Math.max(-1, -axis[2])));
+  if (Math.abs(now - want) < 1e-9) return q;
+  // Tilt in the vertical plane through the axis (any plane if it is vertical).
+  let hinge = cross3(axis, [0, 0, -1]);
+  if (Math.hypot(...hinge) < 1e-9) hinge = [1, 0, 0];
+  hinge = normalize3(hinge);
+  // Turning about hinge = axis × (−e_z) by a positive angle brings the axis towards −e_z.
+  return normalize(multiply(fromAxisAngle(hinge, now - want), q));
 }

@@ -57,7 +57,8 @@ export function createState() {
     plateHalfSize: 3, // the upper plate must cover the body all along the path
     topHeight: 2, // highest the upper plate gets
 
-    // Poses for drawing ({centre, top_world, ...}: planner.js poseOf).
+    // Poses for drawing ({centre, top_world, ...}: planner.js poseOf; with
+    // `orientation` when the body is drawn otherwise turned than the goal's).
     goalPose: { centre: [2.5, 1.5, 1], top_world: [2.5, 1.5, 2] },
 
     // The controllability analysis at the shown state (planner.js lieAt),
@@ -202,7 +203,7 @@ export function setUnplannable(state, reason, startPose) {
     t: 0,
     segment: 0,
     position: [...state.start.position],
-    orientation: [...state.start.orientation],
+    orientation: [...(startPose.orientation ?? state.start.orientation)],
     centre: [...startPose.centre],
     contact: startPose.contact ? [...startPose.contact] : null,
     plate: [startPose.top_world[0], startPose.top_world[1]],

@@ -155,6 +155,9 @@ impl Jet {
             .all(|(a, b)| (a - b).abs() <= rel * (a.abs() + b.abs()))
     }
 
+    // `inline(never)` on the loops here: inlined at every use they cost
+    // tens of KB of wasm and gain nothing measurable.
+    #[inline(never)]
     fn partial(&self, along_v: bool) -> Self {
         let order = self.order.saturating_sub(1);
         let mut c = [0.0; LEN];
@@ -187,6 +190,7 @@ impl Jet {
     /// `Σₙ taylor[n] (self − value)ⁿ` up to the order (Horner; exact, since
     /// `self − value` has no constant term). `taylor` must have
     /// `order + 1` entries.
+    #[inline(never)]
     fn compose(self, taylor: &[f64]) -> Self {
         let mut delta = self;
         delta.c[0] = 0.0;
@@ -231,6 +235,7 @@ impl Jet {
 
 impl Add for Jet {
     type Output = Self;
+    #[inline(never)]
     fn add(mut self, rhs: Self) -> Self {
         self.order = self.order.min(rhs.order);
         let n = terms(self.order);
@@ -259,6 +264,7 @@ impl Neg for Jet {
 
 impl Mul for Jet {
     type Output = Self;
+    #[inline(never)]
     fn mul(self, rhs: Self) -> Self {
         let order = self.order.min(rhs.order);
         let mut c = [0.0; LEN];

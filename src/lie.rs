@@ -292,7 +292,15 @@ fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
         }
     }
     let mut s: Vec<f64> = vectors.iter().map(|x| dot(x, x).sqrt()).collect();
-    s.sort_by(|a, b| b.total_cmp(a));
+    // Insertion sort, largest first: at most 5 values, and `sort_by` adds
+    // ~6 KB of wasm.
+    for i in 1..s.len() {
+        let mut j = i;
+        while j > 0 && s[j - 1] < s[j] {
+            s.swap(j - 1, j);
+            j -= 1;
+        }
+    }
     s
 }
 

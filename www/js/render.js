@@ -673,7 +673,7 @@ function paintMeridian(ctx, view, info, { mirror = true, width = 2, singular = n
     ctx.beginPath();
     ctx.moveTo(x0, y0);
     ctx.lineTo(x1, y1);
-    ctx.lineWidth = bad(i) ? width + 1 : width;
+    ctx.lineWidth = bad(i) ? width + 2 : width;
     ctx.strokeStyle = bad(i) ? '#e03131' : '#1971c2';
     ctx.stroke();
   }

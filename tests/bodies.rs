@@ -1,0 +1,265 @@
+//! Non-round bodies (issue 4): spheroids, eggs, user profiles, the sphere
+//! through the shape-agnostic planner, and the shapes that cannot be
+//! planned. Every plan is checked by world-frame execution and by RK4 of
+//! the rigid-body rolling equations. Runs natively and, under
+//! wasm-bindgen-test, in Node.
+
+use nalgebra::{UnitQuaternion, Vector2, Vector3};
+use plateball::{
+    body_bench_pairs, integrate_body_rk4, plan, plan_on_surface, shared_surface, Configuration,
+    ManeuverDoc, Plan, PlanError, PlanRequest, RequestDoc, Shape, ShapeError, Surface,
+};
+use std::sync::Arc;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+fn prolate() -> Shape {
+    Shape::Spheroid {
+        equatorial: 1.0,
+        polar: 2.0,
+    }
+}
+
+fn oblate() -> Shape {
+    Shape::Spheroid {
+        equatorial: 1.0,
+        polar: 0.5,
+    }
+}
+
+fn egg() -> Shape {
+    Shape::Egg {
+        equatorial: 1.0,
+        polar: 1.3,
+        taper: 0.2,
+    }
+}
+
+fn profile() -> Shape {
+    Shape::Profile {
+        radii: vec![1.0, 1.02, 1.06, 1.1, 1.12, 1.1, 1.06, 1.02, 1.0],
+    }
+}
+
+/// RK4 step (rad of rotation) of the independent check: a spline profile's
+/// curvature has kinks at the knots, where RK4 drops order, so it gets a
+/// finer step.
+fn rk4_step(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Profile { .. } => 2.5e-4,
+        _ => 2e-3,
+    }
+}
+
+/// Plans, then checks the end by world-frame execution (≤ tolerance) and by
+/// RK4 of rigid-body rolling (≤ 1e-8 body sizes and rad).
+fn plan_and_check(shape: &Shape, start: Configuration, goal: Configuration) -> Plan {
+    let req = PlanRequest::for_shape(start, goal, shape.clone());
+    let p = plan(&req).unwrap_or_else(|e| panic!("{shape:?}: {e}"));
+    let size = p.maneuver.radius;
+    let end = p.maneuver.end();
+    assert!(end.position_distance(&goal) / size <= 1e-9);
+    assert!(end.rotation_distance(&goal) <= 1e-9);
+    // RK4 costs ~10⁴ steps per body size of path: checked up to 200.
+    if p.maneuver.path_length() / size <= 200.0 {
+        let surface = shared_surface(shape).unwrap();
+        let rk = integrate_body_rk4(&surface, &start, &p.maneuver.segments, rk4_step(shape));
+        let (pos, rot) = (rk.position_distance(&goal) / size, rk.rotation_distance(&goal));
+        assert!(pos <= 1e-8 && rot <= 1e-8, "{shape:?}: rk4 {pos:e}, {rot:e}");
+    }
+    p
+}
+
+/// Seeded goals per shape (each checked by RK4, the slow part).
+const GOALS_PER_SHAPE: usize = 12;
+
+fn lying(shape: &Shape, x: f64, y: f64, spin: f64) -> Configuration {
+    let s = Surface::new(shape).unwrap();
+    Configuration {
+        position: Vector2::new(x, y),
+        orientation: UnitQuaternion::from_matrix(&s.rotation_of(spin, 0.2, 0.4)),
+    }
+}
+
+#[test]
+fn seeded_body_goals_all_succeed() {
+    for shape in [prolate(), oblate(), egg(), profile()] {
+        for (start, goal) in body_bench_pairs(GOALS_PER_SHAPE, 11, 1.0) {
+            plan_and_check(&shape, start, goal);
+        }
+    }
+}
+
+#[test]
+fn starts_and_goals_at_the_tips() {
+    // The identity stands a spheroid on its south tip, where the chart is
+    // singular: the planner escapes and approaches along meridians.
+    let tip = Configuration::identity();
+    let flipped = Configuration {
+        position: Vector2::new(1.5, -0.5),
+        orientation: UnitQuaternion::from_scaled_axis(Vector3::x() * std::f64::consts::PI),
+    };
+    for shape in [prolate(), oblate(), egg()] {
+        plan_and_check(&shape, tip, flipped);
+        plan_and_check(&shape, lying(&shape, 0.0, 0.0, 0.3), tip);
+        let spun = Configuration {
+            position: Vector2::new(0.3, 0.2),
+            orientation: UnitQuaternion::from_scaled_axis(Vector3::z() * 1.0),
+        };
+        plan_and_check(&shape, tip, spun);
+    }
+}
+
+#[test]
+fn far_goals_use_a_tumble_and_stay_short() {
+    for shape in [prolate(), oblate()] {
+        for d in [12.0, 150.0, 3000.0] {
+            let goal = lying(&shape, d, -0.4 * d, 1.3);
+            let p = plan_and_check(&shape, lying(&shape, 0.0, 0.0, 0.0), goal);
+            let dist = goal.position.norm();
+            let path = p.maneuver.path_length();
+            assert!(path <= 1.5 * dist + 40.0, "{d}: path {path} for {dist}");
+        }
+    }
+}
+
+#[test]
+fn forced_segment_counts() {
+    let (start, goal) = body_bench_pairs(4, 5, 1.0)[1];
+    for n in [7, 9] {
+        let mut req = PlanRequest::for_shape(start, goal, prolate());
+        req.options.segments = Some(n);
+        let p = plan(&req).unwrap();
+        assert!(p.maneuver.end().position_distance(&goal) <= 1e-9);
+    }
+}
+
+#[test]
+fn sphere_through_the_general_planner_agrees_with_its_fast_path() {
+    // The sphere is one surface of revolution: the shape-agnostic planner
+    // reaches the same goals as the sphere's canonical-table path.
+    let r = 0.8;
+    let surface = Arc::new(Surface::sphere(r).unwrap());
+    for (start, goal) in body_bench_pairs(12, 3, r) {
+        let req = PlanRequest::new(start, goal, r);
+        let fast = plan(&req).unwrap();
+        let general = plan_on_surface(&req, surface.clone()).unwrap();
+        for p in [&fast, &general] {
+            let end = p.maneuver.end();
+            assert!(end.position_distance(&goal) / r <= 1e-9);
+            assert!(end.rotation_distance(&goal) <= 1e-9);
+        }
+        // The general plan, executed as plain ball segments, ends there too.
+        let ball = plateball::Maneuver {
+            body: None,
+            ..general.maneuver.clone()
+        };
+        let end = ball.end();
+        assert!(end.position_distance(&goal) / r <= 1e-9);
+        assert!(end.rotation_distance(&goal) <= 1e-9);
+    }
+}
+
+#[test]
+fn developable_and_nonconvex_shapes_are_refused_with_a_reason() {
+    let (start, goal) = body_bench_pairs(1, 2, 1.0)[0];
+    for (shape, needle) in [
+        (
+            Shape::Cylinder {
+                radius: 1.0,
+                height: 2.0,
+            },
+            "cylinder cannot be steered",
+        ),
+        (
+            Shape::Cone {
+                radius: 1.0,
+                height: 2.0,
+            },
+            "cone cannot be steered",
+        ),
+        (
+            Shape::Profile {
+                radii: vec![1.0, 1.0, 0.6, 1.0, 1.0],
+            },
+            "not strictly convex",
+        ),
+    ] {
+        let e = plan(&PlanRequest::for_shape(start, goal, shape)).unwrap_err();
+        assert!(matches!(e, PlanError::Shape(_)), "{e}");
+        assert!(e.to_string().contains(needle), "{e}");
+    }
+    let e = Surface::new(&Shape::Egg {
+        equatorial: 1.0,
+        polar: 1.0,
+        taper: 0.9,
+    })
+    .unwrap_err();
+    assert!(matches!(e, ShapeError::Taper { .. }));
+}
+
+#[test]
+fn json_requests_and_maneuvers_carry_the_shape() {
+    let text = r#"{"shape":{"kind":"spheroid","equatorial":1,"polar":2},
+        "start":{"position":[0,0],"orientation":[1,0,0,0]},
+        "goal":{"position":[2,1],"orientation":[0,1,0,0]}}"#;
+    let req = RequestDoc::from_json(text).unwrap().to_request().unwrap();
+    let p = plan(&req).unwrap();
+    let doc = ManeuverDoc::from_plan(&p, None);
+    assert_eq!(doc.shape, Some(prolate()));
+    let json = serde_json::to_string(&doc).unwrap();
+    let back = ManeuverDoc::from_json(&json).unwrap().to_maneuver().unwrap();
+    let end = back.end();
+    assert!(end.position_distance(&req.goal) <= 1e-9);
+    assert!(end.rotation_distance(&req.goal) <= 1e-9);
+    // A radius that disagrees with a sphere shape, or any radius with a
+    // non-round body, is an error that names the field.
+    for bad in [
+        text.replace(
+            r#""kind":"spheroid","equatorial":1,"polar":2}"#,
+            r#""kind":"sphere","radius":2},"radius":1"#,
+        ),
+        text.replace("\"start\"", "\"radius\":1,\"start\""),
+    ] {
+        let e = RequestDoc::from_json(&bad)
+            .unwrap()
+            .to_request()
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("radius"), "{e}");
+    }
+    let unknown = text.replace("\"polar\":2", "\"polar\":2,\"axis\":1");
+    assert!(RequestDoc::from_json(&unknown).is_err());
+}
+
+#[test]
+fn length_timing_gives_unit_contact_speed() {
+    let (start, goal) = body_bench_pairs(3, 9, 1.0)[2];
+    let mut req = PlanRequest::for_shape(start, goal, egg());
+    req.options.timing = plateball::Timing::Length;
+    let p = plan(&req).unwrap();
+    for s in &p.maneuver.segments {
+        // One body size per time unit.
+        let speed = s.velocity.norm() / p.maneuver.radius;
+        assert!((speed - 1.0).abs() < 1e-9 || s.duration <= 1e-12, "{speed}");
+    }
+}
+
+#[test]
+fn upper_plate_follows_an_egg() {
+    // An egg is not centrally symmetric: the upper plate rises and falls.
+    let (start, goal) = body_bench_pairs(2, 4, 1.0)[0];
+    let p = plan(&PlanRequest::for_shape(start, goal, egg())).unwrap();
+    let heights: Vec<f64> = p
+        .maneuver
+        .sample_path(8)
+        .iter()
+        .map(|s| s.plate_height)
+        .collect();
+    let (lo, hi) = heights
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &h| (a.min(h), b.max(h)));
+    assert!(lo >= 2.0 * 0.9 && hi <= 2.0 * 1.6, "{lo} {hi}");
+    assert!(hi - lo > 1e-3);
+    assert!(p.maneuver.plate_travel() > 0.0);
+}

@@ -178,10 +178,11 @@ fn integrate(surface: &Surface, start: &Configuration, seg: &Segment, t: f64) ->
     state.configuration(surface)
 }
 
-/// Upper-plate displacement and travel over the first `t` of `seg` from
-/// `start`: the plate translates with the upper contact's material
-/// velocity `ω × (p_top − p)` (no slip there, and the lower contact is at
-/// rest). 16-point Gauss–Legendre per piece of at most 0.5 rad of rolling.
+/// Upper-plate displacement over the first `t` of `seg` from `start` (and,
+/// unless the body is centrally symmetric, its travel; else NaN): the plate
+/// translates with the upper contact's material velocity `ω × (p_top − p)`
+/// (no slip there, and the lower contact is at rest). 16-point Gauss–Legendre per piece of at most 2 rad of rolling
+/// (the integrand is smooth within a segment: ~1e-9 relative).
 pub(crate) fn plate_displacement(
     surface: &Surface,
     start: &Configuration,
@@ -191,8 +192,35 @@ pub(crate) fn plate_displacement(
     if t <= 0.0 {
         return (Vector2::zeros(), 0.0);
     }
+    if surface.is_centrally_symmetric() {
+        // p_top − c = −(p − c): the upper contact moves at 2ċ, exactly.
+        let (a, b) = (
+            surface.pose(start).centre,
+            surface.pose(&advance(surface, start, seg, t)).centre,
+        );
+        let d = 2.0 * Vector2::new(b.x - a.x, b.y - a.y);
+        return (d, f64::NAN);
+    }
+    quadrature(surface, start, seg, t)
+}
+
+/// Upper-plate travel (path length) over the first `t` of `seg`.
+pub(crate) fn plate_travel(surface: &Surface, start: &Configuration, seg: &Segment, t: f64) -> f64 {
+    if t <= 0.0 {
+        return 0.0;
+    }
+    quadrature(surface, start, seg, t).1
+}
+
+/// `∫ v_top` and `∫ |v_top|` by Gauss–Legendre on pieces of the segment.
+fn quadrature(
+    surface: &Surface,
+    start: &Configuration,
+    seg: &Segment,
+    t: f64,
+) -> (Vector2<f64>, f64) {
     let turning = seg.velocity.norm() * t * surface.max_curvature();
-    let pieces = ((turning / 0.5).ceil() as usize).clamp(1, 100_000);
+    let pieces = ((turning / 2.0).ceil() as usize).clamp(1, 100_000);
     let h = t / pieces as f64;
     let velocity = |time: f64| {
         let c = advance(surface, start, seg, time);
@@ -327,13 +355,19 @@ mod tests {
         assert!((s.pose(&lying).top_world.z - 2.0).abs() < 1e-12);
         let standing = Configuration::identity();
         assert!((s.pose(&standing).top_world.z - 4.0).abs() < 1e-12);
-        // Centrally symmetric: the upper plate moves twice as far as the centre.
+        // Centrally symmetric: the upper plate moves twice as far as the
+        // centre. The general quadrature must agree with that closed form.
         let seg = Segment {
             duration: 1.0,
             velocity: Vector2::new(0.0, -1.3),
             turn_rate: 0.0,
         };
-        let (disp, _) = plate_displacement(&s, &lying, &seg, 1.0);
+        let (disp, _) = quadrature(&s, &lying, &seg, 1.0);
+        assert_eq!(plate_displacement(&s, &lying, &seg, 1.0).0, {
+            let e = advance(&s, &lying, &seg, 1.0);
+            let d = s.pose(&e).centre - s.pose(&lying).centre;
+            2.0 * Vector2::new(d.x, d.y)
+        });
         let end = advance(&s, &lying, &seg, 1.0);
         let dc = s.pose(&end).centre - s.pose(&lying).centre;
         assert!(

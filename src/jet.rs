@@ -53,7 +53,7 @@ impl Real for f64 {
 }
 
 /// Highest total degree a [`Jet`] holds.
-pub const JET_ORDER: usize = 8;
+pub const JET_ORDER: usize = 7;
 
 /// Number of monomials `vⁱψʲ` with `i + j ≤ JET_ORDER`.
 const LEN: usize = (JET_ORDER + 1) * (JET_ORDER + 2) / 2;

@@ -63,7 +63,7 @@ pub use planner::{
 };
 pub use rolling::{sinc, sinc_prime, Maneuver, RollingState, Segment};
 pub use surface::{
-    Meridian, Shape, ShapeError, Surface, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
+    Meridian, Shape, ShapeDoc, ShapeError, Surface, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
     MIN_RELATIVE_CURVATURE,
 };
 mod lie;

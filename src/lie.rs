@@ -246,30 +246,27 @@ pub fn montana_fields(surface: &Surface, v: f64, psi: f64, order: usize) -> [Jet
 }
 
 /// Singular values, largest first, of the 5 × m matrix with these columns:
-/// one-sided Jacobi (Hestenes). The vectors of the shorter side (the m
-/// columns, or the 5 rows if m > 5) are rotated pairwise until mutually
-/// orthogonal; their norms are then the singular values. Vectors below
-/// `ε‖A‖_F` count as zero (else rank-deficient inputs never settle).
-/// Accurate to about `ε σ_max`, and small (no general SVD code in the wasm
-/// module).
+/// one-sided Jacobi (Hestenes) on its transpose. The five rows are rotated
+/// pairwise until mutually orthogonal; their norms are then the singular
+/// values (the largest `min(5, m)` are returned). Rows below `ε‖A‖_F` count
+/// as zero (else rank-deficient inputs never settle). Accurate to about
+/// `ε σ_max`, and small: no general SVD code in the wasm module.
 fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
-    let mut vectors: Vec<Vec<f64>> = if columns.len() <= 5 {
-        columns.iter().map(|c| c.to_vec()).collect()
-    } else {
-        (0..5)
-            .map(|i| columns.iter().map(|c| c[i]).collect())
-            .collect()
-    };
-    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    let total: f64 = vectors.iter().map(|x| dot(x, x)).sum();
-    let floor = f64::EPSILON * f64::EPSILON * total;
-    let n = vectors.len();
+    let m = columns.len();
+    // Row-major: a[i m + k] = entry (i, k).
+    let mut a = vec![0.0; 5 * m];
+    for (k, c) in columns.iter().enumerate() {
+        for i in 0..5 {
+            a[i * m + k] = c[i];
+        }
+    }
+    let dot = |a: &[f64], p: usize, q: usize| dot(&a[p * m..][..m], &a[q * m..][..m]);
+    let floor = f64::EPSILON * f64::EPSILON * (0..5).map(|i| dot(&a, i, i)).sum::<f64>();
     for _sweep in 0..60 {
         let mut rotated = false;
-        for p in 0..n {
-            for q in p + 1..n {
-                let (vp, vq) = (&vectors[p], &vectors[q]);
-                let (alpha, beta, gamma) = (dot(vp, vp), dot(vq, vq), dot(vp, vq));
+        for p in 0..4 {
+            for q in p + 1..5 {
+                let (alpha, beta, gamma) = (dot(&a, p, p), dot(&a, q, q), dot(&a, p, q));
                 if alpha <= floor
                     || beta <= floor
                     || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
@@ -278,12 +275,13 @@ fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
                 }
                 rotated = true;
                 let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + zeta.hypot(1.0));
-                let cs = 1.0 / t.hypot(1.0);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let cs = 1.0 / (1.0 + t * t).sqrt();
                 let sn = cs * t;
-                let (head, tail) = vectors.split_at_mut(q);
-                for (a, b) in head[p].iter_mut().zip(tail[0].iter_mut()) {
-                    (*a, *b) = (cs * *a - sn * *b, sn * *a + cs * *b);
+                for k in 0..m {
+                    let (x, y) = (a[p * m + k], a[q * m + k]);
+                    a[p * m + k] = cs * x - sn * y;
+                    a[q * m + k] = sn * x + cs * y;
                 }
             }
         }
@@ -291,17 +289,23 @@ fn singular_values(columns: &[[f64; 5]]) -> Vec<f64> {
             break;
         }
     }
-    let mut s: Vec<f64> = vectors.iter().map(|x| dot(x, x).sqrt()).collect();
-    // Insertion sort, largest first: at most 5 values, and `sort_by` adds
-    // ~6 KB of wasm.
-    for i in 1..s.len() {
+    let mut s: Vec<f64> = (0..5).map(|i| dot(&a, i, i).sqrt()).collect();
+    // Insertion sort, largest first: five values, and `sort_by` adds ~6 KB
+    // of wasm.
+    for i in 1..5 {
         let mut j = i;
         while j > 0 && s[j - 1] < s[j] {
             s.swap(j - 1, j);
             j -= 1;
         }
     }
+    s.truncate(m.min(5));
     s
+}
+
+#[inline(never)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// Dimensions and singular values of `Γ₀ … Γ_d`.
@@ -580,12 +584,24 @@ pub fn analyse_at(
     let k_singular = k_form
         .iter()
         .any(|x| x.abs() * size < MIN_RELATIVE_CURVATURE);
-    let fields = if k_singular {
-        triangular_fields(surface, v, psi, options.max_depth)
-    } else {
-        montana_fields(surface, v, psi, options.max_depth)
+    let flag_to = |depth: usize| {
+        let fields = if k_singular {
+            triangular_fields(surface, v, psi, depth)
+        } else {
+            montana_fields(surface, v, psi, depth)
+        };
+        let o = LieOptions {
+            max_depth: depth,
+            ..*options
+        };
+        filtration(&fields, 1.0 / size, &o)
     };
-    let flag = filtration(&fields, 1.0 / size, options);
+    // Jets of order 2 give Γ₀ … Γ₂ exactly, and most states reach rank 5
+    // there ([2, 3, 5]) at a tenth of the cost of the full order.
+    let mut flag = flag_to(options.max_depth.min(2));
+    if flag.dims.last() != Some(&5) && options.max_depth > 2 {
+        flag = flag_to(options.max_depth);
+    }
     let dims = flag.dims;
     let controllable = dims.last() == Some(&5);
     let growth = format_growth(&dims);

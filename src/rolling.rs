@@ -127,7 +127,7 @@ impl Maneuver {
                 let mut c = self.start;
                 let mut total = 0.0;
                 for s in &self.segments {
-                    total += crate::body::plate_displacement(b, &c, s, s.duration).1;
+                    total += crate::body::plate_travel(b, &c, s, s.duration);
                     c = self.advance(s, &c, s.duration);
                 }
                 total

@@ -23,8 +23,11 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use thiserror::Error;
 
 /// A body shape as JSON, `{"kind": …, …}`; lengths in world units.
+///
+/// Read through a flat struct ([`ShapeDoc`]): serde's internally tagged
+/// enums buffer their input and cost ~25 KB of wasm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "lowercase", try_from = "ShapeDoc")]
 pub enum Shape {
     /// A ball of radius `radius`.
     Sphere {
@@ -75,6 +78,81 @@ pub enum Shape {
         /// At least 3 and at most [`MAX_PROFILE_SAMPLES`] radii `> 0`.
         radii: Vec<f64>,
     },
+}
+
+/// The JSON form of a [`Shape`] as read: `kind` plus the fields of that
+/// kind; a field another kind uses, or an unknown one, is an error.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeDoc {
+    kind: String,
+    radius: Option<f64>,
+    equatorial: Option<f64>,
+    polar: Option<f64>,
+    taper: Option<f64>,
+    height: Option<f64>,
+    radii: Option<Vec<f64>>,
+}
+
+impl TryFrom<ShapeDoc> for Shape {
+    type Error = String;
+
+    fn try_from(d: ShapeDoc) -> Result<Self, String> {
+        let given = [
+            ("radius", d.radius.is_some()),
+            ("equatorial", d.equatorial.is_some()),
+            ("polar", d.polar.is_some()),
+            ("taper", d.taper.is_some()),
+            ("height", d.height.is_some()),
+            ("radii", d.radii.is_some()),
+        ];
+        let wants: &[&str] = match d.kind.as_str() {
+            "sphere" => &["radius"],
+            "spheroid" => &["equatorial", "polar"],
+            "egg" => &["equatorial", "polar", "taper"],
+            "cylinder" | "cone" => &["radius", "height"],
+            "profile" => &["radii"],
+            other => return Err(format!(
+                "unknown kind {other:?}, expected sphere, spheroid, egg, cylinder, cone or profile"
+            )),
+        };
+        for (name, present) in given {
+            if present != wants.contains(&name) {
+                let need = wants.join(", ");
+                return Err(if present {
+                    format!("a {} has no field `{name}` (its fields: {need})", d.kind)
+                } else {
+                    format!("a {} needs `{name}` (its fields: {need})", d.kind)
+                });
+            }
+        }
+        let v = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        Ok(match d.kind.as_str() {
+            "sphere" => Shape::Sphere {
+                radius: v(d.radius),
+            },
+            "spheroid" => Shape::Spheroid {
+                equatorial: v(d.equatorial),
+                polar: v(d.polar),
+            },
+            "egg" => Shape::Egg {
+                equatorial: v(d.equatorial),
+                polar: v(d.polar),
+                taper: v(d.taper),
+            },
+            "cylinder" => Shape::Cylinder {
+                radius: v(d.radius),
+                height: v(d.height),
+            },
+            "cone" => Shape::Cone {
+                radius: v(d.radius),
+                height: v(d.height),
+            },
+            _ => Shape::Profile {
+                radii: d.radii.unwrap_or_default(),
+            },
+        })
+    }
 }
 
 /// Most samples of a [`Shape::Profile`].
@@ -197,6 +275,7 @@ pub struct Surface {
     /// tolerances.
     pub size: f64,
     arc: Option<ArcTable>,
+    curvature_bound: f64,
 }
 
 fn length(field: &'static str, value: f64) -> Result<f64, ShapeError> {
@@ -287,8 +366,10 @@ impl Surface {
             profile,
             size: 1.0,
             arc: None,
+            curvature_bound: 0.0,
         };
         s.size = s.largest_rho();
+        s.curvature_bound = s.largest_curvature();
         if s.is_closed() {
             s.arc = Some(ArcTable::build(&s));
         }
@@ -302,6 +383,13 @@ impl Surface {
             self.profile,
             Profile::Cylinder { .. } | Profile::Cone { .. }
         )
+    }
+
+    /// Whether the body is symmetric through its origin (spheroids): then
+    /// the two contacts are opposite and the upper plate moves at twice the
+    /// centre's velocity.
+    pub fn is_centrally_symmetric(&self) -> bool {
+        matches!(self.profile, Profile::Spheroid { .. })
     }
 
     /// Whether this is a sphere, for which the planner has a faster path.
@@ -588,6 +676,10 @@ impl Surface {
     /// Largest principal curvature over the body (bounds the rotation rate
     /// per unit contact speed).
     pub fn max_curvature(&self) -> f64 {
+        self.curvature_bound
+    }
+
+    fn largest_curvature(&self) -> f64 {
         let (a, b) = self.parameter_range();
         (0..=256)
             .map(|i| {

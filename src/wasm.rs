@@ -4,7 +4,9 @@
 //! `Error` carrying the core's message. Nothing here can panic on input:
 //! all fallible steps return `Result`.
 
+use crate::config::unit_quaternion;
 use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, ManeuverInput, RequestDoc};
+use crate::lie::{analyse, LieOptions};
 use crate::planner::plan as plan_core;
 use crate::rolling::Maneuver;
 use crate::surface::{Shape, Surface};
@@ -174,8 +176,9 @@ pub fn plan(request: JsValue) -> Result<JsValue, JsError> {
     let request = doc.to_request().map_err(|e| JsError::new(&e.to_string()))?;
     let started = performance_now();
     let p = plan_core(&request).map_err(|e| JsError::new(&e.to_string()))?;
+    let micros = (performance_now() - started) * 1e3;
     let mut out = ManeuverDoc::from_plan(&p, doc.id);
-    out.solve_time_us = Some((performance_now() - started) * 1e3);
+    out.solve_time_us = Some(micros);
     to_js(&out)
 }
 
@@ -375,6 +378,25 @@ pub fn pose(shape: JsValue, configuration: JsValue) -> Result<JsValue, JsError> 
         top_world: p.top_world.into(),
         chart: p.chart,
     })
+}
+
+/// The controllability analysis of `shape` at a body `orientation`
+/// (`[w, x, y, z]`; `undefined` or `null`: a generic state): growth vector,
+/// whether it is controllable and why, the singular-set test and a short
+/// explanation for the UI (see `lie::Analysis`).
+#[wasm_bindgen]
+pub fn lie(shape: JsValue, orientation: JsValue) -> Result<JsValue, JsError> {
+    let shape = shape_of(shape)?;
+    let q = if orientation.is_undefined() || orientation.is_null() {
+        None
+    } else {
+        check_numbers(&orientation, 4, "orientation")?;
+        let a: [f64; 4] = from_js(orientation)?;
+        Some(unit_quaternion(a, "orientation").map_err(|e| JsError::new(&e.to_string()))?)
+    };
+    let analysis = analyse(&shape, q.as_ref(), &LieOptions::default())
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    to_js(&analysis)
 }
 
 /// The crate version.

@@ -64,8 +64,14 @@ fn plan_and_check(shape: &Shape, start: Configuration, goal: Configuration) -> P
     if p.maneuver.path_length() / size <= 200.0 {
         let surface = shared_surface(shape).unwrap();
         let rk = integrate_body_rk4(&surface, &start, &p.maneuver.segments, rk4_step(shape));
-        let (pos, rot) = (rk.position_distance(&goal) / size, rk.rotation_distance(&goal));
-        assert!(pos <= 1e-8 && rot <= 1e-8, "{shape:?}: rk4 {pos:e}, {rot:e}");
+        let (pos, rot) = (
+            rk.position_distance(&goal) / size,
+            rk.rotation_distance(&goal),
+        );
+        assert!(
+            pos <= 1e-8 && rot <= 1e-8,
+            "{shape:?}: rk4 {pos:e}, {rot:e}"
+        );
     }
     p
 }
@@ -208,7 +214,10 @@ fn json_requests_and_maneuvers_carry_the_shape() {
     let doc = ManeuverDoc::from_plan(&p, None);
     assert_eq!(doc.shape, Some(prolate()));
     let json = serde_json::to_string(&doc).unwrap();
-    let back = ManeuverDoc::from_json(&json).unwrap().to_maneuver().unwrap();
+    let back = ManeuverDoc::from_json(&json)
+        .unwrap()
+        .to_maneuver()
+        .unwrap();
     let end = back.end();
     assert!(end.position_distance(&req.goal) <= 1e-9);
     assert!(end.rotation_distance(&req.goal) <= 1e-9);

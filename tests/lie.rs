@@ -5,7 +5,7 @@
 use nalgebra::{Matrix5, UnitQuaternion, Vector3};
 use plateball::{
     analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
-    triangular_fields, Analysis, JetField, LieError, LieOptions, Shape, Surface,
+    triangular_fields, Analysis, JetField, LieError, LieOptions, Shape, Surface, MAX_DEPTH,
 };
 use std::f64::consts::FRAC_PI_2;
 #[cfg(target_arch = "wasm32")]
@@ -169,7 +169,7 @@ fn cylinder_and_cone_are_2_2_and_not_controllable() {
         );
         // More bracket levels do not help.
         let deep = LieOptions {
-            max_depth: 6,
+            max_depth: MAX_DEPTH,
             ..options()
         };
         assert_eq!(
@@ -451,7 +451,7 @@ fn bad_input_is_an_error_not_a_panic() {
         }),
         LieError::Tolerance
     );
-    for d in [0, 7] {
+    for d in [0, MAX_DEPTH + 1] {
         let e = bad(LieOptions {
             max_depth: d,
             ..options()

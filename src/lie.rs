@@ -312,6 +312,8 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 struct Flag {
     dims: Vec<usize>,
     singular_values: Vec<Vec<f64>>,
+    /// A level had no non-zero bracket: deeper levels cannot grow.
+    exhausted: bool,
 }
 
 /// `Γ₀ = span{X₁, X₂}`, `Γ_{k+1} = Γ_k + [Xᵢ, new elements of Γ_k]`
@@ -332,6 +334,7 @@ fn filtration(generators: &[JetField; 2], inv_size: f64, options: &LieOptions) -
     let mut flag = Flag {
         dims: vec![rank(&s)],
         singular_values: vec![s],
+        exhausted: false,
     };
     let mut newest: Vec<JetField> = generators.to_vec();
     // Equal up to sign, coefficient by coefficient (a Jacobi identity).
@@ -367,6 +370,7 @@ fn filtration(generators: &[JetField; 2], inv_size: f64, options: &LieOptions) -
             );
             flag.dims.push(d);
             flag.singular_values.push(s);
+            flag.exhausted = true;
             break;
         }
         columns.extend(next.iter().map(scaled));
@@ -599,7 +603,7 @@ pub fn analyse_at(
     // Jets of order 2 give Γ₀ … Γ₂ exactly, and most states reach rank 5
     // there ([2, 3, 5]) at a tenth of the cost of the full order.
     let mut flag = flag_to(options.max_depth.min(2));
-    if flag.dims.last() != Some(&5) && options.max_depth > 2 {
+    if flag.dims.last() != Some(&5) && !flag.exhausted && options.max_depth > 2 {
         flag = flag_to(options.max_depth);
     }
     let dims = flag.dims;

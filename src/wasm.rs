@@ -148,8 +148,13 @@ fn check_request(request: &JsValue) -> Result<(), JsError> {
         let ok =
             v.is_undefined() || v.is_null() || v.js_typeof().as_string().as_deref() == Some(kind);
         if !ok {
-            return Err(error(name, &format!("expected a {kind}")));
+            let article = if kind == "object" { "an" } else { "a" };
+            return Err(error(name, &format!("expected {article} {kind}")));
         }
+    }
+    let shape = field_of(request, "shape");
+    if !(shape.is_undefined() || shape.is_null()) {
+        shape_of(shape)?;
     }
     for name in ["segments", "seed", "max_iterations"] {
         let v = field_of(request, name);

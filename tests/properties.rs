@@ -105,4 +105,32 @@ proptest! {
             common::plan_and_verify(&PlanRequest::new(start, goal, 1.0));
         }
     }
+
+    /// The body planner on random convex shapes, starts and goals: every
+    /// plan reaches its goal by world-frame execution, and by RK4 of the
+    /// rigid-body rolling equations when the path is short enough to check.
+    #[test]
+    fn body_planner_reaches_random_goals(kind in 0usize..3, a in 0.3..3.0f64, ratio in 0.2..5.0f64, taper in 0.0..0.3f64,
+                                         x in -20.0..20.0f64, y in -20.0..20.0f64, s1 in 0.0..1.0f64, s2 in 0.0..1.0f64,
+                                         s3 in 0.0..1.0f64, g1 in 0.0..1.0f64, g2 in 0.0..1.0f64, g3 in 0.0..1.0f64, seed in any::<u64>()) {
+        let shape = match kind {
+            0 => plateball::Shape::Spheroid { equatorial: a, polar: a * ratio },
+            1 => plateball::Shape::Egg { equatorial: a, polar: a * ratio.clamp(0.5, 2.0), taper },
+            _ => plateball::Shape::Sphere { radius: a },
+        };
+        let surface = plateball::shared_surface(&shape).unwrap();
+        let start = Configuration { position: Vector2::new(1.0, -2.0), orientation: plateball::random_orientation(s1, s2, s3) };
+        let goal = Configuration { position: Vector2::new(x, y) * surface.size, orientation: plateball::random_orientation(g1, g2, g3) };
+        let mut request = PlanRequest::for_shape(start, goal, shape);
+        request.options.seed = seed;
+        let p = plateball::plan_on_surface(&request, surface.clone()).unwrap();
+        let end = p.maneuver.end();
+        prop_assert!(end.position_distance(&goal) / surface.size <= 1e-9);
+        prop_assert!(end.rotation_distance(&goal) <= 1e-9);
+        if p.maneuver.path_length() / surface.size < 60.0 {
+            let rk = plateball::integrate_body_rk4(&surface, &start, &p.maneuver.segments, 2e-3);
+            prop_assert!(rk.position_distance(&goal) / surface.size <= 1e-8);
+            prop_assert!(rk.rotation_distance(&goal) <= 1e-8);
+        }
+    }
 }

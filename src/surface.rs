@@ -116,13 +116,14 @@ impl TryFrom<ShapeDoc> for Shape {
                 "unknown kind {other:?}, expected sphere, spheroid, egg, cylinder, cone or profile"
             )),
         };
+        let a = if d.kind == "egg" { "an" } else { "a" };
         for (name, present) in given {
             if present != wants.contains(&name) {
                 let need = wants.join(", ");
                 return Err(if present {
-                    format!("a {} has no field `{name}` (its fields: {need})", d.kind)
+                    format!("{a} {} has no field `{name}` (its fields: {need})", d.kind)
                 } else {
-                    format!("a {} needs `{name}` (its fields: {need})", d.kind)
+                    format!("{a} {} needs `{name}` (its fields: {need})", d.kind)
                 });
             }
         }

@@ -499,8 +499,8 @@ function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
     setSparkFor(growth);
   }
   const [u, v, psi] = lie.state ?? [];
-  const deg = (x) => `${((x * 180) / Math.PI).toFixed(0)}°`;
-  const k = lie.singular && Number.isFinite(lie.singular.k) ? `, k = ${lie.singular.k.toFixed(3)}` : '';
+  const deg = (x) => `${Math.round((x * 180) / Math.PI) || 0}°`; // no "-0°"
+  const k = lie.singular && Number.isFinite(lie.singular.k) ? `, k = ${(+lie.singular.k.toFixed(3) || 0).toFixed(3)}` : '';
   const where = state.lieNote ? ` (${state.lieWhere})` : '';
   write(
     refs.chart,
@@ -512,7 +512,6 @@ function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
   const reason = lie.reason ?? '';
   write(refs.reason, 'textContent', reason);
   write(refs.reason, 'hidden', !reason);
-  write(refs.reason, 'className', `reason ${lie.controllable ? 'note' : ''}`);
   const values = (lie.singular_values ?? [])
     .map((level, i) => `Γ${i}: ${level.map((x) => x.toExponential(1)).join(', ')}`)
     .concat(Number.isFinite(lie.tolerance) ? [`relative rank tolerance ${lie.tolerance.toExponential(0)}`] : [])

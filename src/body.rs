@@ -110,8 +110,10 @@ fn classify(surface: &Surface, chart: [f64; 3], seg: &Segment) -> Flow {
     if side.abs() <= tol * speed && m.rho[0].abs() > 1e-9 * surface.size {
         let delta = ahead / m.rho[0];
         let expected = -m.tau() * delta;
-        if (seg.turn_rate - expected).abs() <= tol * (seg.turn_rate.abs() + expected.abs()) + 1e-14
-        {
+        // Relative to |δ| (|τ| ≤ 1): near the equator τ ≈ 0 and the knot's
+        // latitude is known to ~1e-13 only (regression: a far plan's arcs
+        // there fell to numerical integration and missed by 2e-9).
+        if (seg.turn_rate - expected).abs() <= tol * (seg.turn_rate.abs() + delta.abs()) {
             return Flow::Arc(delta);
         }
     }

@@ -535,11 +535,27 @@ fn format_growth(dims: &[usize]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-/// Analyses `surface` at the chart state `(u, v, ψ)`.
+/// Analyses `surface` at the chart state `(u, v, ψ)` (any real `v` for a
+/// closed body, `v` in [`Surface::parameter_range`] for a cylinder or cone).
+///
+/// A ball more than 45° from the chart's equator is analysed in the rotated
+/// chart with poles on body `±x`, which has the same equations (MATH.md §3)
+/// and is well conditioned there; the reported state is still `state`. Any
+/// other body with its contact at a tip (`ρ < POLE_TOLERANCE · size`) is
+/// [`LieError::Tip`].
 pub fn analyse_at(
     surface: &Surface,
     state: [f64; 3],
     options: &LieOptions,
+) -> Result<Analysis, LieError> {
+    analyse_chart(surface, state, options, true)
+}
+
+fn analyse_chart(
+    surface: &Surface,
+    state: [f64; 3],
+    options: &LieOptions,
+    may_rotate: bool,
 ) -> Result<Analysis, LieError> {
     if !(options.tolerance >= 1e-15 && options.tolerance <= 1e-2) {
         return Err(LieError::Tolerance);
@@ -556,7 +572,8 @@ pub fn analyse_at(
     }
     let m = surface.meridian(v);
     let pole = m.rho[0].abs() < POLE_TOLERANCE * surface.size;
-    if surface.sphere_radius().is_some() && m.rho[0].abs() < FRAC_1_SQRT_2 * surface.size {
+    let near_pole = m.rho[0].abs() < FRAC_1_SQRT_2 * surface.size;
+    if may_rotate && near_pole && surface.sphere_radius().is_some() {
         // A ball's equations are the same in every rotated chart (MATH.md
         // §3): nearer a pole than 45°, re-express the state in the chart
         // with poles on body ±x, where the contact is within 45° of the
@@ -564,7 +581,7 @@ pub fn analyse_at(
         let q = Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0);
         let r = surface.rotation_of(u, v, psi) * q;
         let (u2, v2, psi2) = surface.chart_of(&r);
-        let mut a = analyse_at(surface, [u2, v2, psi2], options)?;
+        let mut a = analyse_chart(surface, [u2, v2, psi2], options, false)?;
         a.state = state;
         a.singular = singular_at(surface, v, pole);
         if pole {
@@ -663,14 +680,19 @@ pub fn analyse_at(
         format!(
             "[{a}, {b}] spins the body about the vertical; [{a}, [{a}, {b}]] and \
              [{b}, [{a}, {b}]] displace it on the plate without turning it: five independent \
-             directions, \
-{reach}."
+             directions, {reach}."
+        )
+    } else if controllable && dims[1] == 2 {
+        format!(
+            "Here [{a}, {b}] adds no direction (k = 0: an inflection of the meridian), but \
+             longer brackets still give five independent directions (growth {growth}), so every \
+             nearby position and orientation can be reached, by slower bracket motions."
         )
     } else if controllable {
         format!(
-            "Here [{a}, {b}] adds little or nothing (k = 0: an inflection of the meridian), but \
-             longer brackets still give five independent directions (growth {growth}), so every \
-             nearby position and orientation can be reached, by slower bracket motions."
+            "Brackets up to length {} give five independent directions (growth {growth}), so \
+             every nearby position and orientation can be reached from here.",
+            dims.len()
         )
     } else {
         format!(

@@ -112,9 +112,11 @@ impl TryFrom<ShapeDoc> for Shape {
             "egg" => &["equatorial", "polar", "taper"],
             "cylinder" | "cone" => &["radius", "height"],
             "profile" => &["radii"],
-            other => return Err(format!(
+            other => {
+                return Err(format!(
                 "unknown kind {other:?}, expected sphere, spheroid, egg, cylinder, cone or profile"
-            )),
+            ))
+            }
         };
         let a = if d.kind == "egg" { "an" } else { "a" };
         for (name, present) in given {

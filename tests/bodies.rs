@@ -119,7 +119,9 @@ fn starts_and_goals_at_the_tips() {
 #[test]
 fn far_goals_use_a_tumble_and_stay_short() {
     for shape in [prolate(), oblate()] {
-        for d in [12.0, 150.0, 3000.0] {
+        // 2e4 and 9e4: regression, arcs near the equator (τ ≈ 0) were not
+        // recognised by the executor and missed the goal by 2e-9.
+        for d in [12.0, 150.0, 3000.0, 2e4, 9e4] {
             let goal = lying(&shape, d, -0.4 * d, 1.3);
             let p = plan_and_check(&shape, lying(&shape, 0.0, 0.0, 0.0), goal);
             let dist = goal.position.norm();

@@ -502,12 +502,16 @@ function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
   const deg = (x) => `${Math.round((x * 180) / Math.PI) || 0}°`; // no "-0°"
   const k = lie.singular && Number.isFinite(lie.singular.k) ? `, k = ${(+lie.singular.k.toFixed(3) || 0).toFixed(3)}` : '';
   const where = state.lieNote ? ` (${state.lieWhere})` : '';
+  const fields = lie.fields === 'montana' ? "Montana's fields" : `${lie.fields} fields`;
   write(
     refs.chart,
     'textContent',
-    lie.state ? `${lie.fields} fields at u = ${deg(u)}, v = ${deg(v)}, ψ = ${deg(psi)}${k}${where}` : `${lie.fields} fields`,
+    lie.state ? `${fields} at u = ${deg(u)}, v = ${deg(v)}, ψ = ${deg(psi)}${k}${where}` : fields,
   );
-  const note = state.lieNote ? `Shown state: ${state.lieNote}. ` : '';
+  // The core's message names its field ("state: …", "orientation: …"): the sentence here says what it is about.
+  const note = state.lieNote
+    ? `Not analysed at the shown state itself: ${state.lieNote.replace(/^\w+: /, '')}. Analysed ${state.lieWhere}. `
+    : '';
   write(refs.explanation, 'textContent', note + (lie.explanation ?? ''));
   const reason = lie.reason ?? '';
   write(refs.reason, 'textContent', reason);

@@ -308,9 +308,10 @@ class PlateBallPlayground extends HTMLElement {
     const key = JSON.stringify(shape);
     let info = this.#shapeInfos.get(key);
     if (!info) {
+      // The ball's meridian is known here; its size is checked by plan().
       const r = sphereRadius(shape);
-      if (hasShapes()) info = describeShape(shape);
-      else if (r !== null) info = sphereInfo(r);
+      if (r !== null && Number.isFinite(r) && r > 0) info = sphereInfo(r);
+      else if (hasShapes()) info = describeShape(shape);
       else throw new Error('this build of the planner has no body shapes (shape_info is missing)');
       if (this.#shapeInfos.size > 16) this.#shapeInfos.clear();
       this.#shapeInfos.set(key, info);

@@ -64,10 +64,6 @@ export function copyShape(shape) {
   return shape.kind === 'profile' ? { kind: 'profile', radii: [...shape.radii] } : { ...shape };
 }
 
-export function sameShape(a, b) {
-  return JSON.stringify(a) === JSON.stringify(b);
-}
-
 /** A shape from a JSON string or an object, checked for form only: the core checks the numbers. */
 export function parseShape(value) {
   let s = value;
@@ -172,19 +168,6 @@ function dedupe(values, gap) {
   const out = [];
   for (const v of values) if (!out.length || v - out[out.length - 1] > gap) out.push(v);
   return out;
-}
-
-/** Fraction of the profile range for a chart parameter v (closed bodies reflect through the tips). */
-export function rangeFraction(info, v) {
-  const [a, b] = info.range;
-  let x = v;
-  if (info.closed) {
-    // (u, π/2 + t) ≡ (u + π, π/2 − t): fold v into [a, b].
-    const period = 2 * (b - a);
-    x = a + ((((x - a) % period) + period) % period);
-    if (x > b) x = 2 * b - x;
-  }
-  return Math.min(1, Math.max(0, (x - a) / (b - a)));
 }
 
 export function hexToRgb(colour) {

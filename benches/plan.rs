@@ -1,4 +1,5 @@
-//! Criterion benchmarks of the planner on the bench goal set (issue 2 targets).
+//! Criterion benchmarks of the planner on the bench goal sets (issue 2 and 4
+//! targets).
 //! Native only: criterion does not build for wasm32.
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -30,7 +31,47 @@ mod native {
         });
     }
 
-    criterion_group!(benches, plan_bench_set);
+    /// Issue 4: non-round bodies on their seeded bench pairs (the mean over
+    /// 200 pairs; `plateball bench --shape` reports the median).
+    fn plan_bodies(c: &mut Criterion) {
+        use plateball::{body_bench_pairs, Shape};
+        for (name, shape) in [
+            (
+                "plan/prolate-spheroid",
+                Shape::Spheroid {
+                    equatorial: 1.0,
+                    polar: 2.0,
+                },
+            ),
+            (
+                "plan/oblate-spheroid",
+                Shape::Spheroid {
+                    equatorial: 1.0,
+                    polar: 0.5,
+                },
+            ),
+            (
+                "plan/egg",
+                Shape::Egg {
+                    equatorial: 1.0,
+                    polar: 1.3,
+                    taper: 0.2,
+                },
+            ),
+        ] {
+            let pairs = body_bench_pairs(200, 1, 1.0);
+            let mut i = 0;
+            c.bench_function(name, |b| {
+                b.iter(|| {
+                    let (start, goal) = pairs[i % pairs.len()];
+                    i += 1;
+                    black_box(plan(&PlanRequest::for_shape(start, goal, shape.clone())).is_ok())
+                })
+            });
+        }
+    }
+
+    criterion_group!(benches, plan_bench_set, plan_bodies);
     pub fn run() {
         benches();
         Criterion::default().configure_from_args().final_summary();

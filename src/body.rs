@@ -221,8 +221,15 @@ fn quadrature(
     seg: &Segment,
     t: f64,
 ) -> (Vector2<f64>, f64) {
+    // The upper contact's velocity is smooth along a segment: 8-point
+    // Gauss–Legendre on pieces of at most 1 rad of rolling (~1e-9 relative),
+    // 3-point on the short steps of a trace (`sample_path`).
     let turning = seg.velocity.norm() * t * surface.max_curvature();
-    let pieces = ((turning / 2.0).ceil() as usize).clamp(1, 100_000);
+    let (rule, pieces): (&[(f64, f64)], usize) = if turning <= 0.3 {
+        (&GAUSS3, 1)
+    } else {
+        (&GL8, (turning.ceil() as usize).clamp(1, 100_000))
+    };
     let h = t / pieces as f64;
     let velocity = |time: f64| {
         let c = advance(surface, start, seg, time);
@@ -239,16 +246,31 @@ fn quadrature(
     for i in 0..pieces {
         let (a, b) = (i as f64 * h, (i + 1) as f64 * h);
         let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-        for &(x, w) in crate::surface::GL16.iter() {
-            for node in [mid - half * x, mid + half * x] {
-                let vel = velocity(node);
-                disp += vel * (w * half);
-                travel += vel.norm() * w * half;
-            }
+        for &(x, w) in rule {
+            let vel = velocity(mid + half * x);
+            disp += vel * (w * half);
+            travel += vel.norm() * w * half;
         }
     }
     (disp, travel)
 }
+
+/// Gauss–Legendre nodes and weights on `[−1, 1]`.
+const GAUSS3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+const GL8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
 
 #[cfg(test)]
 mod tests {

@@ -70,5 +70,5 @@ mod lie;
 pub use lie::{
     analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
     triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH,
-    DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE,
+    DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE, TIP_OFFSET,
 };

@@ -40,6 +40,13 @@ pub const DEFAULT_MAX_DEPTH: usize = 5;
 /// Most bracket levels the jets support (Montana's fields need two more
 /// derivatives of the meridian than there are levels).
 pub const MAX_DEPTH: usize = JET_ORDER - 2;
+/// How far off a tip (rad of the profile parameter) a body's tip contact is
+/// analysed. Rolling on a plane is a (2,3,5) distribution wherever the
+/// Gaussian curvatures differ (Bryant–Hsu; Agrachev), an open condition that
+/// holds at a convex body's tip (`K = κ² > 0`), so the rank there is the
+/// rank just beside it.
+pub const TIP_OFFSET: f64 = 0.02;
+
 /// A contact with `ρ < POLE_TOLERANCE · size` is at a tip of the body,
 /// where the chart degenerates (Montana's fields grow like `1/ρ`, their
 /// brackets lose about `|log₁₀ ρ|` digits per level: still good to `1e-4`).
@@ -95,15 +102,6 @@ pub enum LieError {
         /// What it rests on instead.
         on: &'static str,
     },
-    /// The contact is at a tip of a non-spherical body, where the chart
-    /// `(u, v, ψ)` is singular (a singularity of the chart, not of the
-    /// rolling).
-    #[error(
-        "state: the contact is at a tip of the {0} (rho = 0), where the chart (u, v, psi) \
-         is singular; this is a singularity of the chart, not of the rolling: analyse a \
-         nearby orientation"
-    )]
-    Tip(&'static str),
 }
 
 /// The singular sets of Proposition 2 at the analysed state.
@@ -542,7 +540,9 @@ fn format_growth(dims: &[usize]) -> String {
 /// chart with poles on body `±x`, which has the same equations (MATH.md §3)
 /// and is well conditioned there; the reported state is still `state`. Any
 /// other body with its contact at a tip (`ρ < POLE_TOLERANCE · size`) is
-/// [`LieError::Tip`].
+/// analysed [`TIP_OFFSET`] off the tip along the meridian and reported with
+/// `singular.pole` set: the chart is singular at a tip, the rolling is not
+/// (see [`TIP_OFFSET`]).
 pub fn analyse_at(
     surface: &Surface,
     state: [f64; 3],
@@ -597,7 +597,21 @@ fn analyse_chart(
         return Ok(a);
     }
     if pole {
-        return Err(LieError::Tip(kind));
+        let off = v - TIP_OFFSET.copysign(v);
+        let mut a = analyse_chart(surface, [u, off, psi], options, false)?;
+        a.state = state;
+        a.singular = singular_at(surface, v, true);
+        a.explanation = format!(
+            concat!(
+                "The contact is at a tip of the {}, where the chart (u, v, psi) is singular ",
+                "(only psi - u or psi + u is defined there): a singularity of the chart, not of ",
+                "the rolling. Rolling on a plane is a (2,3,5) system wherever the body's Gaussian ",
+                "curvature differs from the plane's (zero), and the tip is an umbilic with ",
+                "K = kappa^2 > 0; the brackets were taken {} rad off the tip. {}"
+            ),
+            kind, TIP_OFFSET, a.explanation
+        );
+        return Ok(a);
     }
     let singular = singular_at(surface, v, false);
     let size = surface.size;

@@ -167,7 +167,7 @@ impl Maneuver {
         let t = if t.is_nan() { 0.0 } else { t.max(0.0) };
         let mut c = self.start;
         let mut t0 = 0.0;
-        let mut plate = Vector2::zeros();
+        let mut plate = self.plate_origin();
         let last = self.segments.len().saturating_sub(1);
         for (i, s) in self.segments.iter().enumerate() {
             if t <= t0 + s.duration || i == last {
@@ -191,7 +191,7 @@ impl Maneuver {
         let mut out = Vec::with_capacity(self.segments.len() * (n + 1) + 1);
         let mut c = self.start;
         let mut t0 = 0.0;
-        let mut plate = Vector2::zeros();
+        let mut plate = self.plate_origin();
         if self.segments.is_empty() {
             out.push(self.state(0.0, 0, c, plate));
         }
@@ -211,21 +211,31 @@ impl Maneuver {
                 out.push(self.state(t0 + local, i, here, plate));
                 last = (local, here);
             }
-            if self.body.is_none() {
-                plate = Vector2::zeros();
-            }
             c = self.advance(s, &c, s.duration);
             t0 += s.duration;
         }
         out
     }
 
+    /// Where a body's upper-plate reference point starts: above the upper
+    /// contact at the start (the ball's plate follows from its centre).
+    fn plate_origin(&self) -> Vector2<f64> {
+        match &self.body {
+            None => Vector2::zeros(),
+            Some(b) => {
+                let top = b.pose(&self.start).top_world;
+                Vector2::new(top.x, top.y)
+            }
+        }
+    }
+
     /// Upper-plate displacement over the first `t` of `s` from `c` (bodies
     /// only; the ball's plate follows from its centre).
     fn plate_step(&self, s: &Segment, c: &Configuration, t: f64) -> Vector2<f64> {
         match &self.body {
-            None => Vector2::zeros(),
-            Some(b) => crate::body::plate_displacement(b, c, s, t).0,
+            // The ball's and a spheroid's plates follow from the centre.
+            Some(b) if !b.is_centrally_symmetric() => crate::body::plate_displacement(b, c, s, t).0,
+            _ => Vector2::zeros(),
         }
     }
 
@@ -252,13 +262,19 @@ impl Maneuver {
             },
             Some(b) => {
                 let pose = b.pose(&configuration);
-                let top0 = b.pose(&self.start).top_world;
+                let plate = if b.is_centrally_symmetric() {
+                    // p_top − c = −(p − c): the plate moves twice as far as c.
+                    let c0 = b.pose(&self.start).centre;
+                    plate + 2.0 * Vector2::new(pose.centre.x - c0.x, pose.centre.y - c0.y)
+                } else {
+                    plate
+                };
                 RollingState {
                     time,
                     segment,
                     configuration,
                     contact: pose.contact,
-                    plate: Vector2::new(top0.x, top0.y) + plate,
+                    plate,
                     centre: pose.centre,
                     plate_height: pose.top_world.z,
                 }

@@ -302,12 +302,13 @@ impl Surface {
     /// A surface the planner can use: closed and strictly convex. Cylinders
     /// and cones are rejected with [`ShapeError::NotControllable`].
     pub fn new(shape: &Shape) -> Result<Self, ShapeError> {
-        let s = Self::analysable(shape)?;
+        let mut s = Self::analysable(shape)?;
         match shape {
             Shape::Cylinder { .. } => Err(ShapeError::NotControllable { kind: "cylinder" }),
             Shape::Cone { .. } => Err(ShapeError::NotControllable { kind: "cone" }),
             _ => {
                 s.check_convex()?;
+                s.arc = Some(ArcTable::build(&s));
                 Ok(s)
             }
         }
@@ -373,9 +374,8 @@ impl Surface {
         };
         s.size = s.largest_rho();
         s.curvature_bound = s.largest_curvature();
-        if s.is_closed() {
-            s.arc = Some(ArcTable::build(&s));
-        }
+        // The arc-length table is built by `new` (the planner needs it, the
+        // controllability analysis does not).
         Ok(s)
     }
 
@@ -613,7 +613,15 @@ impl Surface {
             (_, Profile::Cylinder { half, .. }) => half * (v1 - v0),
             (_, Profile::Cone { r, height }) => r.hypot(*height) * (v1 - v0),
             (Some(arc), _) => arc.length_to(v1) - arc.length_to(v0),
-            (None, _) => unreachable!("closed bodies have an arc table"),
+            // A surface built for analysis only: direct quadrature.
+            (None, _) => {
+                let n = ((v1 - v0).abs() / 0.05).ceil().max(1.0) as usize;
+                let w = (v1 - v0) / n as f64;
+                let speed = |v: f64| self.meridian(v).speed();
+                (0..n)
+                    .map(|i| gauss_legendre(speed, v0 + i as f64 * w, v0 + (i + 1) as f64 * w))
+                    .sum()
+            }
         }
     }
 

@@ -217,7 +217,8 @@ pub fn sample(maneuver: JsValue, t: f64) -> Result<JsValue, JsError> {
 }
 
 /// `per_segment + 1` samples of each segment as typed arrays: `t`,
-/// `position` (x, y pairs), `contact` (body x, y, z triples), `segment`.
+/// `position` (x, y pairs), `contact` (body x, y, z triples), `segment`,
+/// `centre` (world x, y, z triples), `plate` (x, y pairs), `plate_height`.
 #[wasm_bindgen]
 pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
     let m = maneuver_of(maneuver)?;
@@ -237,6 +238,7 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
         .flat_map(|s| [s.centre.x, s.centre.y, s.centre.z])
         .collect();
     let height: Vec<f64> = states.iter().map(|s| s.plate_height).collect();
+    let plate: Vec<f64> = states.iter().flat_map(|s| [s.plate.x, s.plate.y]).collect();
     let out = js_sys::Object::new();
     let set =
         |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());

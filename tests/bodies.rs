@@ -272,5 +272,9 @@ fn upper_plate_follows_an_egg() {
         .fold((f64::INFINITY, 0.0f64), |(a, b), &h| (a.min(h), b.max(h)));
     assert!(lo >= 2.0 * 0.9 && hi <= 2.0 * 1.6, "{lo} {hi}");
     assert!(hi - lo > 1e-3);
+    // The trace's piecewise plate motion and state_at's agree at the end.
+    let traced = p.maneuver.sample_path(8).last().unwrap().plate;
+    let direct = p.maneuver.state_at(p.maneuver.duration()).plate;
+    assert!((traced - direct).norm() < 1e-6, "{traced} vs {direct}");
     assert!(p.maneuver.plate_travel() > 0.0);
 }

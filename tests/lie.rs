@@ -468,10 +468,16 @@ fn bad_input_is_an_error_not_a_panic() {
         analyse_at(&cyl, [0.0, 1.5, 0.0], &options()),
         Err(LieError::State("cylinder"))
     ));
-    // A spheroid resting on its tip: a chart singularity, reported as such.
-    let e = analyse(&prolate(), Some(&UnitQuaternion::identity()), &options()).unwrap_err();
-    assert_eq!(e, LieError::Tip("spheroid"));
-    assert!(e.to_string().contains("not of the rolling"), "{e}");
+    // A spheroid resting on its tip: a chart singularity, reported as such,
+    // with the growth vector of the rolling beside the tip.
+    let a = analyse(&prolate(), Some(&UnitQuaternion::identity()), &options()).unwrap();
+    assert!(a.singular.pole && a.controllable, "{a:?}");
+    assert_eq!(a.growth_vector, vec![2, 3, 5]);
+    assert!(
+        a.explanation.contains("not of the rolling"),
+        "{}",
+        a.explanation
+    );
     let e = analyse(&Shape::Sphere { radius: -1.0 }, None, &options()).unwrap_err();
     assert!(matches!(e, LieError::Shape(_)), "{e}");
 }

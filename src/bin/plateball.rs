@@ -2,9 +2,9 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    analyse, bench_goals, integrate_rk4, plan, unit_quaternion, Configuration, LieOptions,
-    ManeuverDoc, ManeuverInput, PlanRequest, RequestDoc, Shape, DEFAULT_RK4_STEP,
-    DEFAULT_TOLERANCE,
+    analyse, bench_goals, body_bench_pairs, integrate_body_rk4, integrate_rk4, plan,
+    shared_surface, unit_quaternion, Configuration, LieOptions, ManeuverDoc, ManeuverInput,
+    PlanRequest, RequestDoc, Shape, DEFAULT_RK4_STEP, DEFAULT_TOLERANCE,
 };
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -12,10 +12,16 @@ use std::io::{self, BufWriter, Read, Write};
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// RK4 step (rad of rotation) of `check` on a body.
+const DEFAULT_BODY_RK4_STEP: f64 = 1e-3;
+/// End error (body sizes, rad) `check` accepts for a body.
+const BODY_CHECK_TOLERANCE: f64 = 1e-8;
+
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] plan a seeded goal set and print timing figures
+  plateball bench [--n N] [--seed S] [--shape JSON]
+                                     plan a seeded goal set and print timing figures
   plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
                                      controllability (Lie bracket growth vector) of a body:
                                      one line per --state ([w,x,y,z] or {\"orientation\":[w,x,y,z]},
@@ -168,10 +174,27 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
             .ok_or("goal: missing; check needs the maneuver's goal")?
             .to_configuration("goal")
             .map_err(|e| e.to_string())?;
-        let end = integrate_rk4(&maneuver, DEFAULT_RK4_STEP);
+        // A body is checked by RK4 of rigid-body rolling, to 1e-8 (issue 4's
+        // standard; the step limits it), the ball by RK4 of its quaternion
+        // ODE to the planner's 1e-9.
+        let (end, tolerance) = match &maneuver.body {
+            None => (
+                integrate_rk4(&maneuver, DEFAULT_RK4_STEP),
+                DEFAULT_TOLERANCE,
+            ),
+            Some(body) => {
+                let step = match body.shape {
+                    // Spline knots are kinks of the curvature: RK4 needs a finer step.
+                    Shape::Profile { .. } => DEFAULT_BODY_RK4_STEP / 4.0,
+                    _ => DEFAULT_BODY_RK4_STEP,
+                };
+                let end = integrate_body_rk4(body, &maneuver.start, &maneuver.segments, step);
+                (end, BODY_CHECK_TOLERANCE)
+            }
+        };
         let position_error = (end.position - goal.position).norm() / maneuver.radius;
         let rotation_error = end.rotation_distance(&goal);
-        let ok = position_error <= DEFAULT_TOLERANCE && rotation_error <= DEFAULT_TOLERANCE;
+        let ok = position_error <= tolerance && rotation_error <= tolerance;
         let line = CheckLine {
             id: record_id(text),
             position_error,
@@ -184,6 +207,7 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
 fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut n = 1000usize;
     let mut seed = 1u64;
+    let mut shape = None;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let value = it
@@ -193,11 +217,19 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         match flag.as_str() {
             "--n" => n = value.parse().map_err(bad)?,
             "--seed" => seed = value.parse().map_err(bad)?,
+            "--shape" => {
+                let s: Shape = serde_json::from_str(value)
+                    .map_err(|e| io::Error::other(format!("--shape: {e}")))?;
+                shape = Some(s);
+            }
             _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
         }
     }
     if n == 0 {
         return Err(io::Error::other("--n must be at least 1"));
+    }
+    if let Some(shape) = shape {
+        return bench_body(n, seed, shape);
     }
     // The seed tables are built once per process on the first plan; time
     // that apart, so that the per-plan figures are what a long-lived
@@ -230,13 +262,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     }
     times.sort_by(f64::total_cmp);
     lengths.sort_by(f64::total_cmp);
-    let pct = |v: &[f64], q: f64| {
-        if v.is_empty() {
-            f64::NAN
-        } else {
-            v[((v.len() - 1) as f64 * q).round() as usize]
-        }
-    };
+    let pct = percentile;
     let report = json!({
         "n": n,
         "success_rate": successes as f64 / n as f64,
@@ -249,6 +275,59 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     });
     println!("{report}");
     Ok(successes == n)
+}
+
+/// `bench --shape`: the seeded body pairs (both orientations uniform on
+/// SO(3), goal contact uniform in [-5, 5]² body sizes), each plan checked by
+/// world-frame execution; the surface (arc-length table) is built before
+/// timing and reported apart.
+fn bench_body(n: usize, seed: u64, shape: Shape) -> io::Result<bool> {
+    let started = Instant::now();
+    let surface = shared_surface(&shape).map_err(|e| io::Error::other(e.to_string()))?;
+    let surface_build_us = started.elapsed().as_secs_f64() * 1e6;
+    let size = surface.size;
+    let mut times = Vec::with_capacity(n);
+    let mut lengths = Vec::with_capacity(n);
+    let mut successes = 0usize;
+    for (start, goal) in body_bench_pairs(n, seed, size) {
+        let request = PlanRequest::for_shape(start, goal, shape.clone());
+        let started = Instant::now();
+        let result = plan(&request);
+        times.push(started.elapsed().as_secs_f64() * 1e6);
+        if let Ok(p) = result {
+            let end = p.maneuver.end();
+            if end.position_distance(&goal) / size <= DEFAULT_TOLERANCE
+                && end.rotation_distance(&goal) <= DEFAULT_TOLERANCE
+            {
+                successes += 1;
+                lengths.push(p.maneuver.path_length() / size);
+            }
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    lengths.sort_by(f64::total_cmp);
+    let report = json!({
+        "shape": shape,
+        "n": n,
+        "success_rate": successes as f64 / n as f64,
+        "median_us": percentile(&times, 0.5),
+        "p95_us": percentile(&times, 0.95),
+        "p99_us": percentile(&times, 0.99),
+        "max_us": percentile(&times, 1.0),
+        "median_path_sizes": percentile(&lengths, 0.5),
+        "surface_build_us": surface_build_us,
+    });
+    println!("{report}");
+    Ok(successes == n)
+}
+
+/// The sample at `round((len − 1)·q)` of a sorted list (NaN if empty).
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        f64::NAN
+    } else {
+        sorted[((sorted.len() - 1) as f64 * q).round() as usize]
+    }
 }
 
 /// The orientation of a `lie --state`: `[w,x,y,z]` or `{"orientation":[w,x,y,z]}`.

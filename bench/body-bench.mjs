@@ -77,11 +77,16 @@ call.sort((a, b) => a - b);
 
 // lie(): a new shape first (a slightly different body), then the states of
 // one maneuver.
-const fresh = { ...shape, polar: (shape.polar ?? shape.radius) * 1.0001 };
-if (shape.kind === 'sphere') fresh.radius = shape.radius * 1.0001;
+// The very first call also pays V8's lazy compilation of the module's lie
+// code (once per page); a new shape after that pays only the surface build.
+const variant = (f) =>
+  shape.kind === 'sphere' ? { ...shape, radius: shape.radius * f } : { ...shape, polar: shape.polar * f };
 let t0 = performance.now();
-lie(fresh, undefined);
+lie(variant(1.0001), undefined);
 const firstLie = (performance.now() - t0) * 1e3;
+t0 = performance.now();
+lie(variant(1.0002), undefined);
+const newShapeLie = (performance.now() - t0) * 1e3;
 const lieTimes = [];
 for (let pass = 0; pass < 3; pass++) {
   for (let i = 0; i < 100; i++) {
@@ -112,6 +117,7 @@ console.log(
     call_median_us: +percentile(call, 0.5).toFixed(1),
     call_p95_us: +percentile(call, 0.95).toFixed(1),
     lie_first_call_us: +firstLie.toFixed(1),
+    lie_new_shape_us: +newShapeLie.toFixed(1),
     lie_median_us: +percentile(lieTimes, 0.5).toFixed(1),
     lie_max_us: +percentile(lieTimes, 1).toFixed(1),
   }),

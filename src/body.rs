@@ -222,13 +222,13 @@ fn quadrature(
     t: f64,
 ) -> (Vector2<f64>, f64) {
     // The upper contact's velocity is smooth along a segment: 8-point
-    // Gauss–Legendre on pieces of at most 1 rad of rolling (~1e-9 relative),
-    // 3-point on the short steps of a trace (`sample_path`).
+    // Gauss–Legendre on pieces of at most 3 rad of rolling (~1e-7 relative
+    // on the bench bodies), 3-point on the short steps of a trace.
     let turning = seg.velocity.norm() * t * surface.max_curvature();
     let (rule, pieces): (&[(f64, f64)], usize) = if turning <= 0.3 {
         (&GAUSS3, 1)
     } else {
-        (&GL8, (turning.ceil() as usize).clamp(1, 100_000))
+        (&GL8, ((turning / 3.0).ceil() as usize).clamp(1, 100_000))
     };
     let h = t / pieces as f64;
     let velocity = |time: f64| {

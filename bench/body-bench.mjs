@@ -12,6 +12,7 @@
 //    call for the shape and the repeated calls.
 import { performance } from 'node:perf_hooks';
 import { parseArgs } from 'node:util';
+import { percentile, splitmix64, uniformQuaternion } from './goals.mjs';
 import { plan, lie } from '../pkg/node/plateball.js';
 
 const { values: args } = parseArgs({
@@ -25,25 +26,6 @@ const n = Number(args.n);
 const shape = JSON.parse(args.shape);
 if (!Number.isInteger(n) || n < 1) throw new Error(`--n must be a positive integer, got ${args.n}`);
 
-// SplitMix64 and Shoemake's uniform rotation, as in the crate (src/goals.rs).
-function splitmix64(s) {
-  let state = BigInt.asUintN(64, s);
-  return () => {
-    state = BigInt.asUintN(64, state + 0x9e3779b97f4a7c15n);
-    let z = state;
-    z = BigInt.asUintN(64, (z ^ (z >> 30n)) * 0xbf58476d1ce4e5b9n);
-    z = BigInt.asUintN(64, (z ^ (z >> 27n)) * 0x94d049bb133111ebn);
-    z ^= z >> 31n;
-    return Number(z >> 11n) / 2 ** 53;
-  };
-}
-function uniformQuaternion(rand) {
-  const u1 = rand(), u2 = rand(), u3 = rand();
-  const a = Math.sqrt(1 - u1), b = Math.sqrt(u1);
-  const t2 = 2 * Math.PI * u2, t3 = 2 * Math.PI * u3;
-  return [b * Math.cos(t3), a * Math.sin(t2), a * Math.cos(t2), b * Math.sin(t3)];
-}
-const percentile = (sorted, q) => sorted[Math.round((sorted.length - 1) * q)];
 
 // body_bench_pairs(n, seed, size): seed ^ 0x5EED_B0D1; start orientation,
 // goal orientation, goal x, goal y (times the body size).

@@ -99,29 +99,14 @@ impl Field {
                 let dpsi_dv = phi * c;
                 let dx_dv = phi * (-s * e * cm + half * (de * cm - e * sm));
                 let dy_dv = -phi * (-s * e * sm + half * (de * sm + e * cm));
-                let [_, rv, rp, rx, ry] = jac;
-                for (((jv, jp), jx), jy) in rv
-                    .iter()
-                    .zip(rp.iter_mut())
-                    .zip(rx.iter_mut())
-                    .zip(ry.iter_mut())
-                {
-                    let old_p = *jp;
-                    *jp += dpsi_dv * jv;
-                    *jx += dy * old_p + dx_dv * jv;
-                    *jy += -dx * old_p + dy_dv * jv;
-                }
+                carry_g1(jac, dpsi_dv, (dx, dy), (dx_dv, dy_dv));
                 let (sp, cp) = psi.sin_cos();
                 (next, [1.0, 0.0, s, c * cp, -c * sp])
             }
             Field::G2 => {
                 let (sp, cp) = q[PSI].sin_cos();
                 let next = [q[U], q[V] + phi, q[PSI], q[X] - phi * sp, q[Y] - phi * cp];
-                let [_, _, rp, rx, ry] = jac;
-                for ((jp, jx), jy) in rp.iter().zip(rx.iter_mut()).zip(ry.iter_mut()) {
-                    *jx -= phi * cp * jp;
-                    *jy += phi * sp * jp;
-                }
+                carry_g2(jac, phi, 0.0, (sp, cp));
                 // ψ does not change along g₂, so g₂ at the end uses the same sines.
                 (next, [0.0, 1.0, 0.0, -sp, -cp])
             }
@@ -165,6 +150,43 @@ impl Field {
             (Field::G1, _) => Field::G2,
             (Field::G2, _) => Field::G1,
         }
+    }
+}
+
+/// `jac ← D_qΦ · jac` for a `g₁` flow: `D_qΦ` differs from the identity
+/// only in `∂ψ/∂v₀`, `∂(x, y)/∂ψ₀ = (Δy, −Δx)` and `∂(x, y)/∂v₀` (MATH.md §5).
+fn carry_g1<const N: usize>(
+    jac: &mut [[f64; N]; 5],
+    dpsi_dv: f64,
+    (dx, dy): (f64, f64),
+    (dx_dv, dy_dv): (f64, f64),
+) {
+    let [_, rv, rp, rx, ry] = jac;
+    for (((jv, jp), jx), jy) in rv
+        .iter()
+        .zip(rp.iter_mut())
+        .zip(rx.iter_mut())
+        .zip(ry.iter_mut())
+    {
+        let old_p = *jp;
+        *jp += dpsi_dv * jv;
+        *jx += dy * old_p + dx_dv * jv;
+        *jy += -dx * old_p + dy_dv * jv;
+    }
+}
+
+/// `jac ← D_qΦ · jac` for a `g₂` flow of meridian length `len`, whose
+/// `v₀`-derivative is `dl = L(v₁) − L(v₀)` (0 on the sphere).
+fn carry_g2<const N: usize>(jac: &mut [[f64; N]; 5], len: f64, dl: f64, (sp, cp): (f64, f64)) {
+    let [_, rv, rp, rx, ry] = jac;
+    for (((jv, jp), jx), jy) in rv
+        .iter()
+        .zip(rp.iter())
+        .zip(rx.iter_mut())
+        .zip(ry.iter_mut())
+    {
+        *jx += -len * cp * jp - dl * sp * jv;
+        *jy += len * sp * jp - dl * cp * jv;
     }
 }
 
@@ -263,18 +285,7 @@ impl Dynamics {
                 let dpsi_dv = phi * dtau;
                 let dx_dv = phi * (drho * e * cm + rho * dsigma * (de * cm - e * sm));
                 let dy_dv = -phi * (drho * e * sm + rho * dsigma * (de * sm + e * cm));
-                let [_, rv, rp, rx, ry] = jac;
-                for (((jv, jp), jx), jy) in rv
-                    .iter()
-                    .zip(rp.iter_mut())
-                    .zip(rx.iter_mut())
-                    .zip(ry.iter_mut())
-                {
-                    let old_p = *jp;
-                    *jp += dpsi_dv * jv;
-                    *jx += dy * old_p + dx_dv * jv;
-                    *jy += -dx * old_p + dy_dv * jv;
-                }
+                carry_g1(jac, dpsi_dv, (dx, dy), (dx_dv, dy_dv));
                 let (sp, cp) = psi.sin_cos();
                 (next, [1.0, 0.0, tau, rho * cp, -rho * sp])
             }
@@ -283,17 +294,7 @@ impl Dynamics {
                 let (l0, l1) = (m.speed(), s.meridian(q[V] + phi).speed());
                 let (sp, cp) = q[PSI].sin_cos();
                 let next = [q[U], q[V] + phi, q[PSI], q[X] - len * sp, q[Y] - len * cp];
-                let dl = l1 - l0;
-                let [_, rv, rp, rx, ry] = jac;
-                for (((jv, jp), jx), jy) in rv
-                    .iter()
-                    .zip(rp.iter())
-                    .zip(rx.iter_mut())
-                    .zip(ry.iter_mut())
-                {
-                    *jx += -len * cp * jp - dl * sp * jv;
-                    *jy += len * sp * jp - dl * cp * jv;
-                }
+                carry_g2(jac, len, l1 - l0, (sp, cp));
                 (next, [0.0, 1.0, 0.0, -l1 * sp, -l1 * cp])
             }
         };

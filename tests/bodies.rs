@@ -4,6 +4,9 @@
 //! the rigid-body rolling equations. Runs natively and, under
 //! wasm-bindgen-test, in Node.
 
+mod common;
+
+use common::{egg, oblate, prolate};
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{
     body_bench_pairs, integrate_body_rk4, plan, plan_on_surface, shared_surface, Configuration,
@@ -12,28 +15,6 @@ use plateball::{
 use std::sync::Arc;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-
-fn prolate() -> Shape {
-    Shape::Spheroid {
-        equatorial: 1.0,
-        polar: 2.0,
-    }
-}
-
-fn oblate() -> Shape {
-    Shape::Spheroid {
-        equatorial: 1.0,
-        polar: 0.5,
-    }
-}
-
-fn egg() -> Shape {
-    Shape::Egg {
-        equatorial: 1.0,
-        polar: 1.3,
-        taper: 0.2,
-    }
-}
 
 fn profile() -> Shape {
     Shape::Profile {

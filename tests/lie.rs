@@ -2,6 +2,9 @@
 //! rolling fields and the closed forms of MATH.md §6 for their brackets.
 //! Runs natively and, under wasm-bindgen-test, in Node.
 
+mod common;
+
+use common::{egg, oblate, prolate};
 use nalgebra::{Matrix5, UnitQuaternion, Vector3};
 use plateball::{
     analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
@@ -13,25 +16,6 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 fn sphere() -> Shape {
     Shape::Sphere { radius: 1.3 }
-}
-fn prolate() -> Shape {
-    Shape::Spheroid {
-        equatorial: 1.0,
-        polar: 2.0,
-    }
-}
-fn oblate() -> Shape {
-    Shape::Spheroid {
-        equatorial: 1.0,
-        polar: 0.5,
-    }
-}
-fn egg() -> Shape {
-    Shape::Egg {
-        equatorial: 1.0,
-        polar: 1.3,
-        taper: 0.2,
-    }
 }
 fn convex_profile() -> Shape {
     Shape::Profile {

@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
-use plateball::{integrate_rk4, plan, Configuration, Plan, PlanRequest};
+use plateball::{integrate_rk4, plan, Configuration, Plan, PlanRequest, Shape};
 
 /// Plans, then checks the end by world-frame execution and by RK4.
 pub fn plan_and_verify(request: &PlanRequest) -> Plan {
@@ -40,4 +40,27 @@ pub fn config(x: f64, y: f64, axis: Vector3<f64>, angle: f64) -> Configuration {
 
 pub fn from_identity(goal: Configuration, radius: f64) -> PlanRequest {
     PlanRequest::new(Configuration::identity(), goal, radius)
+}
+
+/// The test bodies of issue 4, shared by `tests/bodies.rs` and `tests/lie.rs`.
+pub fn prolate() -> Shape {
+    Shape::Spheroid {
+        equatorial: 1.0,
+        polar: 2.0,
+    }
+}
+
+pub fn oblate() -> Shape {
+    Shape::Spheroid {
+        equatorial: 1.0,
+        polar: 0.5,
+    }
+}
+
+pub fn egg() -> Shape {
+    Shape::Egg {
+        equatorial: 1.0,
+        polar: 1.3,
+        taper: 0.2,
+    }
 }

@@ -130,6 +130,18 @@ pub(crate) fn advance(
     seg: &Segment,
     t: f64,
 ) -> Configuration {
+    advance_closed(surface, start, seg, t).unwrap_or_else(|| integrate(surface, start, seg, t))
+}
+
+/// [`advance`] when `seg` is a `g₁` arc or `g₂` line from `start` (closed
+/// form), `None` otherwise. The planner accepts only plans made of these,
+/// so that a wrong segment is refused, not slowly integrated.
+pub(crate) fn advance_closed(
+    surface: &Surface,
+    start: &Configuration,
+    seg: &Segment,
+    t: f64,
+) -> Option<Configuration> {
     let r0 = rotation(&start.orientation);
     let (u, v, mut psi) = surface.chart_of(&r0);
     let mut u = u;
@@ -159,13 +171,12 @@ pub(crate) fn advance(
             let (sp, cp) = psi.sin_cos();
             (u, v1, psi, x - len * sp, y - len * cp)
         }
-        Flow::Other => return integrate(surface, start, seg, t),
+        Flow::Other => return None,
     };
-    let r = surface.rotation_of(u1, v1, psi1);
-    Configuration {
+    Some(Configuration {
         position: Vector2::new(x1, y1),
-        orientation: UnitQuaternion::from_matrix(&r),
-    }
+        orientation: surface.quaternion_of(u1, v1, psi1),
+    })
 }
 
 /// RK4 of the rigid-body rolling equations over `[0, t]` of `seg`.
@@ -309,7 +320,7 @@ mod tests {
         for s in bodies() {
             let start = Configuration {
                 position: Vector2::new(0.3, -0.2),
-                orientation: UnitQuaternion::from_matrix(&s.rotation_of(0.4, 0.3, 1.0)),
+                orientation: s.quaternion_of(0.4, 0.3, 1.0),
             };
             let d = Dynamics::Body(Arc::new(s.clone()));
             let mut q = [0.4, 0.3, 1.0, 0.3, -0.2];
@@ -374,7 +385,7 @@ mod tests {
         .unwrap();
         let lying = Configuration {
             position: Vector2::zeros(),
-            orientation: UnitQuaternion::from_matrix(&s.rotation_of(0.0, 0.0, 0.0)),
+            orientation: s.quaternion_of(0.0, 0.0, 0.0),
         };
         assert!((s.pose(&lying).top_world.z - 2.0).abs() < 1e-12);
         let standing = Configuration::identity();

@@ -17,7 +17,7 @@
 
 use crate::config::{MAX_RADIUS, MIN_RADIUS};
 use crate::jet::Real;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use thiserror::Error;
@@ -291,7 +291,9 @@ fn length(field: &'static str, value: f64) -> Result<f64, ShapeError> {
 
 fn aspect(a: f64, c: f64) -> Result<(), ShapeError> {
     let ratio = c / a;
-    if (1.0 / MAX_ASPECT..=MAX_ASPECT).contains(&ratio) {
+    // A few ulps of slack: `0.1 * a` as the polar axis must pass.
+    let slack = 1.0 + 1e-12;
+    if (1.0 / (MAX_ASPECT * slack)..=MAX_ASPECT * slack).contains(&ratio) {
         Ok(())
     } else {
         Err(ShapeError::Aspect { ratio })
@@ -605,6 +607,15 @@ impl Surface {
         let (sp, cp) = psi.sin_cos();
         let w = Matrix3::new(cp, -sp, 0.0, -sp, -cp, 0.0, 0.0, 0.0, -1.0);
         w * self.frame(u, v).transpose()
+    }
+
+    /// The unit quaternion of chart point `(u, v, ψ)`. Closed-form
+    /// (Shepperd) conversion: nalgebra's `UnitQuaternion::from_matrix` is
+    /// iterative from the identity and returns the identity for half turns
+    /// (regression: a spheroid rolled off its tip stayed on it).
+    pub fn quaternion_of(&self, u: f64, v: f64, psi: f64) -> UnitQuaternion<f64> {
+        let r = Rotation3::from_matrix_unchecked(self.rotation_of(u, v, psi));
+        UnitQuaternion::from_rotation_matrix(&r)
     }
 
     /// Signed meridian length `∫_{v₀}^{v₁} L dv`.

@@ -64,7 +64,7 @@ fn lying(shape: &Shape, x: f64, y: f64, spin: f64) -> Configuration {
     let s = Surface::new(shape).unwrap();
     Configuration {
         position: Vector2::new(x, y),
-        orientation: UnitQuaternion::from_matrix(&s.rotation_of(spin, 0.2, 0.4)),
+        orientation: s.quaternion_of(spin, 0.2, 0.4),
     }
 }
 
@@ -94,6 +94,31 @@ fn starts_and_goals_at_the_tips() {
             orientation: UnitQuaternion::from_scaled_axis(Vector3::z() * 1.0),
         };
         plan_and_check(&shape, tip, spun);
+    }
+}
+
+/// Regression: rolling off a tip gave a half-turn rotation matrix, which
+/// nalgebra's iterative `from_matrix` turned into the identity, and the
+/// plans from tips spun 180° about the vertical were all refused.
+#[test]
+fn half_turns_off_a_tip() {
+    let spun = Configuration {
+        position: Vector2::new(5.9, 2.5),
+        orientation: UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::PI),
+    };
+    let goal = Configuration {
+        position: Vector2::new(3.4, 4.0),
+        orientation: UnitQuaternion::from_scaled_axis(
+            Vector3::new(0.48, -0.88, 0.0).normalize() * std::f64::consts::PI,
+        ),
+    };
+    let round = Shape::Spheroid {
+        equatorial: 1.23,
+        polar: 1.23,
+    };
+    for shape in [round, prolate(), egg()] {
+        plan_and_check(&shape, spun, goal);
+        plan_and_check(&shape, goal, spun);
     }
 }
 

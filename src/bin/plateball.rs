@@ -185,7 +185,7 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
             Some(body) => {
                 let step = match body.shape {
                     // Spline knots are kinks of the curvature: RK4 needs a finer step.
-                    Shape::Profile { .. } => DEFAULT_BODY_RK4_STEP / 4.0,
+                    Shape::Profile { .. } => DEFAULT_BODY_RK4_STEP / 16.0,
                     _ => DEFAULT_BODY_RK4_STEP,
                 };
                 let end = integrate_body_rk4(body, &maneuver.start, &maneuver.segments, step);

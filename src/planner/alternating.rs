@@ -577,6 +577,7 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
     Some(Based {
         problem: Problem {
             dynamics: crate::flows::Dynamics::UnitSphere,
+            length: 1.0,
             first: Field::G1,
             q0,
             target,
@@ -819,6 +820,7 @@ mod tests {
             let q0 = [0.3, 0.2, 0.1, 0.0, 0.0];
             let mut p = Problem {
                 dynamics: crate::flows::Dynamics::UnitSphere,
+                length: 1.0,
                 first: Field::G1,
                 q0,
                 target: q0,

@@ -44,6 +44,13 @@ const ESCAPE_LATITUDE: f64 = 0.95;
 const FAR: f64 = 5.0;
 /// `|τ|` below which the heading turn is made at another latitude.
 const MIN_TURN_TAU: f64 = 0.45;
+/// One way to try a plan: `(tumble, tumble side, segments, continuation,
+/// kick)`.
+type Attempt = (bool, usize, usize, bool, Option<(f64, f64)>);
+
+/// Last-resort kicks `(arc amplitude, latitude to roll to)` before a local
+/// solve, for the rare near goals every other attempt misses.
+const KICKS: [(f64, f64); 4] = [(0.8, 0.5), (-0.8, -0.5), (1.7, -1.0), (-1.7, 1.0)];
 /// Largest LM step (rad of amplitude).
 const MAX_STEP: f64 = 1.0;
 /// Seeds tried per local problem by direct LM, then by continuation.
@@ -105,6 +112,7 @@ fn stages(
     q_goal: &State,
     far: bool,
     side: usize,
+    kick: Option<(f64, f64)>,
 ) -> Stages {
     let mut prefix = vec![];
     let mut q = *q_start;
@@ -115,7 +123,6 @@ fn stages(
         target = standard(&d.flow(Field::G2, q_goal, back));
         suffix = Some(-back);
     }
-    let escape = near_tip(s, q[V]);
     let turn_at = |v: f64| {
         if v >= 0.0 {
             ESCAPE_LATITUDE
@@ -123,6 +130,15 @@ fn stages(
             -ESCAPE_LATITUDE
         }
     };
+    if let Some((a, latitude)) = kick {
+        // Last resort: a small arc, then a line to another latitude, so that
+        // the local solve starts from a different state.
+        prefix.push((Field::G1, a));
+        q = d.flow(Field::G1, &q, a);
+        prefix.push((Field::G2, latitude - q[V]));
+        q = d.flow(Field::G2, &q, latitude - q[V]);
+    }
+    let escape = near_tip(s, q[V]);
     if far {
         // Roll to a latitude where g₁ turns the heading briskly, turn so that
         // g₂ runs towards the goal, tumble.
@@ -162,8 +178,17 @@ fn stages(
         prefix.push((Field::G2, phi));
         q = d.flow(Field::G2, &q, phi);
     }
+    // Neighbouring flows of one field compose exactly (g₁ at constant v,
+    // g₂ along one meridian): merge them so that the prefix alternates.
+    let mut merged: Vec<(Field, f64)> = vec![];
+    for (field, phi) in prefix {
+        match merged.last_mut() {
+            Some(last) if last.0 == field => last.1 += phi,
+            _ => merged.push((field, phi)),
+        }
+    }
     Stages {
-        prefix,
+        prefix: merged,
         from: *q_start,
         q0: standard(&q),
         target: standard(&target),
@@ -179,8 +204,14 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
     if start.position_distance(goal) / size < 1e-14 && start.rotation_distance(goal) < 1e-14 {
         return Ok(finish(request, &surface, &[], 0).expect("empty plan"));
     }
-    let q_start = chart_state(s, start);
-    let q_goal = chart_state(s, goal);
+    // Relative to the start's contact point: positions far from the origin
+    // keep their digits for the solve (segments do not depend on x, y).
+    let mut q_start = chart_state(s, start);
+    let mut q_goal = chart_state(s, goal);
+    for q in [&mut q_goal, &mut q_start] {
+        q[X] -= start.position.x;
+        q[Y] -= start.position.y;
+    }
     let distance = start.position_distance(goal) / size;
     let far = distance > FAR;
     let mut best: Option<Plan> = None;
@@ -192,20 +223,25 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
         Some(n) => vec![n],
         None => vec![7, 9],
     };
-    // (tumble, side, segments, continuation)
-    let mut attempts: Vec<(bool, usize, usize, bool)> = vec![];
+    // (tumble, side, segments, continuation, kick)
+    let mut attempts: Vec<Attempt> = vec![];
     for continuation in [false, true] {
         for &n in &counts {
             if !far {
-                attempts.push((false, 0, n, continuation));
+                attempts.push((false, 0, n, continuation, None));
             }
             for side in 0..3 {
-                attempts.push((true, side, n, continuation));
+                attempts.push((true, side, n, continuation, None));
             }
         }
     }
-    for (tumble, side, n, continuation) in attempts {
-        let st = stages(s, &d, &q_start, &q_goal, tumble, side);
+    for kick in KICKS {
+        for &n in &counts {
+            attempts.push((far, 0, n, false, Some(kick)));
+        }
+    }
+    for (tumble, side, n, continuation, kick) in attempts {
+        let st = stages(s, &d, &q_start, &q_goal, tumble, side, kick);
         // The local sequence must alternate with the stages around it.
         let firsts: &[Field] = match (st.prefix.last(), st.suffix) {
             (Some(_), _) | (None, Some(_)) => &[Field::G1],
@@ -213,7 +249,8 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
         };
         for &first in firsts {
             let problem = local_problem(&d, &st, first, request, size);
-            let Some((phi, its)) = solve(&problem, n, request, size, continuation) else {
+            let solved = solve(&problem, n, request, size, continuation);
+            let Some((phi, its)) = solved else {
                 continue;
             };
             iterations += its;
@@ -230,7 +267,8 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
                 (st.q0, local),
                 (st.target, suffix),
             ];
-            if let Some(p) = finish(request, &surface, &pieces, iterations) {
+            let fin = finish(request, &surface, &pieces, iterations);
+            if let Some(p) = fin {
                 if best
                     .as_ref()
                     .is_none_or(|b| p.maneuver.path_length() < b.maneuver.path_length())
@@ -261,7 +299,8 @@ fn local_problem(
         target: st.target,
         scale: Matrix5::from_diagonal(&Vector5::new(1.0, 1.0, 1.0, w, w)),
         max_step: MAX_STEP,
-        tolerance: 0.1 * request.options.tolerance * size.min(1.0),
+        tolerance: 0.1 * request.options.tolerance,
+        length: size,
     }
 }
 
@@ -328,7 +367,7 @@ fn solve(
     };
     let mut used = 0;
     let mut found: Vec<(f64, Vec<f64>)> = vec![];
-    let mut seeds = vec![];
+    let mut seeds = if n == 5 { grid_seeds5(p, size) } else { vec![] };
     for _ in 0..DIRECT_SEEDS.max(CONTINUATION_SEEDS) {
         seeds.push(seed(p, n, &mut rng, scale));
     }
@@ -363,6 +402,74 @@ fn solve(
     }
     sort_by_score(&mut found);
     found.into_iter().next().map(|(_, phi)| (phi, used))
+}
+
+/// Grid-point seeds kept for a five-segment solve.
+const GRID_SEEDS: usize = 6;
+
+/// Seeds for five segments on a grid that meets the three linear boundary
+/// equations exactly (`Σ u̇ = Δu + 2πm`, `Σ v̇ = Δv`, `Σ τ u̇ = Δψ + 2πn`, the
+/// last linear once the latitudes are fixed): two grid coordinates (the free
+/// latitudes, or one latitude and one amplitude) and the windings `m, n`;
+/// the points with the smallest position residual become LM seeds. Five
+/// segments leave no slack, and random seeds rarely converge.
+fn grid_seeds5(p: &Problem, size: f64) -> Vec<Vec<f64>> {
+    let Dynamics::Body(s) = &p.dynamics else {
+        return vec![];
+    };
+    let tau = |v: f64| s.meridian(v).tau();
+    let (v0, vg) = (p.q0[V], p.target[V]);
+    let du = wrap(p.target[U] - p.q0[U]);
+    let dpsi = wrap(p.target[PSI] - p.q0[PSI]);
+    let lat = |i: usize| -1.35 + 2.7 * i as f64 / 11.0;
+    let mut scored: Vec<(f64, Vec<f64>)> = vec![];
+    for m in [-1.0, 0.0, 1.0] {
+        for k in [-1.0, 0.0, 1.0] {
+            let (eu, ep) = (
+                du + std::f64::consts::TAU * m,
+                dpsi + std::f64::consts::TAU * k,
+            );
+            for i in 0..12 {
+                for j in 0..12 {
+                    let phi = match p.first {
+                        // g₂ g₁ g₂ g₁ g₂: arcs at the free latitudes v₁, v₂.
+                        Field::G2 => {
+                            let (v1, v2) = (lat(i), lat(j));
+                            let (t1, t2) = (tau(v1), tau(v2));
+                            if (t2 - t1).abs() < 1e-3 {
+                                continue;
+                            }
+                            let a2 = (ep - t1 * eu) / (t2 - t1);
+                            vec![v1 - v0, eu - a2, v2 - v1, a2, vg - v2]
+                        }
+                        // g₁ g₂ g₁ g₂ g₁: arcs at v₀, v₁ (free), v_g; a₂ free.
+                        Field::G1 => {
+                            let v1 = lat(i);
+                            let a2 =
+                                -std::f64::consts::PI + std::f64::consts::TAU * j as f64 / 12.0;
+                            let (t0, t1, tg) = (tau(v0), tau(v1), tau(vg));
+                            if (tg - t0).abs() < 1e-3 {
+                                continue;
+                            }
+                            let a3 = (ep - t1 * a2 - t0 * (eu - a2)) / (tg - t0);
+                            vec![eu - a2 - a3, v1 - v0, a2, vg - v1, a3]
+                        }
+                    };
+                    let end = *p.knots(&phi).last().expect("non-empty");
+                    let miss = (end[X] - p.target[X]).hypot(end[Y] - p.target[Y]) / size;
+                    if miss.is_finite() {
+                        scored.push((miss, phi));
+                    }
+                }
+            }
+        }
+    }
+    sort_by_score(&mut scored);
+    scored
+        .into_iter()
+        .take(GRID_SEEDS)
+        .map(|(_, phi)| phi)
+        .collect()
 }
 
 fn p_rho(p: &Problem, v: f64) -> f64 {
@@ -457,7 +564,12 @@ fn finish(
         segments,
         body: Some(surface.clone()),
     };
-    let end = maneuver.end();
+    // Executed in closed form only: a segment the executor does not
+    // recognise as a g₁ arc or g₂ line refuses the candidate.
+    let mut end = request.start;
+    for seg in &maneuver.segments {
+        end = crate::body::advance_closed(s, &end, seg, seg.duration)?;
+    }
     let position_error = end.position_distance(&request.goal) / size;
     let rotation_error = end.rotation_distance(&request.goal);
     let tol = request.options.tolerance;

@@ -87,6 +87,7 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
     ));
     Problem {
         dynamics: crate::flows::Dynamics::UnitSphere,
+        length: 1.0,
         first: Field::G1,
         q0: [0.0; 5],
         target: [0.0, 0.0, -beta, rho * skew.cos(), rho * skew.sin()],

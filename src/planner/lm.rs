@@ -30,8 +30,11 @@ pub(crate) struct Problem {
     pub scale: Matrix5<f64>,
     /// Largest step norm allowed (same units as φ).
     pub max_step: f64,
-    /// Convergence threshold on the unscaled residual (max norm).
+    /// Convergence threshold on the unscaled residual (max norm): rad for
+    /// the angles, `tolerance · length` for the positions.
     pub tolerance: f64,
+    /// Length unit of the positions (1 for the unit sphere, a body's size).
+    pub length: f64,
 }
 
 /// Most unknowns of a solve (nine alternating segments).
@@ -51,10 +54,17 @@ pub(crate) struct Solution {
 type Buffer = [f64; MAX_UNKNOWNS];
 type Jacobian = [[f64; MAX_UNKNOWNS]; 5];
 
-/// Every residual within `tolerance`; false for NaN (where `amax`, built on
-/// `f64::max`, would ignore it).
-fn converged(f: &Vector5<f64>, tolerance: f64) -> bool {
-    f.iter().all(|x| x.abs() <= tolerance)
+/// Every residual within `tolerance` (positions within `tolerance · length`);
+/// false for NaN (where `amax`, built on `f64::max`, would ignore it).
+fn converged(f: &Vector5<f64>, tolerance: f64, length: f64) -> bool {
+    f.iter().enumerate().all(|(i, x)| {
+        x.abs()
+            <= if i >= 3 {
+                tolerance * length
+            } else {
+                tolerance
+            }
+    })
 }
 
 /// Angle wrapped to `(−π, π]`.
@@ -130,7 +140,7 @@ impl Problem {
             iterations,
         };
         for it in 0..max_iterations {
-            if converged(&f, self.tolerance) {
+            if converged(&f, self.tolerance, self.length) {
                 return Ok(done(&phi, it));
             }
             let slot = it % STALL_WINDOW;
@@ -183,7 +193,7 @@ impl Problem {
                 }
             }
         }
-        if converged(&f, self.tolerance) {
+        if converged(&f, self.tolerance, self.length) {
             Ok(done(&phi, max_iterations))
         } else {
             Err(max_iterations)

@@ -224,7 +224,23 @@ pub fn plan_on_surface(request: &PlanRequest, surface: Arc<Surface>) -> Result<P
     let mut unit = request.clone();
     unit.radius = surface.size;
     validate(&unit)?;
-    body::plan(&unit, surface)
+    match (body::plan(&unit, surface.clone()), request.options.segments) {
+        // A forced count can be impossible or too hard from here (five
+        // segments leave no freedom): say so, if the default count works.
+        (Err(PlanError::Exhausted { .. }), Some(n)) => {
+            unit.options.segments = None;
+            let free = body::plan(&unit, surface)?;
+            Err(PlanError::BadOption {
+                option: "segments",
+                message: format!(
+                    "no {n}-segment maneuver found for this goal; without `segments` the \
+                     planner finds one of {} segments",
+                    free.maneuver.segments.len()
+                ),
+            })
+        }
+        (result, _) => result,
+    }
 }
 
 /// The surface of `shape`, built once per shape in a row (a surface holds

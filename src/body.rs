@@ -398,11 +398,10 @@ mod tests {
             turn_rate: 0.0,
         };
         let (disp, _) = quadrature(&s, &lying, &seg, 1.0);
-        assert_eq!(plate_displacement(&s, &lying, &seg, 1.0).0, {
-            let e = advance(&s, &lying, &seg, 1.0);
-            let d = s.pose(&e).centre - s.pose(&lying).centre;
-            2.0 * Vector2::new(d.x, d.y)
-        });
+        // The shortcut the executor takes for spheroids agrees with the
+        // quadrature (before: compared with its own formula, unfailable).
+        let shortcut = plate_displacement(&s, &lying, &seg, 1.0).0;
+        assert!((shortcut - disp).norm() < 1e-10, "{shortcut} vs {disp}");
         let end = advance(&s, &lying, &seg, 1.0);
         let dc = s.pose(&end).centre - s.pose(&lying).centre;
         assert!(

@@ -223,8 +223,14 @@ impl Maneuver {
         match &self.body {
             None => Vector2::zeros(),
             Some(b) => {
-                let top = b.pose(&self.start).top_world;
-                Vector2::new(top.x, top.y)
+                let pose = b.pose(&self.start);
+                let top = Vector2::new(pose.top_world.x, pose.top_world.y);
+                if b.is_centrally_symmetric() {
+                    // `state` adds 2·centre: the plate moves twice as far.
+                    top - 2.0 * Vector2::new(pose.centre.x, pose.centre.y)
+                } else {
+                    top
+                }
             }
         }
     }
@@ -263,9 +269,9 @@ impl Maneuver {
             Some(b) => {
                 let pose = b.pose(&configuration);
                 let plate = if b.is_centrally_symmetric() {
-                    // p_top − c = −(p − c): the plate moves twice as far as c.
-                    let c0 = b.pose(&self.start).centre;
-                    plate + 2.0 * Vector2::new(pose.centre.x - c0.x, pose.centre.y - c0.y)
+                    // p_top − c = −(p − c): the plate moves twice as far as c
+                    // (`plate` holds the origin minus twice the start centre).
+                    plate + 2.0 * Vector2::new(pose.centre.x, pose.centre.y)
                 } else {
                     plate
                 };

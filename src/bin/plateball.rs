@@ -262,17 +262,9 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     }
     times.sort_by(f64::total_cmp);
     lengths.sort_by(f64::total_cmp);
-    let pct = percentile;
-    let report = json!({
-        "n": n,
-        "success_rate": successes as f64 / n as f64,
-        "median_us": pct(&times, 0.5),
-        "p95_us": pct(&times, 0.95),
-        "p99_us": pct(&times, 0.99),
-        "max_us": pct(&times, 1.0),
-        "median_path_radii": pct(&lengths, 0.5),
-        "table_build_us": table_build_us,
-    });
+    let mut report = timing_report(n, successes, &times);
+    report["median_path_radii"] = json!(percentile(&lengths, 0.5));
+    report["table_build_us"] = json!(table_build_us);
     println!("{report}");
     Ok(successes == n)
 }
@@ -306,19 +298,24 @@ fn bench_body(n: usize, seed: u64, shape: Shape) -> io::Result<bool> {
     }
     times.sort_by(f64::total_cmp);
     lengths.sort_by(f64::total_cmp);
-    let report = json!({
-        "shape": shape,
-        "n": n,
-        "success_rate": successes as f64 / n as f64,
-        "median_us": percentile(&times, 0.5),
-        "p95_us": percentile(&times, 0.95),
-        "p99_us": percentile(&times, 0.99),
-        "max_us": percentile(&times, 1.0),
-        "median_path_sizes": percentile(&lengths, 0.5),
-        "surface_build_us": surface_build_us,
-    });
+    let mut report = timing_report(n, successes, &times);
+    report["shape"] = json!(shape);
+    report["median_path_sizes"] = json!(percentile(&lengths, 0.5));
+    report["surface_build_us"] = json!(surface_build_us);
     println!("{report}");
     Ok(successes == n)
+}
+
+/// The figures both benches print: counts and the sorted times' percentiles.
+fn timing_report(n: usize, successes: usize, times: &[f64]) -> Value {
+    json!({
+        "n": n,
+        "success_rate": successes as f64 / n as f64,
+        "median_us": percentile(times, 0.5),
+        "p95_us": percentile(times, 0.95),
+        "p99_us": percentile(times, 0.99),
+        "max_us": percentile(times, 1.0),
+    })
 }
 
 /// The sample at `round((len − 1)·q)` of a sorted list (NaN if empty).

@@ -746,12 +746,8 @@ fn finish(
         segments,
     };
     let end = maneuver.end();
-    let position_error = end.position_distance(&request.goal) / r;
-    let rotation_error = end.rotation_distance(&request.goal);
-    let tol = request.options.tolerance;
-    if !(position_error <= tol && rotation_error <= tol) {
-        return None;
-    }
+    let (position_error, rotation_error) =
+        super::accept(&end, &request.goal, r, request.options.tolerance)?;
     Some(Plan {
         maneuver,
         goal: request.goal,

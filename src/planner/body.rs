@@ -570,12 +570,8 @@ fn finish(
     for seg in &maneuver.segments {
         end = crate::body::advance_closed(s, &end, seg, seg.duration)?;
     }
-    let position_error = end.position_distance(&request.goal) / size;
-    let rotation_error = end.rotation_distance(&request.goal);
-    let tol = request.options.tolerance;
-    if !(position_error <= tol && rotation_error <= tol) {
-        return None;
-    }
+    let (position_error, rotation_error) =
+        super::accept(&end, &request.goal, size, request.options.tolerance)?;
     Some(Plan {
         maneuver,
         goal: request.goal,

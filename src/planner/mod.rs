@@ -200,6 +200,20 @@ pub struct Plan {
     pub rotation_error: f64,
 }
 
+/// The end errors `(position / unit, rotation)` of `end` against `goal`,
+/// if both are within `tolerance`: the chart-free acceptance test every
+/// planner applies to its world-frame execution.
+pub(crate) fn accept(
+    end: &Configuration,
+    goal: &Configuration,
+    unit: f64,
+    tolerance: f64,
+) -> Option<(f64, f64)> {
+    let position = end.position_distance(goal) / unit;
+    let rotation = end.rotation_distance(goal);
+    (position <= tolerance && rotation <= tolerance).then_some((position, rotation))
+}
+
 /// Plans a maneuver from `request.start` to `request.goal`.
 ///
 /// Deterministic for a given request. Every returned plan has been executed

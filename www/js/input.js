@@ -247,10 +247,7 @@ export function attachGoalBallInput(canvas, state, actions) {
     ['pointercancel', onPointerUp],
     ['keydown', onKeyDown],
   ];
-  for (const [type, fn] of listeners) canvas.addEventListener(type, fn);
-  return () => {
-    for (const [type, fn] of listeners) canvas.removeEventListener(type, fn);
-  };
+  return listen(canvas, listeners);
 }
 
 /**
@@ -368,8 +365,13 @@ export function attachProfileInput(canvas, state, actions) {
     ['focus', redraw],
     ['blur', redraw],
   ];
-  for (const [type, fn] of listeners) canvas.addEventListener(type, fn);
+  return listen(canvas, listeners);
+}
+
+/** Adds `[type, handler]` listeners to `target`; returns the function that removes them. */
+function listen(target, listeners) {
+  for (const [type, fn] of listeners) target.addEventListener(type, fn);
   return () => {
-    for (const [type, fn] of listeners) canvas.removeEventListener(type, fn);
+    for (const [type, fn] of listeners) target.removeEventListener(type, fn);
   };
 }

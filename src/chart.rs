@@ -1,5 +1,5 @@
 //! Contact coordinates `(u, v, ψ)` of the ball's orientation and the rotated
-//! charts that keep a planner away from the chart poles (MATH.md §3).
+//! charts that keep a planner away from the chart poles (docs/MATH.md §3).
 //!
 //! `(u, v)` are longitude and latitude of the contact point on the ball,
 //! `ψ` is the heading of the body's `e_u` direction at the contact. A chart is
@@ -9,7 +9,9 @@
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-/// Contact coordinates of an orientation in some chart.
+/// Contact coordinates of an orientation in some chart: the one type for
+/// `(u, v, ψ)` everywhere (the ball's rotated charts, a body's chart, the
+/// controllability analysis). Serialises as `[u, v, psi]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChartPoint {
     /// Longitude of the contact point (rad).
@@ -18,6 +20,19 @@ pub struct ChartPoint {
     pub v: f64,
     /// Heading: clockwise angle, seen from above, from `e_x` to `R e_u` (rad).
     pub psi: f64,
+}
+
+impl ChartPoint {
+    /// The point `(u, v, ψ)`.
+    pub fn new(u: f64, v: f64, psi: f64) -> Self {
+        Self { u, v, psi }
+    }
+}
+
+impl serde::Serialize for ChartPoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        [self.u, self.v, self.psi].serialize(s)
+    }
 }
 
 /// A chart of SO(3) by contact coordinates, rotated by a body rotation `Q`.
@@ -107,7 +122,7 @@ impl Chart {
 }
 
 /// Body direction of the contact point of orientation `r`:
-/// `n_b = −Rᵀ e_z`, minus the third row (MATH.md §3).
+/// `n_b = −Rᵀ e_z`, minus the third row (docs/MATH.md §3).
 pub fn contact_of(r: &Matrix3<f64>) -> Vector3<f64> {
     -Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)])
 }
@@ -127,7 +142,7 @@ pub fn axis_charts() -> [Chart; 3] {
 
 /// Among the axis charts, the one that keeps both contact directions
 /// `n_s`, `n_g` (body) farthest from its poles: by pigeonhole both
-/// latitudes are then at most π/4 (MATH.md §3, (C06)).
+/// latitudes are then at most π/4 (docs/MATH.md §3).
 pub fn pair_chart(n_s: &Vector3<f64>, n_g: &Vector3<f64>) -> Chart {
     let charts = axis_charts();
     let worst = |c: &Chart| {

@@ -1,20 +1,84 @@
-//! An independent check of maneuvers: classical RK4 on the quaternion ODE
-//! `q̇ = ½ (0, ω) ⊗ q`, `ω = e_z × v(t) / r`, `v(t) = Rot(k t) v₀`, and on
-//! `ċ = v(t)` (MATH.md §1). It shares no code with the closed-form flows or
-//! the planner, so it catches errors in either.
+//! An independent check of maneuvers, by numerical integration of the
+//! rolling equations themselves (docs/MATH.md §1, §6):
+//!
+//! * the ball: classical RK4 on the quaternion ODE `q̇ = ½ (0, ω) ⊗ q`,
+//!   `ω = e_z × v(t) / r`, `v(t) = Rot(k t) v₀`, and on `ċ = v(t)`;
+//! * a body: RK4 of rigid-body rolling, the state being the orientation and
+//!   the body origin, the contact found from `R` at every stage.
+//!
+//! It shares no code with the chart flows, the executor (`rolling`) or the
+//! planners: it reads a [`Maneuver`]'s data only, and the body's geometry
+//! (its meridian, inverse Gauss map and curvature form). Nothing outside
+//! this module uses it, so a fault in the executor cannot hide here.
 
 use crate::config::Configuration;
-use crate::rolling::{Maneuver, Segment};
+use crate::numeric::Kahan;
+use crate::rolling::{Maneuver, Roller, Segment};
+use crate::shape::Shape;
 use crate::surface::Surface;
 use nalgebra::{Quaternion, UnitQuaternion, Vector2};
 
-/// Default RK4 step, in radians of ball rotation.
+/// Default RK4 step of the ball, in radians of ball rotation.
 pub const DEFAULT_RK4_STEP: f64 = 2e-3;
+/// Default RK4 step of a body, in radians of body rotation.
+pub const DEFAULT_BODY_RK4_STEP: f64 = 1e-3;
+/// End error (radii, rad) a ball's maneuver must meet.
+pub const BALL_CHECK_TOLERANCE: f64 = 1e-9;
+/// End error (body sizes, rad) a body's maneuver must meet: RK4 of the
+/// rigid-body equations at the default step is good to about 1e-10.
+pub const BODY_CHECK_TOLERANCE: f64 = 1e-8;
+
+/// What [`check`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckReport {
+    /// The integrated end configuration.
+    pub end: Configuration,
+    /// Its distance from the goal, in radii (body sizes).
+    pub position_error: f64,
+    /// Its rotation from the goal, rad.
+    pub rotation_error: f64,
+    /// The tolerance applied.
+    pub tolerance: f64,
+}
+
+impl CheckReport {
+    /// Both errors within the tolerance.
+    pub fn passed(&self) -> bool {
+        self.position_error <= self.tolerance && self.rotation_error <= self.tolerance
+    }
+}
+
+/// Re-integrates `maneuver` and measures its end against `goal`: the ball
+/// by [`integrate_rk4`] to [`BALL_CHECK_TOLERANCE`], a body by
+/// [`integrate_body_rk4`] to [`BODY_CHECK_TOLERANCE`].
+pub fn check(maneuver: &Maneuver, goal: &Configuration) -> CheckReport {
+    let (end, tolerance) = match &maneuver.roller {
+        Roller::Ball(_) => (
+            integrate_rk4(maneuver, DEFAULT_RK4_STEP),
+            BALL_CHECK_TOLERANCE,
+        ),
+        Roller::Body(body) => {
+            let step = match body.shape {
+                // Spline knots are kinks of the curvature: RK4 needs a finer step.
+                Shape::Profile { .. } => DEFAULT_BODY_RK4_STEP / 16.0,
+                _ => DEFAULT_BODY_RK4_STEP,
+            };
+            let end = integrate_body_rk4(body, &maneuver.start, &maneuver.segments, step);
+            (end, BODY_CHECK_TOLERANCE)
+        }
+    };
+    CheckReport {
+        end,
+        position_error: (end.position - goal.position).norm() / maneuver.roller.unit(),
+        rotation_error: end.rotation_distance(goal),
+        tolerance,
+    }
+}
 
 /// The end configuration of `maneuver`, integrated by RK4 with steps of at
 /// most `step` radians of ball rotation (and at most `step` rad of turning).
 pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
-    let r = maneuver.radius;
+    let r = maneuver.roller.unit();
     // Positions are summed with Kahan compensation, each segment's
     // displacement from zero: far from the origin, plain sums of a million
     // small steps would lose more than the 1e-9 radii being checked.
@@ -55,28 +119,6 @@ pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
     }
 }
 
-/// Kahan–Babuška compensated summation of 2-vectors.
-struct Kahan {
-    sum: Vector2<f64>,
-    carry: Vector2<f64>,
-}
-
-impl Kahan {
-    fn new(start: Vector2<f64>) -> Self {
-        Self {
-            sum: start,
-            carry: Vector2::zeros(),
-        }
-    }
-
-    fn add(&mut self, x: Vector2<f64>) {
-        let y = x - self.carry;
-        let t = self.sum + y;
-        self.carry = (t - self.sum) - y;
-        self.sum = t;
-    }
-}
-
 /// The end of a body maneuver by RK4 of rigid-body rolling: the state is
 /// the orientation quaternion and the body origin `c`; at each stage the
 /// contact is found from `R` (inverse Gauss map), `ω = e_z × K_w ṗ(t)` and
@@ -102,7 +144,7 @@ pub fn integrate_body_rk4(
 }
 
 /// One RK4 step of rigid-body rolling of a body of revolution.
-pub(crate) mod body_step {
+mod body_step {
     use crate::config::Configuration;
     use crate::rolling::Segment;
     use crate::surface::Surface;
@@ -125,19 +167,19 @@ pub(crate) mod body_step {
         /// The state of a configuration (`position` = contact point).
         pub fn new(surface: &Surface, c: &Configuration) -> Self {
             let r = *c.orientation.to_rotation_matrix().matrix();
-            let (u, v, _) = surface.chart_of(&r);
+            let chart = surface.chart_of(&r);
             let p = Vector3::new(c.position.x, c.position.y, 0.0);
             Self {
                 q: *c.orientation.quaternion(),
-                c: p - r * surface.point(u, v),
+                c: p - r * surface.point(chart.u, chart.v),
             }
         }
 
         /// Back to a configuration: the contact point from the pose.
         pub fn configuration(&self, surface: &Surface) -> Configuration {
             let r = matrix(&self.q);
-            let (u, v, _) = surface.chart_of(&r);
-            let p = self.c + r * surface.point(u, v);
+            let chart = surface.chart_of(&r);
+            let p = self.c + r * surface.point(chart.u, chart.v);
             Configuration {
                 position: Vector2::new(p.x, p.y),
                 orientation: UnitQuaternion::new_normalize(self.q),
@@ -147,9 +189,9 @@ pub(crate) mod body_step {
 
     fn derivative(surface: &Surface, s: &State, pdot: Vector2<f64>) -> State {
         let r = matrix(&s.q);
-        let (u, v, psi) = surface.chart_of(&r);
-        let omega = surface.angular_velocity(v, psi, pdot);
-        let p = s.c + r * surface.point(u, v);
+        let chart = surface.chart_of(&r);
+        let omega = surface.angular_velocity(chart.v, chart.psi, pdot);
+        let p = s.c + r * surface.point(chart.u, chart.v);
         State {
             q: Quaternion::new(0.0, omega.x, omega.y, omega.z) * s.q * 0.5,
             c: omega.cross(&(s.c - p)),
@@ -187,16 +229,15 @@ mod tests {
 
     #[test]
     fn rk4_agrees_with_closed_form_on_an_arc() {
-        let m = Maneuver {
-            body: None,
-            radius: 0.8,
-            start: Configuration::identity(),
-            segments: vec![Segment {
+        let m = Maneuver::ball(
+            0.8,
+            Configuration::identity(),
+            vec![Segment {
                 duration: 2.0,
                 velocity: Vector2::new(0.3, -1.1),
                 turn_rate: 0.9,
             }],
-        };
+        );
         let exact = m.end();
         let rk = integrate_rk4(&m, DEFAULT_RK4_STEP);
         assert!(exact.position_distance(&rk) < 1e-11);
@@ -211,11 +252,10 @@ mod tests {
             position: Vector2::new(1e5, -3e5),
             ..Configuration::identity()
         };
-        let m = Maneuver {
-            body: None,
-            radius: 1.0,
+        let m = Maneuver::ball(
+            1.0,
             start,
-            segments: vec![
+            vec![
                 Segment {
                     duration: 1.0,
                     velocity: Vector2::new(300.0, 40.0),
@@ -227,7 +267,7 @@ mod tests {
                     turn_rate: 0.9,
                 },
             ],
-        };
+        );
         let (exact, rk) = (m.end(), integrate_rk4(&m, DEFAULT_RK4_STEP));
         assert!(
             exact.position_distance(&rk) < 1e-10,

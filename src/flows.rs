@@ -1,6 +1,6 @@
 //! The feedback-transformed (strictly triangular) sphere system, paper eq. 12,
 //! and the exact flows of its two vector fields, paper eqs. 13–14
-//! (MATH.md §4–5). Everything here is in units of the radius (`r = 1`):
+//! (docs/MATH.md §4–5). Everything here is in units of the radius (`r = 1`):
 //! the planner scales positions by `1/r` before and `r` after.
 //!
 //! A chart state is `q = (u, v, ψ, x, y)`:
@@ -10,9 +10,12 @@
 //! * `g₂ = (0, 1, 0, −sin ψ, −cos ψ)`: the contact runs along a meridian and
 //!   the centre along a straight line.
 //!
-//! Both flows are exact for every amplitude, across the poles too (C08, C10).
+//! Both flows are exact for every amplitude, across the poles too.
+//!
+//! [`Dynamics`] runs the same two fields for any surface of revolution
+//! (docs/MATH.md §6), with `(x, y)` the contact point in world units.
 
-use crate::rolling::{sinc, sinc_prime};
+use crate::numeric::{sinc, sinc_prime};
 use crate::surface::Surface;
 use nalgebra::Vector2;
 use std::sync::Arc;
@@ -26,6 +29,24 @@ pub(crate) const V: usize = 1;
 pub(crate) const PSI: usize = 2;
 pub(crate) const X: usize = 3;
 pub(crate) const Y: usize = 4;
+
+/// The `g₁` flow at constant latitude (docs/MATH.md §4 eq. 13 in sinc form,
+/// §6 "Flows"): `u` grows by `φ`, the heading by `τφ`, and the contact point
+/// runs along an arc of radius `ρ/|τ|` (straight for `τ = 0`), with
+/// `ρ = ρ(v)` and `τ = τ(v)` (the sphere: `ρ = cos v`, `τ = sin v`). The one
+/// formula of the ball's and the bodies' flows and of the body executor.
+pub(crate) fn arc(q: &State, phi: f64, rho: f64, tau: f64) -> State {
+    let sigma = 0.5 * tau * phi;
+    let chord = rho * phi * sinc(sigma);
+    let (sm, cm) = (q[PSI] + sigma).sin_cos();
+    [
+        q[U] + phi,
+        q[V],
+        q[PSI] + tau * phi,
+        q[X] + chord * cm,
+        q[Y] - chord * sm,
+    ]
+}
 
 /// The two control vector fields of the triangular form.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,16 +75,7 @@ impl Field {
         match self {
             Field::G1 => {
                 let (s, c) = q[V].sin_cos();
-                let sigma = 0.5 * phi * s;
-                let chord = c * phi * sinc(sigma);
-                let (sm, cm) = (q[PSI] + sigma).sin_cos();
-                [
-                    q[U] + phi,
-                    q[V],
-                    q[PSI] + phi * s,
-                    q[X] + chord * cm,
-                    q[Y] - chord * sm,
-                ]
+                arc(q, phi, c, s)
             }
             Field::G2 => {
                 let (sp, cp) = q[PSI].sin_cos();
@@ -74,7 +86,7 @@ impl Field {
 
     /// Flows `q` by `φ` and carries the Jacobian `jac = ∂q/∂(φ₁…φₙ)` along:
     /// `jac ← D_q Φ · jac`, then column `col` is set to `g(Φ(q))`
-    /// (MATH.md §5: `∂_φ Φ^g_φ(q) = g(Φ^g_φ(q))`). `D_q Φ` differs from the
+    /// (docs/MATH.md §5: `∂_φ Φ^g_φ(q) = g(Φ^g_φ(q))`). `D_q Φ` differs from the
     /// identity only in the ψ, x, y rows, so only those are updated.
     pub fn flow_with_jacobian<const N: usize>(
         self,
@@ -119,7 +131,7 @@ impl Field {
 
     /// The world-frame segment that executes this flow from chart state `q`
     /// with amplitude `δ = φ/T` over duration `T`, for radius `r`
-    /// (MATH.md §5, (C09)): returns the initial centre velocity and the turn
+    /// (docs/MATH.md §5): returns the initial centre velocity and the turn
     /// rate. `g₁` is an arc with `k = −δ sin v`, `g₂` a line.
     pub fn segment(self, q: &State, phi: f64, duration: f64, r: f64) -> (Vector2<f64>, f64) {
         let delta = phi / duration;
@@ -134,7 +146,7 @@ impl Field {
     }
 
     /// Centre path length of this flow from `q` with amplitude `φ`, in radii
-    /// (MATH.md §7b).
+    /// (docs/MATH.md §7b).
     pub fn length(self, q: &State, phi: f64) -> f64 {
         match self {
             Field::G1 => (q[V].cos() * phi).abs(),
@@ -154,7 +166,7 @@ impl Field {
 }
 
 /// `jac ← D_qΦ · jac` for a `g₁` flow: `D_qΦ` differs from the identity
-/// only in `∂ψ/∂v₀`, `∂(x, y)/∂ψ₀ = (Δy, −Δx)` and `∂(x, y)/∂v₀` (MATH.md §5).
+/// only in `∂ψ/∂v₀`, `∂(x, y)/∂ψ₀ = (Δy, −Δx)` and `∂(x, y)/∂v₀` (docs/MATH.md §5).
 fn carry_g1<const N: usize>(
     jac: &mut [[f64; N]; 5],
     dpsi_dv: f64,
@@ -192,7 +204,7 @@ fn carry_g2<const N: usize>(jac: &mut [[f64; N]; 5], len: f64, dl: f64, (sp, cp)
 
 /// Which triangular system a chart solve runs on: the unit sphere of paper
 /// eq. 12 (the planner scales positions by `1/r`), or a surface of
-/// revolution in world units (MATH.md §6). Both have the same chart
+/// revolution in world units (docs/MATH.md §6). Both have the same chart
 /// `(u, v, ψ, x, y)`, with `(x, y)` the contact point.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Dynamics {
@@ -225,7 +237,7 @@ impl Dynamics {
         }
     }
 
-    /// The exact flow (MATH.md §6, "Flows"): `g₁` at constant `v` in sinc
+    /// The exact flow (docs/MATH.md §6, "Flows"): `g₁` at constant `v` in sinc
     /// form, `g₂` a straight line as long as the meridian arc.
     pub fn flow(&self, field: Field, q: &State, phi: f64) -> State {
         match self {
@@ -233,17 +245,7 @@ impl Dynamics {
             Dynamics::Body(s) => match field {
                 Field::G1 => {
                     let m = s.meridian(q[V]);
-                    let tau = m.tau();
-                    let sigma = 0.5 * tau * phi;
-                    let chord = m.rho[0] * phi * sinc(sigma);
-                    let (sm, cm) = (q[PSI] + sigma).sin_cos();
-                    [
-                        q[U] + phi,
-                        q[V],
-                        q[PSI] + tau * phi,
-                        q[X] + chord * cm,
-                        q[Y] - chord * sm,
-                    ]
+                    arc(q, phi, m.rho[0], m.tau())
                 }
                 Field::G2 => {
                     let len = s.meridian_length(q[V], q[V] + phi);
@@ -419,7 +421,7 @@ mod tests {
     }
 
     fn bodies() -> Vec<Dynamics> {
-        use crate::surface::Shape;
+        use crate::shape::Shape;
         [
             Shape::Spheroid {
                 equatorial: 1.0,

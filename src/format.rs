@@ -6,9 +6,10 @@
 
 use crate::config::{validate_radius, Configuration, InputError};
 use crate::flows::Field;
-use crate::planner::{Plan, PlanOptions, PlanRequest, PlannerKind, Timing};
-use crate::rolling::{Maneuver, Segment};
-use crate::surface::Shape;
+use crate::planner::{ChartName, Plan, PlanOptions, PlanRequest, PlannerKind, Timing};
+use crate::rolling::{Maneuver, Roller, Segment};
+use crate::shape::{Shape, ShapeError};
+use crate::surface::shared_surface;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -29,7 +30,7 @@ pub enum FormatError {
     Input(#[from] InputError),
     /// The shape is invalid or cannot be planned for.
     #[error(transparent)]
-    Shape(#[from] crate::surface::ShapeError),
+    Shape(#[from] ShapeError),
     /// A field has a value outside what it may hold; `field` names it.
     #[error("{field}: {message}")]
     Field {
@@ -172,6 +173,19 @@ impl RequestDoc {
     }
 }
 
+/// What a segment of a planned maneuver is (informative; readers need only
+/// the motion).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SegmentKind {
+    /// A `g₁` flow: a circular arc (straight when its latitude is 0).
+    Arc,
+    /// A `g₂` flow: a straight line along a meridian of the body.
+    Line,
+    /// A straight transfer roll before the alternating part.
+    Transfer,
+}
+
 /// A segment as JSON. `kind` and `amplitude` are informative extras.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SegmentDoc {
@@ -181,10 +195,9 @@ pub struct SegmentDoc {
     pub velocity: [f64; 2],
     /// Turn rate of the velocity, rad per time unit, counter-clockwise.
     pub turn_rate: f64,
-    /// `"arc"` (a g₁ flow; straight when its latitude is 0), `"line"` (g₂)
-    /// or `"transfer"` (straight transfer roll).
+    /// What the segment is.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kind: Option<String>,
+    pub kind: Option<SegmentKind>,
     /// Flow amplitude `φᵢ / Tᵢ` (rad per time unit).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<f64>,
@@ -202,8 +215,8 @@ pub struct EndErrorDoc {
 /// Which chart the solve ran in.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartDoc {
-    /// How it was chosen (`canonical`, `equator`, `adapted`, `axis`, `none`).
-    pub name: String,
+    /// How it was chosen.
+    pub name: ChartName,
     /// Body direction of its north pole.
     pub pole: [f64; 3],
 }
@@ -228,7 +241,7 @@ pub struct ManeuverDoc {
     pub segments: Vec<SegmentDoc>,
     /// Planner that made it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub planner: Option<String>,
+    pub planner: Option<PlannerKind>,
     /// Chart of the alternating solve.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chart: Option<ChartDoc>,
@@ -267,12 +280,12 @@ impl ManeuverDoc {
             .enumerate()
             .map(|(i, s)| {
                 let (kind, amplitude) = if i < first_alternating {
-                    ("transfer", s.length() / m.radius / s.duration)
+                    (SegmentKind::Transfer, s.length() / m.radius() / s.duration)
                 } else {
                     let j = i - first_alternating;
                     let kind = match Field::alternating(plan.first_field, j) {
-                        Field::G1 => "arc",
-                        Field::G2 => "line",
+                        Field::G1 => SegmentKind::Arc,
+                        Field::G2 => SegmentKind::Line,
                     };
                     (kind, plan.amplitudes[j] / s.duration)
                 };
@@ -280,21 +293,21 @@ impl ManeuverDoc {
                     duration: s.duration,
                     velocity: [s.velocity.x, s.velocity.y],
                     turn_rate: s.turn_rate,
-                    kind: Some(kind.into()),
+                    kind: Some(kind),
                     amplitude: Some(amplitude),
                 }
             })
             .collect();
         Self {
             format: MANEUVER_FORMAT.into(),
-            radius: m.radius,
-            shape: m.body.as_ref().map(|b| b.shape.clone()),
+            radius: m.radius(),
+            shape: m.roller.surface().map(|b| b.shape.clone()),
             start: (&m.start).into(),
             goal: Some((&plan.goal).into()),
             segments,
-            planner: Some(plan.planner.into()),
+            planner: Some(plan.planner),
             chart: Some(ChartDoc {
-                name: plan.chart.name.into(),
+                name: plan.chart.name,
                 pole: plan.chart.pole.into(),
             }),
             iterations: Some(plan.iterations as u64),
@@ -383,9 +396,9 @@ impl ManeuverInput {
                 format!("expected {MANEUVER_FORMAT:?}, got {:?}", self.format),
             ));
         }
-        let mut radius = validate_radius(self.radius)?;
-        let body = match &self.shape {
-            None => None,
+        let radius = validate_radius(self.radius)?;
+        let roller = match &self.shape {
+            None => Roller::Ball(radius),
             Some(Shape::Sphere { radius: r }) => {
                 if *r != radius {
                     return Err(field(
@@ -393,13 +406,9 @@ impl ManeuverInput {
                         format!("{radius} disagrees with shape.radius {r}"),
                     ));
                 }
-                None
+                Roller::Ball(radius)
             }
-            Some(shape) => {
-                let s = crate::planner::shared_surface(shape)?;
-                radius = s.size;
-                Some(s)
-            }
+            Some(shape) => Roller::Body(shared_surface(shape)?),
         };
         let start = self.start.to_configuration("start")?;
         if let Some(goal) = &self.goal {
@@ -431,8 +440,7 @@ impl ManeuverInput {
             })
             .collect::<Result<_, _>>()?;
         Ok(Maneuver {
-            body,
-            radius,
+            roller,
             start,
             segments,
         })
@@ -442,6 +450,7 @@ impl ManeuverInput {
 /// The field names a serde struct declares, read from its `Deserialize`
 /// impl (which passes them to `deserialize_struct`), so that callers that
 /// check keys themselves cannot drift from the struct.
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
 pub fn struct_fields<'de, T: Deserialize<'de>>() -> &'static [&'static str] {
     struct Probe(Option<&'static [&'static str]>);
     #[derive(Debug)]

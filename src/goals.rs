@@ -1,7 +1,7 @@
 //! Seeded goal sets for benchmarks and tests.
 
 use crate::config::Configuration;
-use crate::planner::SplitMix64;
+use crate::numeric::SplitMix64;
 use nalgebra::{Quaternion, UnitQuaternion, Vector2};
 use std::f64::consts::TAU;
 

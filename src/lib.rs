@@ -4,13 +4,16 @@
 //! spinning about the vertical, between two flat plates: moving the upper plate
 //! moves the ball, and the planner finds plate motions that bring the ball from
 //! a start to a goal **position and orientation** (R² × SO(3), two inputs).
+//! Convex bodies of revolution (spheroids, eggs, user profiles) roll and plan
+//! the same way.
 //!
 //! The method is Bicchi, Prattichizzo & Sastry, *Planning Motions of Rolling
 //! Surfaces* (1995): a state feedback puts the rolling kinematics in strictly
 //! triangular form, whose two vector fields have closed-form flows (an arc and
-//! a straight line of the ball centre); 2k+1 alternating constant-input
+//! a straight line of the contact point); 2k+1 alternating constant-input
 //! segments solve five boundary equations. Formulas and conventions are those
-//! of `MATH.md` (corrected where the paper has typos).
+//! of `docs/MATH.md` (corrected where the paper has typos); the layers of the
+//! crate are in `docs/ARCHITECTURE.md`.
 //!
 //! ```
 //! use plateball::{plan, Configuration, PlanRequest};
@@ -27,48 +30,56 @@
 //! assert!(end.position_distance(&goal) < 1e-9);
 //! assert!(end.rotation_distance(&goal) < 1e-9);
 //! ```
+#![deny(missing_docs)]
 
-mod body;
-mod chart;
-mod check;
+// Layers, bottom up (docs/ARCHITECTURE.md); a module imports only from
+// layers below its own.
+mod chart; // 1: configurations, charts, shapes
+mod check; // 5: independent check, analysis, planners
 mod config;
-mod flows;
-mod format;
+mod flows; // 3: the triangular system and its flows
+mod format; // 6: interchange formats
 mod goals;
 mod jet;
+mod lie;
+mod numeric; // 0: shared numerics
 mod planner;
-mod rolling;
-mod surface;
+mod rolling; // 4: the world-frame executor
+mod shape;
+mod surface; // 2: surfaces of revolution
 #[cfg(target_arch = "wasm32")]
-mod wasm;
+mod wasm; // 7: the WebAssembly boundary (the CLI is src/bin)
 
-pub use body::BodyPose;
 pub use chart::{axis_charts, contact_of, pair_chart, Chart, ChartPoint};
-pub use check::{integrate_body_rk4, integrate_rk4, DEFAULT_RK4_STEP};
+pub use check::{
+    check, integrate_body_rk4, integrate_rk4, CheckReport, BALL_CHECK_TOLERANCE,
+    BODY_CHECK_TOLERANCE, DEFAULT_BODY_RK4_STEP, DEFAULT_RK4_STEP,
+};
 pub use config::{
     unit_quaternion, validate_radius, Configuration, InputError, MAX_RADIUS, MIN_RADIUS,
     QUATERNION_NORM_TOLERANCE,
 };
 pub use flows::{Field, State};
 pub use format::{
-    struct_fields, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, ManeuverInput,
-    RequestDoc, SegmentDoc, SegmentMotion, MANEUVER_FORMAT,
+    ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, ManeuverInput, RequestDoc,
+    SegmentDoc, SegmentKind, SegmentMotion, MANEUVER_FORMAT,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
-pub use jet::Real;
+pub use jet::{Jet, Real};
+pub use lie::{
+    analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
+    triangular_fields, Analysis, Fields, JetField, LieError, LieOptions, Singular,
+    DEFAULT_MAX_DEPTH, DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE,
+    TIP_OFFSET,
+};
 pub use planner::{
-    plan, plan_on_surface, shared_surface, ChartKind, Plan, PlanError, PlanOptions, PlanRequest,
+    plan, plan_on_surface, ChartKind, ChartName, Plan, PlanError, PlanOptions, PlanRequest,
     PlannerKind, Timing, DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE,
     MAX_POSITION_RADII, MIN_ITERATIONS, MIN_TOLERANCE,
 };
-pub use rolling::{sinc, sinc_prime, Maneuver, RollingState, Segment};
-pub use surface::{
-    Meridian, Shape, ShapeDoc, ShapeError, Surface, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
+pub use rolling::{Maneuver, Roller, RollingState, Segment};
+pub use shape::{
+    Shape, ShapeDoc, ShapeError, ShapeKind, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
     MIN_RELATIVE_CURVATURE,
 };
-mod lie;
-pub use lie::{
-    analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
-    triangular_fields, Analysis, Jet, JetField, LieError, LieOptions, Singular, DEFAULT_MAX_DEPTH,
-    DEFAULT_RANK_TOLERANCE, LATERAL_TOLERANCE, MAX_DEPTH, POLE_TOLERANCE, TIP_OFFSET,
-};
+pub use surface::{analysable_surface, shared_surface, BodyPose, Meridian, Surface};

@@ -4,12 +4,14 @@
 //! `Error` carrying the core's message. Nothing here can panic on input:
 //! all fallible steps return `Result`.
 
+use crate::chart::ChartPoint;
 use crate::config::unit_quaternion;
 use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, ManeuverInput, RequestDoc};
 use crate::lie::{analyse, LieOptions};
 use crate::planner::plan as plan_core;
 use crate::rolling::Maneuver;
-use crate::surface::{Shape, Surface};
+use crate::shape::Shape;
+use crate::surface::Surface;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
@@ -273,6 +275,12 @@ pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
                 &js_sys::Float64Array::from(height.as_slice()).into(),
             )
         })
+        .and_then(|_| {
+            set(
+                "plate",
+                &js_sys::Float64Array::from(plate.as_slice()).into(),
+            )
+        })
         .map_err(|_| JsError::new("trace: could not build the result object"))?;
     Ok(out.into())
 }
@@ -322,16 +330,8 @@ pub fn shape_info(shape: JsValue) -> Result<JsValue, JsError> {
         rho.push(r.max(0.0));
         h.push(z);
     }
-    let kind = match shape {
-        Shape::Sphere { .. } => "sphere",
-        Shape::Spheroid { .. } => "spheroid",
-        Shape::Egg { .. } => "egg",
-        Shape::Cylinder { .. } => "cylinder",
-        Shape::Cone { .. } => "cone",
-        Shape::Profile { .. } => "profile",
-    };
     let info = ShapeInfo {
-        kind,
+        kind: shape.kind().name(),
         size: surface.size,
         closed: surface.is_closed(),
         plannable: plannable.is_none(),
@@ -357,7 +357,7 @@ struct PoseDoc {
     centre: [f64; 3],
     contact: [f64; 3],
     top_world: [f64; 3],
-    chart: [f64; 3],
+    chart: ChartPoint,
 }
 
 /// Where a closed body is at `configuration` (`position` = the contact

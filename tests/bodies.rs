@@ -37,7 +37,7 @@ fn rk4_step(shape: &Shape) -> f64 {
 fn plan_and_check(shape: &Shape, start: Configuration, goal: Configuration) -> Plan {
     let req = PlanRequest::for_shape(start, goal, shape.clone());
     let p = plan(&req).unwrap_or_else(|e| panic!("{shape:?}: {e}"));
-    let size = p.maneuver.radius;
+    let size = p.maneuver.radius();
     let end = p.maneuver.end();
     assert!(end.position_distance(&goal) / size <= 1e-9);
     assert!(end.rotation_distance(&goal) <= 1e-9);
@@ -64,7 +64,7 @@ fn lying(shape: &Shape, x: f64, y: f64, spin: f64) -> Configuration {
     let s = Surface::new(shape).unwrap();
     Configuration {
         position: Vector2::new(x, y),
-        orientation: s.quaternion_of(spin, 0.2, 0.4),
+        orientation: s.quaternion_of(&plateball::ChartPoint::new(spin, 0.2, 0.4)),
     }
 }
 
@@ -165,7 +165,7 @@ fn sphere_through_the_general_planner_agrees_with_its_fast_path() {
         }
         // The general plan, executed as plain ball segments, ends there too.
         let ball = plateball::Maneuver {
-            body: None,
+            roller: plateball::Roller::Ball(r),
             ..general.maneuver.clone()
         };
         let end = ball.end();
@@ -257,7 +257,7 @@ fn length_timing_gives_unit_contact_speed() {
     let p = plan(&req).unwrap();
     for s in &p.maneuver.segments {
         // One body size per time unit.
-        let speed = s.velocity.norm() / p.maneuver.radius;
+        let speed = s.velocity.norm() / p.maneuver.radius();
         assert!((speed - 1.0).abs() < 1e-9 || s.duration <= 1e-12, "{speed}");
     }
 }

@@ -8,7 +8,8 @@ use common::{egg, oblate, prolate};
 use nalgebra::{Matrix5, UnitQuaternion, Vector3};
 use plateball::{
     analyse, analyse_at, contact_state, generic_state, growth_vector, montana_fields,
-    triangular_fields, Analysis, JetField, LieError, LieOptions, Shape, Surface, MAX_DEPTH,
+    triangular_fields, Analysis, ChartPoint, Fields, JetField, LieError, LieOptions, Shape,
+    Surface, MAX_DEPTH,
 };
 use std::f64::consts::FRAC_PI_2;
 #[cfg(target_arch = "wasm32")]
@@ -66,7 +67,7 @@ fn sphere_is_2_3_5_everywhere_including_its_poles() {
     let a = analyse(&sphere(), None, &options()).unwrap();
     assert_eq!(a.growth_vector, vec![2, 3, 5]);
     assert!(a.controllable && a.reason.is_none(), "{a:?}");
-    assert_eq!(a.fields, "montana");
+    assert_eq!(a.fields, Fields::Montana);
     for q in orientations() {
         let a = analyse(&sphere(), Some(&q), &options()).unwrap();
         assert_eq!(a.growth_vector, vec![2, 3, 5], "{q:?}");
@@ -84,9 +85,9 @@ fn sphere_is_2_3_5_everywhere_including_its_poles() {
     // Near the pole too (there the rotated chart is used, silently).
     let s = Surface::analysable(&sphere()).unwrap();
     for v in [FRAC_PI_2 - 1e-3, -FRAC_PI_2 + 1e-8, 1.2] {
-        let a = analyse_at(&s, [0.3, v, -0.7], &options()).unwrap();
+        let a = analyse_at(&s, ChartPoint::new(0.3, v, -0.7), &options()).unwrap();
         assert_eq!(a.growth_vector, vec![2, 3, 5], "v = {v}");
-        assert_eq!(a.state, [0.3, v, -0.7]);
+        assert_eq!(a.state, ChartPoint::new(0.3, v, -0.7));
     }
 }
 
@@ -101,18 +102,21 @@ fn convex_bodies_are_2_3_5_at_several_states() {
             let a = analyse(&shape, Some(&q), &options()).unwrap();
             assert_eq!(a.growth_vector, vec![2, 3, 5], "{shape:?} {q:?}");
             assert!(a.controllable);
-            assert_eq!(a.fields, "montana");
+            assert_eq!(a.fields, Fields::Montana);
             assert!(!a.singular.pole && !a.singular.curvature_zero);
             assert_eq!(a.singular_values.len(), 3);
             assert!(a.singular_values[2].len() == 5 && a.singular_values[2][4] > 1e-3);
             // The state is the contact of q: the chart maps back to q.
-            let [u, v, psi] = a.state;
+            let ChartPoint { u, v, psi } = a.state;
             let r = q.to_rotation_matrix().into_inner();
-            assert!((s.rotation_of(u, v, psi) - r).norm() < 1e-10, "{shape:?}");
+            assert!(
+                (s.rotation_of(&ChartPoint::new(u, v, psi)) - r).norm() < 1e-10,
+                "{shape:?}"
+            );
         }
         for v in [-1.2, -0.3, 0.0, 0.8, 1.4] {
             for psi in [-2.0, 0.4] {
-                let a = analyse_at(&s, [0.1, v, psi], &options()).unwrap();
+                let a = analyse_at(&s, ChartPoint::new(0.1, v, psi), &options()).unwrap();
                 assert_eq!(a.growth_vector, vec![2, 3, 5], "{shape:?} v = {v}");
             }
         }
@@ -135,7 +139,7 @@ fn cylinder_and_cone_are_2_2_and_not_controllable() {
         let a = analyse(shape, None, &options()).unwrap();
         assert_eq!(a.growth_vector, vec![2, 2], "{shape:?}");
         assert!(!a.controllable);
-        assert_eq!(a.fields, "triangular");
+        assert_eq!(a.fields, Fields::Triangular);
         assert!(a.singular.curvature_zero);
         let reason = a.reason.as_deref().unwrap();
         for word in [
@@ -169,7 +173,7 @@ fn cylinder_and_cone_are_2_2_and_not_controllable() {
                 * UnitQuaternion::from_scaled_axis(Vector3::z() * roll);
             let a = analyse(&shapes[0], Some(&q), &options()).unwrap();
             assert_eq!(a.growth_vector, vec![2, 2]);
-            assert_eq!(a.state[1], 0.0, "mid-patch v");
+            assert_eq!(a.state.v, 0.0, "mid-patch v");
         }
     }
     // Upright: on an end cap.
@@ -184,7 +188,7 @@ fn cylinder_and_cone_are_2_2_and_not_controllable() {
         let q = UnitQuaternion::rotation_between(&n, &-Vector3::z()).unwrap();
         let a = analyse(&shapes[1], Some(&q), &options()).unwrap();
         assert_eq!(a.growth_vector, vec![2, 2]);
-        assert!((a.state[0] - u).abs() < 1e-12 && a.state[1] == 0.5);
+        assert!((a.state.u - u).abs() < 1e-12 && a.state.v == 0.5);
     }
     let on = |q: UnitQuaternion<f64>| analyse(&shapes[1], Some(&q), &options()).unwrap_err();
     assert!(on(UnitQuaternion::identity()).to_string().contains("base"));
@@ -373,8 +377,8 @@ fn an_inflection_of_a_non_convex_profile_drops_the_rank_at_gamma_1() {
     let roots = inflections(&s);
     assert_eq!(roots.len(), 6, "{roots:?}");
     for v in roots {
-        let a = analyse_at(&s, [0.2, v, 0.5], &options()).unwrap();
-        assert_eq!(a.fields, "triangular");
+        let a = analyse_at(&s, ChartPoint::new(0.2, v, 0.5), &options()).unwrap();
+        assert_eq!(a.fields, Fields::Triangular);
         assert!(
             a.singular.curvature_zero && a.singular.kappa.abs() < 1e-12,
             "{a:?}"
@@ -391,16 +395,16 @@ fn an_inflection_of_a_non_convex_profile_drops_the_rank_at_gamma_1() {
             max_depth: 2,
             ..options()
         };
-        let a = analyse_at(&s, [0.2, v, 0.5], &shallow).unwrap();
+        let a = analyse_at(&s, ChartPoint::new(0.2, v, 0.5), &shallow).unwrap();
         assert_eq!(a.growth_vector, vec![2, 2, 3]);
         assert!(!a.controllable && a.reason.unwrap().contains("span only 3"));
     }
     // In the dent (κ < 0) K is invertible: Montana's fields, [2, 3, 5].
-    let a = analyse_at(&s, [0.2, 0.0, 0.5], &options()).unwrap();
+    let a = analyse_at(&s, ChartPoint::new(0.2, 0.0, 0.5), &options()).unwrap();
     assert!(a.singular.kappa < 0.0);
     assert_eq!(
         (a.fields, a.growth_vector.as_slice()),
-        ("montana", &[2, 3, 5][..])
+        (Fields::Montana, &[2, 3, 5][..])
     );
 }
 
@@ -414,7 +418,7 @@ fn a_non_convex_profile_rests_on_its_supporting_point() {
     for el in [-0.5f64, -0.1, 0.0, 0.05, 0.3, 0.9] {
         let n = Vector3::new(el.cos(), 0.0, el.sin());
         let q = UnitQuaternion::rotation_between(&n, &-Vector3::z()).unwrap();
-        let [_, v, _] = contact_state(&s, &q).unwrap();
+        let v = contact_state(&s, &q).unwrap().v;
         let best = (0..=20000)
             .map(|i| -FRAC_PI_2 + std::f64::consts::PI * i as f64 / 20000.0)
             .map(|w| support(w, el.cos(), el.sin()))
@@ -427,7 +431,7 @@ fn a_non_convex_profile_rests_on_its_supporting_point() {
 #[test]
 fn bad_input_is_an_error_not_a_panic() {
     let s = Surface::analysable(&sphere()).unwrap();
-    let bad = |o: LieOptions| analyse_at(&s, [0.0, 0.3, 0.0], &o).unwrap_err();
+    let bad = |o: LieOptions| analyse_at(&s, ChartPoint::new(0.0, 0.3, 0.0), &o).unwrap_err();
     assert_eq!(
         bad(LieOptions {
             tolerance: f64::NAN,
@@ -442,14 +446,14 @@ fn bad_input_is_an_error_not_a_panic() {
         });
         assert_eq!(e, LieError::Depth(d));
     }
-    assert!(analyse_at(&s, [f64::NAN, 0.3, 0.0], &options()).is_err());
+    assert!(analyse_at(&s, ChartPoint::new(f64::NAN, 0.3, 0.0), &options()).is_err());
     let cyl = Surface::analysable(&Shape::Cylinder {
         radius: 1.0,
         height: 1.0,
     })
     .unwrap();
     assert!(matches!(
-        analyse_at(&cyl, [0.0, 1.5, 0.0], &options()),
+        analyse_at(&cyl, ChartPoint::new(0.0, 1.5, 0.0), &options()),
         Err(LieError::State("cylinder"))
     ));
     // A spheroid resting on its tip: a chart singularity, reported as such,

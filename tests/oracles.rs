@@ -1,7 +1,9 @@
 //! The test oracles of MATH.md §7, checked on the world-frame executor.
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
-use plateball::{integrate_rk4, Chart, ChartPoint, Configuration, Field, Maneuver, Segment};
+use plateball::{
+    integrate_rk4, Chart, ChartPoint, Configuration, Field, Maneuver, Roller, Segment,
+};
 use std::f64::consts::{PI, TAU};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -23,8 +25,7 @@ fn chart_maneuver(chart: &Chart, first: Field, phis: &[f64], r: f64) -> Maneuver
         q = field.flow(&q, phi);
     }
     Maneuver {
-        body: None,
-        radius: r,
+        roller: Roller::Ball(r),
         start,
         segments,
     }
@@ -71,8 +72,7 @@ fn circle_of_radius_sqrt3_returns_the_identity() {
         let duration = TAU / omega;
         // Start on the circle at angle 0 (centre at O + a e_x): v = aΩ e_y.
         let m = Maneuver {
-            body: None,
-            radius: r,
+            roller: Roller::Ball(r),
             start: Configuration::identity(),
             segments: vec![Segment {
                 duration,
@@ -108,8 +108,7 @@ fn chart_point_equivalence_survives_execution() {
     let q = [p.u, p.v, p.psi, 0.0, 0.0];
     let (velocity, turn_rate) = Field::G2.segment(&q, 1.0, 1.0, 1.0);
     let m = Maneuver {
-        body: None,
-        radius: 1.0,
+        roller: Roller::Ball(1.0),
         start,
         segments: vec![Segment {
             duration: 1.0,

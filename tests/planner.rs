@@ -205,7 +205,7 @@ fn small_goals_get_small_plans() {
 fn pure_translation_is_solved_by_the_reduced_plan() {
     for x in [1e-3, 0.5, 2.0, 4.0] {
         let p = plan_and_verify(&from_identity(config(x, 0.0, Vector3::zeros(), 0.0), 1.0));
-        assert_eq!(p.chart.name, "canonical");
+        assert_eq!(p.chart.name, plateball::ChartName::Canonical);
         assert_eq!(p.alternating_segments, 7);
     }
 }

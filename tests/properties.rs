@@ -6,7 +6,7 @@ mod common;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{
     integrate_rk4, plan, Chart, ChartPoint, Configuration, Field, Maneuver, PlanRequest,
-    RequestDoc, Segment,
+    RequestDoc, Roller, Segment,
 };
 use proptest::prelude::*;
 
@@ -29,7 +29,7 @@ proptest! {
             position: Vector2::new(0.5, -0.2),
             orientation: UnitQuaternion::from_scaled_axis(Vector3::new(ax, 0.3, -0.5).normalize() * ang),
         };
-        let m = Maneuver { body: None, radius: r, start, segments: vec![Segment { duration: t, velocity: Vector2::new(vx, vy), turn_rate: k }] };
+        let m = Maneuver { roller: Roller::Ball(r), start, segments: vec![Segment { duration: t, velocity: Vector2::new(vx, vy), turn_rate: k }] };
         let (a, b) = (m.end(), integrate_rk4(&m, 1e-3));
         prop_assert!(a.position_distance(&b) < 1e-10 * r.max(1.0));
         prop_assert!(a.rotation_distance(&b) < 1e-10);
@@ -45,8 +45,7 @@ proptest! {
         let field = if line { Field::G2 } else { Field::G1 };
         let (velocity, turn_rate) = field.segment(&q, phi, 2.0, 1.0);
         let m = Maneuver {
-            body: None,
-            radius: 1.0,
+            roller: Roller::Ball(1.0),
             start: Configuration { position: Vector2::zeros(), orientation: chart.quaternion(&p) },
             segments: vec![Segment { duration: 2.0, velocity, turn_rate }],
         };

@@ -2,20 +2,15 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    analyse, bench_goals, body_bench_pairs, integrate_body_rk4, integrate_rk4, plan,
-    shared_surface, unit_quaternion, Configuration, LieOptions, ManeuverDoc, ManeuverInput,
-    PlanRequest, RequestDoc, Shape, DEFAULT_RK4_STEP, DEFAULT_TOLERANCE,
+    analyse, bench_goals, body_bench_pairs, check, plan, shared_surface, unit_quaternion,
+    Configuration, LieOptions, ManeuverDoc, ManeuverInput, PlanRequest, RequestDoc, Shape,
+    DEFAULT_TOLERANCE,
 };
 use serde::Serialize;
 use serde_json::{json, Value};
 use std::io::{self, BufWriter, Read, Write};
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// RK4 step (rad of rotation) of `check` on a body.
-const DEFAULT_BODY_RK4_STEP: f64 = 1e-3;
-/// End error (body sizes, rad) `check` accepts for a body.
-const BODY_CHECK_TOLERANCE: f64 = 1e-8;
 
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
@@ -174,33 +169,16 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
             .ok_or("goal: missing; check needs the maneuver's goal")?
             .to_configuration("goal")
             .map_err(|e| e.to_string())?;
-        // A body is checked by RK4 of rigid-body rolling, to 1e-8 (issue 4's
-        // standard; the step limits it), the ball by RK4 of its quaternion
-        // ODE to the planner's 1e-9.
-        let (end, tolerance) = match &maneuver.body {
-            None => (
-                integrate_rk4(&maneuver, DEFAULT_RK4_STEP),
-                DEFAULT_TOLERANCE,
-            ),
-            Some(body) => {
-                let step = match body.shape {
-                    // Spline knots are kinks of the curvature: RK4 needs a finer step.
-                    Shape::Profile { .. } => DEFAULT_BODY_RK4_STEP / 16.0,
-                    _ => DEFAULT_BODY_RK4_STEP,
-                };
-                let end = integrate_body_rk4(body, &maneuver.start, &maneuver.segments, step);
-                (end, BODY_CHECK_TOLERANCE)
-            }
-        };
-        let position_error = (end.position - goal.position).norm() / maneuver.radius;
-        let rotation_error = end.rotation_distance(&goal);
-        let ok = position_error <= tolerance && rotation_error <= tolerance;
+        let report = check(&maneuver, &goal);
         let line = CheckLine {
             id: record_id(text),
-            position_error,
-            rotation_error,
+            position_error: report.position_error,
+            rotation_error: report.rotation_error,
         };
-        Ok((serde_json::to_string(&line).map_err(|e| e.to_string())?, ok))
+        Ok((
+            serde_json::to_string(&line).map_err(|e| e.to_string())?,
+            report.passed(),
+        ))
     })
 }
 

@@ -1,5 +1,5 @@
 //! The alternating planner for any surface of revolution rolling on the
-//! plane (paper §5, Propositions 1–2; MATH.md §6). It is shape-agnostic:
+//! plane (paper §5, Propositions 1–2; docs/MATH.md §6). It is shape-agnostic:
 //! only [`Dynamics::Body`] knows the surface, and the sphere runs through it
 //! too (tests compare it with the sphere's faster canonical path).
 //!
@@ -22,13 +22,15 @@
 //! Every candidate is executed in the world frame and accepted only if it
 //! reaches the goal within tolerance.
 
-use super::alternating::{sort_by_score, SplitMix64};
-use super::lm::{wrap, Problem};
-use super::{ChartKind, Plan, PlanError, PlanRequest, Timing};
-use crate::body::rotation;
+use super::assemble::{self, Assembly, Pieces};
+use super::lm::Problem;
+use super::options::{PlanError, PlanRequest};
+use super::plan::{ChartKind, ChartName, Plan};
+use crate::chart::ChartPoint;
 use crate::config::Configuration;
 use crate::flows::{Dynamics, Field, State, PSI, U, V, X, Y};
-use crate::rolling::{Maneuver, Segment};
+use crate::numeric::{sort_by_score, wrap, SplitMix64};
+use crate::rolling::Roller;
 use crate::surface::Surface;
 use nalgebra::{Matrix5, Vector3, Vector5};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -44,9 +46,20 @@ const ESCAPE_LATITUDE: f64 = 0.95;
 const FAR: f64 = 5.0;
 /// `|τ|` below which the heading turn is made at another latitude.
 const MIN_TURN_TAU: f64 = 0.45;
-/// One way to try a plan: `(tumble, tumble side, segments, continuation,
-/// kick)`.
-type Attempt = (bool, usize, usize, bool, Option<(f64, f64)>);
+/// One way to try a plan; attempts run cheapest first.
+#[derive(Debug, Clone, Copy)]
+struct Attempt {
+    /// Reach a far goal by the transfer tumble first.
+    tumble: bool,
+    /// Which of the tumble's crossings of the goal latitude (0, 1, 2).
+    side: usize,
+    /// Alternating segments of the local solve.
+    segments: usize,
+    /// Solve by continuation from the seeds rather than directly.
+    continuation: bool,
+    /// A last-resort kick `(arc amplitude, latitude to roll to)` first.
+    kick: Option<(f64, f64)>,
+}
 
 /// Last-resort kicks `(arc amplitude, latitude to roll to)` before a local
 /// solve, for the rare near goals every other attempt misses.
@@ -95,7 +108,7 @@ fn standard(q: &State) -> State {
 }
 
 fn chart_state(s: &Surface, c: &Configuration) -> State {
-    let (u, v, psi) = s.chart_of(&rotation(&c.orientation));
+    let ChartPoint { u, v, psi } = s.chart_of(c.orientation.to_rotation_matrix().matrix());
     [u, v, psi, c.position.x, c.position.y]
 }
 
@@ -103,17 +116,10 @@ fn near_tip(s: &Surface, v: f64) -> bool {
     s.meridian(v).rho[0].abs() < TIP_RHO * s.size
 }
 
-/// The stages for one choice of transfer (`tumble_side` picks which of the
-/// two nearest goal-latitude crossings the tumble stops at).
-fn stages(
-    s: &Surface,
-    d: &Dynamics,
-    q_start: &State,
-    q_goal: &State,
-    far: bool,
-    side: usize,
-    kick: Option<(f64, f64)>,
-) -> Stages {
+/// The stages of one attempt (`a.side` picks which of the nearest
+/// goal-latitude crossings the tumble stops at).
+fn stages(s: &Surface, d: &Dynamics, q_start: &State, q_goal: &State, a: &Attempt) -> Stages {
+    let (far, side) = (a.tumble, a.side);
     let mut prefix = vec![];
     let mut q = *q_start;
     let mut target = *q_goal;
@@ -130,11 +136,11 @@ fn stages(
             -ESCAPE_LATITUDE
         }
     };
-    if let Some((a, latitude)) = kick {
+    if let Some((arc, latitude)) = a.kick {
         // Last resort: a small arc, then a line to another latitude, so that
         // the local solve starts from a different state.
-        prefix.push((Field::G1, a));
-        q = d.flow(Field::G1, &q, a);
+        prefix.push((Field::G1, arc));
+        q = d.flow(Field::G1, &q, arc);
         prefix.push((Field::G2, latitude - q[V]));
         q = d.flow(Field::G2, &q, latitude - q[V]);
     }
@@ -152,9 +158,9 @@ fn stages(
         // g₂ moves along −(sin ψ, cos ψ)·sign(φ): aim the line, either way.
         let want = (-dx).atan2(-dy);
         let turn = wrap(2.0 * (want - q[PSI])) / 2.0;
-        let a = turn / tau;
-        prefix.push((Field::G1, a));
-        q = d.flow(Field::G1, &q, a);
+        let amplitude = turn / tau;
+        prefix.push((Field::G1, amplitude));
+        q = d.flow(Field::G1, &q, amplitude);
         let dir = (-q[PSI].sin(), -q[PSI].cos());
         let along = (target[X] - q[X]) * dir.0 + (target[Y] - q[Y]) * dir.1;
         // Stop where the contact is back at the goal's latitude: the
@@ -202,7 +208,10 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
     let size = s.size;
     let (start, goal) = (&request.start, &request.goal);
     if start.position_distance(goal) / size < 1e-14 && start.rotation_distance(goal) < 1e-14 {
-        return Ok(finish(request, &surface, &[], 0).expect("empty plan"));
+        // Accepted like any plan: the goal is the start to 1e-14.
+        if let Some(p) = finish(request, &surface, &[], 0) {
+            return Ok(p);
+        }
     }
     // Relative to the start's contact point: positions far from the origin
     // keep their digits for the solve (segments do not depend on x, y).
@@ -223,25 +232,31 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
         Some(n) => vec![n],
         None => vec![7, 9],
     };
-    // (tumble, side, segments, continuation, kick)
+    let attempt = |tumble, side, segments, continuation, kick| Attempt {
+        tumble,
+        side,
+        segments,
+        continuation,
+        kick,
+    };
     let mut attempts: Vec<Attempt> = vec![];
     for continuation in [false, true] {
         for &n in &counts {
             if !far {
-                attempts.push((false, 0, n, continuation, None));
+                attempts.push(attempt(false, 0, n, continuation, None));
             }
             for side in 0..3 {
-                attempts.push((true, side, n, continuation, None));
+                attempts.push(attempt(true, side, n, continuation, None));
             }
         }
     }
     for kick in KICKS {
         for &n in &counts {
-            attempts.push((far, 0, n, false, Some(kick)));
+            attempts.push(attempt(far, 0, n, false, Some(kick)));
         }
     }
-    for (tumble, side, n, continuation, kick) in attempts {
-        let st = stages(s, &d, &q_start, &q_goal, tumble, side, kick);
+    for a in attempts {
+        let st = stages(s, &d, &q_start, &q_goal, &a);
         // The local sequence must alternate with the stages around it.
         let firsts: &[Field] = match (st.prefix.last(), st.suffix) {
             (Some(_), _) | (None, Some(_)) => &[Field::G1],
@@ -249,7 +264,7 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
         };
         for &first in firsts {
             let problem = local_problem(&d, &st, first, request, size);
-            let solved = solve(&problem, n, request, size, continuation);
+            let solved = solve(&problem, a.segments, request, size, a.continuation);
             let Some((phi, its)) = solved else {
                 continue;
             };
@@ -281,7 +296,7 @@ pub(super) fn plan(request: &PlanRequest, surface: Arc<Surface>) -> Result<Plan,
             break;
         }
     }
-    best.ok_or_else(|| super::alternating::exhausted(request))
+    best.ok_or_else(|| assemble::exhausted(request))
 }
 
 fn local_problem(
@@ -526,67 +541,27 @@ fn continuation(p: &Problem, seed: &[f64], max_iterations: usize) -> (Option<Vec
 }
 
 /// Executes an alternating sequence from the request's start and accepts it
-/// only if it reaches the goal (world frame, chart-free test).
+/// only if it reaches the goal (world frame, closed forms, chart-free test).
 fn finish(
     request: &PlanRequest,
     surface: &Arc<Surface>,
-    pieces: &[(State, Vec<(Field, f64)>)],
+    pieces: &Pieces,
     iterations: usize,
 ) -> Option<Plan> {
-    let s = surface.as_ref();
-    let d = Dynamics::Body(surface.clone());
-    let size = s.size;
-    let mut segments = vec![];
-    let mut amplitudes = vec![];
-    let mut first = None;
-    for (from, piece) in pieces {
-        let mut q = *from;
-        for &(field, phi) in piece {
-            first.get_or_insert(field);
-            amplitudes.push(phi);
-            let duration = match request.options.timing {
-                Timing::Equal => 1.0,
-                Timing::Length => (d.length(field, &q, phi) / size).max(1e-12),
-            };
-            let (velocity, turn_rate) = d.segment(field, &q, phi, duration, 1.0);
-            segments.push(Segment {
-                duration,
-                velocity,
-                turn_rate,
-            });
-            q = d.flow(field, &q, phi);
-        }
-    }
-    let first = first.unwrap_or(Field::G1);
-    let maneuver = Maneuver {
-        radius: size,
-        start: request.start,
-        segments,
-        body: Some(surface.clone()),
-    };
-    // Executed in closed form only: a segment the executor does not
-    // recognise as a g₁ arc or g₂ line refuses the candidate.
-    let mut end = request.start;
-    for seg in &maneuver.segments {
-        end = crate::body::advance_closed(s, &end, seg, seg.duration)?;
-    }
-    let (position_error, rotation_error) =
-        super::accept(&end, &request.goal, size, request.options.tolerance)?;
-    Some(Plan {
-        maneuver,
-        goal: request.goal,
-        planner: "alternating",
-        chart: ChartKind {
-            name: "body",
-            pole: Vector3::z(),
+    assemble::finish(
+        request,
+        Assembly {
+            roller: Roller::Body(surface.clone()),
+            dynamics: &Dynamics::Body(surface.clone()),
+            transfer: None,
+            pieces,
+            frame: None,
+            chart: ChartKind {
+                name: ChartName::Body,
+                pole: Vector3::z(),
+            },
+            iterations,
+            attempts: 1,
         },
-        alternating_segments: amplitudes.len(),
-        transfer: false,
-        amplitudes,
-        first_field: first,
-        iterations,
-        attempts: 1,
-        position_error,
-        rotation_error,
-    })
+    )
 }

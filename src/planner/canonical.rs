@@ -5,7 +5,7 @@
 //! segments that take the identity to `G` take any `R₀` to `G R₀`; and it is
 //! equivariant under turning the plane about the vertical. After one straight
 //! *contact roll* that brings the contact point on the ball to the goal's
-//! (MATH.md §7a: the orientations then differ by a spin `R_z(β)`), what is
+//! (docs/MATH.md §7a: the orientations then differ by a spin `R_z(β)`), what is
 //! left is, up to those symmetries:
 //!
 //! > from the identity at the origin to `R_z(β)` at `(ρ, 0)`.
@@ -20,9 +20,9 @@
 //! table stores `φ̂ = φ/λ` on a `(θ, λ)` grid, built once by continuation;
 //! a query interpolates a seed and Levenberg–Marquardt polishes it.
 
-use super::alternating::{sort_by_score, SplitMix64};
 use super::lm::Problem;
-use crate::flows::Field;
+use crate::flows::{Dynamics, Field};
+use crate::numeric::{sort_by_score, SplitMix64};
 use nalgebra::{Matrix5, Vector5};
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
@@ -86,7 +86,7 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
         l.powi(-3),
     ));
     Problem {
-        dynamics: crate::flows::Dynamics::UnitSphere,
+        dynamics: Dynamics::UnitSphere,
         length: 1.0,
         first: Field::G1,
         q0: [0.0; 5],

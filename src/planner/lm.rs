@@ -1,5 +1,5 @@
 //! Levenberg–Marquardt on the alternating-flow residual with the exact
-//! Jacobian (MATH.md §5).
+//! Jacobian (docs/MATH.md §5).
 //!
 //! The step is the minimum-norm damped step `δ = −Jᵀ (J Jᵀ + μ I)⁻¹ F`,
 //! which equals the classical `−(JᵀJ + μI)⁻¹ JᵀF` and works unchanged for 5,
@@ -7,8 +7,8 @@
 //! that a seed does not jump to a far solution family.
 
 use crate::flows::{Dynamics, Field, State, PSI, U};
+use crate::numeric::wrap;
 use nalgebra::{Matrix5, Vector5};
-use std::f64::consts::{PI, TAU};
 
 /// Iterations over which progress is measured to detect a stall.
 const STALL_WINDOW: usize = 4;
@@ -67,16 +67,6 @@ fn converged(f: &Vector5<f64>, tolerance: f64, length: f64) -> bool {
     })
 }
 
-/// Angle wrapped to `(−π, π]`.
-pub(crate) fn wrap(a: f64) -> f64 {
-    let w = a - TAU * (a / TAU).round();
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
-}
-
 impl Problem {
     /// All knot states `q₀ … q_N`.
     pub fn knots(&self, phi: &[f64]) -> Vec<State> {
@@ -90,7 +80,7 @@ impl Problem {
         out
     }
 
-    /// Centre path length (radii) of the sequence `phi` (MATH.md §7b).
+    /// Centre path length (radii) of the sequence `phi` (docs/MATH.md §7b).
     pub fn path_length(&self, phi: &[f64]) -> f64 {
         let knots = self.knots(phi);
         phi.iter()

@@ -1,30 +1,20 @@
-//! The alternating planner (paper eqs. 12–15, MATH.md §4–5): 2k+1 segments
-//! alternating the `g₁` (arc) and `g₂` (line) flows, whose amplitudes solve
-//! the five boundary equations. Globalised by chart choice, seeds scaled by
-//! the goal size, and a straight transfer roll first for far goals.
+//! The ball's alternating planner (paper eqs. 12–15, docs/MATH.md §4–5):
+//! 2k+1 segments alternating the `g₁` (arc) and `g₂` (line) flows, whose
+//! amplitudes solve the five boundary equations. Globalised by a reduced
+//! canonical problem with a seed table (`canonical`), chart choice, seeds
+//! scaled by the goal size, and a straight transfer roll first for far goals.
 
+use super::assemble::{self, Assembly};
 use super::canonical;
-use super::lm::{wrap, Problem};
-use super::{Plan, PlanError, PlanRequest, Timing};
+use super::lm::Problem;
+use super::options::{PlanError, PlanRequest};
+use super::plan::{ChartKind, ChartName, Plan};
 use crate::chart::{contact_of, pair_chart, Chart};
-use crate::config::Configuration;
-use crate::flows::{Field, State, PSI, U, V, X, Y};
-use crate::rolling::{Maneuver, Segment};
-use nalgebra::{Matrix3, Matrix5, UnitQuaternion, Vector2, Vector3, Vector5};
+use crate::flows::{Dynamics, Field, State, PSI, U, V, X, Y};
+use crate::numeric::{sort_by_score, wrap, SplitMix64};
+use crate::rolling::{Roller, Segment};
+use nalgebra::{Matrix3, Matrix5, Rotation2, UnitQuaternion, Vector2, Vector3, Vector5};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
-
-/// The chart an alternating solve ran in.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ChartKind {
-    /// How it was chosen: `"canonical"` (the reduced plan's chart, in which
-    /// the start after the contact roll is the origin), `"equator"` (start
-    /// contact on its equator), `"adapted"` (start and goal contacts on its
-    /// equator), `"axis"` (the best of the three axis charts) or `"none"`
-    /// (empty maneuver).
-    pub name: &'static str,
-    /// Body direction of its north pole.
-    pub pole: Vector3<f64>,
-}
 
 /// Goals whose centre lies farther than this (radii) get a straight
 /// transfer roll first, so that the alternating solve stays local.
@@ -78,7 +68,7 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     let (start, goal) = (&request.start, &request.goal);
     let offset = (goal.position - start.position) / r;
     if offset.norm() < SAME_CONFIGURATION && start.rotation_distance(goal) < SAME_CONFIGURATION {
-        return Ok(empty_plan(request));
+        return Ok(assemble::empty_plan(request, Roller::Ball(r)));
     }
     let local = Local {
         start: rotation(&start.orientation),
@@ -148,7 +138,7 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
             }
         }
     }
-    best.ok_or_else(|| exhausted(request))
+    best.ok_or_else(|| assemble::exhausted(request))
 }
 
 /// The reduced plan (see `canonical`): a straight contact roll that brings
@@ -235,7 +225,7 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
                             turn_rate: 0.0,
                         });
                         let kind = ChartKind {
-                            name: "canonical",
+                            name: ChartName::Canonical,
                             pole: chart.pole(),
                         };
                         best = Some(Reduced {
@@ -305,7 +295,7 @@ fn absorb(
     }
     let length = problem.path_length(&phi);
     let kind = ChartKind {
-        name: "canonical",
+        name: ChartName::Canonical,
         pole: red.chart.pole(),
     };
     Some(Candidate {
@@ -323,7 +313,7 @@ const ABSORB_MIN_STEP: f64 = 0.02;
 const ABSORB_ITERATIONS: usize = 12;
 
 /// The chart in which the identity has coordinates `(0, 0, 0)`: its `g₁`
-/// heading at the identity is `+x` (MATH.md §3: `Q = W(0) B(0,0)ᵀ`).
+/// heading at the identity is `+x` (docs/MATH.md §3: `Q = W(0) B(0,0)ᵀ`).
 fn canonical_chart() -> Chart {
     Chart {
         q: Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, -1.0, -1.0, 0.0, 0.0),
@@ -412,7 +402,7 @@ fn solve_local(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Opt
             continue;
         };
         for &n in counts {
-            // Five segments cannot make small plans (MATH.md §5 notes), so
+            // Five segments cannot make small plans (docs/MATH.md §5), so
             // their grid seeds serve small goals too; scaled random seeds follow.
             let mut seeds: Vec<Vec<f64>> = if n == 5 {
                 grid_seeds5(&base.problem)
@@ -477,7 +467,7 @@ const T_STEPS: usize = 11;
 const GRID_SEEDS: usize = 4;
 
 /// Seeds for five segments `g₁ g₂ g₁ g₂ g₁` that satisfy the three linear
-/// boundary equations exactly (MATH.md §5: `Σφ_odd = Δu`, `Σφ_even = Δv`,
+/// boundary equations exactly (docs/MATH.md §5: `Σφ_odd = Δu`, `Σφ_even = Δv`,
 /// `Σ φ_odd sin v_i = Δψ`), leaving a 2-parameter family `(a, t)`; the
 /// family is sampled on a grid and the points with the smallest position
 /// residual (plus a little path length) are returned, best first.
@@ -576,7 +566,7 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
     ));
     Some(Based {
         problem: Problem {
-            dynamics: crate::flows::Dynamics::UnitSphere,
+            dynamics: Dynamics::UnitSphere,
             length: 1.0,
             first: Field::G1,
             q0,
@@ -589,7 +579,7 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
     })
 }
 
-/// `[g₁ g₂ g₃ g₄ g₅]` at `q` for the sphere (MATH.md §6, (C16)):
+/// `[g₁ g₂ g₃ g₄ g₅]` at `q` for the sphere (docs/MATH.md §6):
 /// `g₃ = [g₁,g₂] = −cos v ∂ψ`, `g₄`, `g₅` the third-order brackets.
 fn bracket_basis(q: &State) -> Matrix5<f64> {
     let (sv, cv) = q[V].sin_cos();
@@ -620,7 +610,7 @@ fn charts(local: &Local) -> Vec<(Chart, ChartKind)> {
         out.push((
             chart,
             ChartKind {
-                name: "equator",
+                name: ChartName::Equator,
                 pole: chart.pole(),
             },
         ));
@@ -631,7 +621,7 @@ fn charts(local: &Local) -> Vec<(Chart, ChartKind)> {
         out.push((
             chart,
             ChartKind {
-                name: "adapted",
+                name: ChartName::Adapted,
                 pole: chart.pole(),
             },
         ));
@@ -640,7 +630,7 @@ fn charts(local: &Local) -> Vec<(Chart, ChartKind)> {
     out.push((
         chart,
         ChartKind {
-            name: "axis",
+            name: ChartName::Axis,
             pole: chart.pole(),
         },
     ));
@@ -656,38 +646,6 @@ fn seed_vector(n: usize, attempt: usize, seed: u64, lambda: f64) -> Vec<f64> {
     (0..n)
         .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
         .collect()
-}
-
-/// Sorts `(score, item)` pairs by ascending score. An insertion sort: the
-/// lists are short (at most ~130), and the standard library's sorts would
-/// add several kilobytes per element type to the wasm module.
-pub(crate) fn sort_by_score<T>(items: &mut [(f64, T)]) {
-    for i in 1..items.len() {
-        let mut j = i;
-        while j > 0 && items[j - 1].0 > items[j].0 {
-            items.swap(j - 1, j);
-            j -= 1;
-        }
-    }
-}
-
-/// A small, fast, seedable PRNG (Vigna's SplitMix64): deterministic and
-/// needs no OS randomness, so it runs the same on wasm.
-pub(crate) struct SplitMix64(pub u64);
-
-impl SplitMix64 {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 /// Whether an arc runs, or the plan ends, within `margin` (rad) of a chart
@@ -713,92 +671,28 @@ fn finish(
     c: Candidate,
     effort: &Effort,
 ) -> Option<Plan> {
-    let r = request.radius;
-    let knots = c.problem.knots(&c.phi);
-    let mut segments: Vec<Segment> = transfer.into_iter().collect();
-    for (i, &p) in c.phi.iter().enumerate() {
-        let field = Field::alternating(c.problem.first, i);
-        let duration = match request.options.timing {
-            Timing::Equal => 1.0,
-            Timing::Length => field.length(&knots[i], p).max(1e-12),
-        };
-        let (velocity, turn_rate) = field.segment(&knots[i], p, duration, r);
-        let velocity = nalgebra::Rotation2::new(c.heading) * velocity;
-        segments.push(Segment {
-            duration,
-            velocity,
-            turn_rate,
-        });
-    }
-    if let (Timing::Length, Some(first)) = (request.options.timing, segments.first_mut()) {
-        if transfer.is_some() {
-            let len = first.length() / r;
-            first.velocity /= len;
-            first.duration = len;
-        }
-    }
+    let first = c.problem.first;
+    let piece: Vec<(Field, f64)> = c
+        .phi
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (Field::alternating(first, i), p))
+        .collect();
     // A transfer that precedes a g₁ at the same heading could merge; kept
     // apart so the alternating part stays 2k+1 segments.
-    let maneuver = Maneuver {
-        body: None,
-        radius: r,
-        start: request.start,
-        segments,
-    };
-    let end = maneuver.end();
-    let (position_error, rotation_error) =
-        super::accept(&end, &request.goal, r, request.options.tolerance)?;
-    Some(Plan {
-        maneuver,
-        goal: request.goal,
-        planner: "alternating",
-        chart: c.kind,
-        alternating_segments: c.phi.len(),
-        transfer: transfer.is_some(),
-        first_field: c.problem.first,
-        amplitudes: c.phi,
-        iterations: effort.iterations,
-        attempts: effort.attempts,
-        position_error,
-        rotation_error,
-    })
-}
-
-fn empty_plan(request: &PlanRequest) -> Plan {
-    Plan {
-        maneuver: Maneuver {
-            body: None,
-            radius: request.radius,
-            start: request.start,
-            segments: vec![],
+    assemble::finish(
+        request,
+        Assembly {
+            roller: Roller::Ball(request.radius),
+            dynamics: &Dynamics::UnitSphere,
+            transfer,
+            pieces: &[(c.problem.q0, piece)],
+            frame: Some(Rotation2::new(c.heading)),
+            chart: c.kind,
+            iterations: effort.iterations,
+            attempts: effort.attempts,
         },
-        goal: request.goal,
-        planner: "alternating",
-        chart: ChartKind {
-            name: "none",
-            pole: Vector3::z(),
-        },
-        alternating_segments: 0,
-        transfer: false,
-        amplitudes: vec![],
-        first_field: Field::G1,
-        iterations: 0,
-        attempts: 0,
-        position_error: request.start.position_distance(&request.goal) / request.radius,
-        rotation_error: request.start.rotation_distance(&request.goal),
-    }
-}
-
-pub(super) fn exhausted(request: &PlanRequest) -> PlanError {
-    let flat = |c: &Configuration| {
-        let q = c.orientation_array();
-        [c.position.x, c.position.y, q[0], q[1], q[2], q[3]]
-    };
-    PlanError::Exhausted {
-        start: flat(&request.start),
-        goal: flat(&request.goal),
-        radius: request.radius,
-    }
+    )
 }
 
 #[cfg(test)]
@@ -806,7 +700,7 @@ mod tests {
     use super::*;
 
     /// LM with the exact Jacobian converges from seeds near a known root
-    /// (MATH.md §5, (C12)); this catches Jacobian or step errors.
+    /// (docs/MATH.md §5); this catches Jacobian or step errors.
     #[test]
     fn lm_converges_from_nearby_seeds() {
         let mut rng = SplitMix64(5);
@@ -815,7 +709,7 @@ mod tests {
             let phi: [f64; 5] = std::array::from_fn(|_| 3.0 * (2.0 * rng.next_f64() - 1.0));
             let q0 = [0.3, 0.2, 0.1, 0.0, 0.0];
             let mut p = Problem {
-                dynamics: crate::flows::Dynamics::UnitSphere,
+                dynamics: Dynamics::UnitSphere,
                 length: 1.0,
                 first: Field::G1,
                 q0,
@@ -846,12 +740,5 @@ mod tests {
         // Its g₁ heading is +x: a g₁ segment there rolls along +x.
         let (v, k) = Field::G1.segment(&[0.0; 5], 1.0, 1.0, 1.0);
         assert!((v - Vector2::x()).norm() < 1e-15 && k == 0.0);
-    }
-
-    #[test]
-    fn wrap_is_into_the_half_open_interval() {
-        assert_eq!(wrap(PI), PI);
-        assert!((wrap(-PI) - PI).abs() < 1e-15);
-        assert!((wrap(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
     }
 }

@@ -1,18 +1,20 @@
-//! Exact rolling without slip and without spin about the vertical (MATH.md §1, §5).
+//! Exact rolling without slip and without spin about the vertical, in the
+//! world frame (docs/MATH.md §1, §5, §6): the one executor of maneuvers, for
+//! the ball and for bodies of revolution. Every plan is accepted by
+//! executing it here, and `sample`/`trace` draw from here.
 //!
-//! A [`Segment`] holds the centre velocity constant in magnitude and turning
-//! at a constant rate: `v(t) = Rot(k t) v₀`. With `ω = e_z × v / r` this has a
-//! closed form (MATH.md §5, (C09)):
-//!
-//! * `Δc = t·sinc(kt)·v₀ + t·(kt/2)·sinc²(kt/2)·J v₀`
-//! * `R(t) = R_z(kt) · exp(t[ω₀ − k e_z]×) · R₀`
-//!
-//! This module knows nothing of charts or planners: it executes maneuvers in
-//! the world frame, which is how every plan is accepted.
+//! A [`Segment`] holds the velocity of the contact point (the ball's centre)
+//! constant in magnitude and turning at a constant rate: `v(t) = Rot(k t) v₀`.
+//! The ball's segments have closed forms (`ball`); a body's segment is in
+//! closed form when it is a `g₁` arc or a `g₂` line of its chart, and is
+//! integrated otherwise (`body`).
+
+mod ball;
+mod body;
 
 use crate::config::Configuration;
 use crate::surface::Surface;
-use nalgebra::{UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Rotation2, Vector2, Vector3};
 use std::sync::Arc;
 
 /// One constant-input piece of a maneuver.
@@ -20,72 +22,96 @@ use std::sync::Arc;
 pub struct Segment {
     /// Duration `T > 0` in maneuver time units.
     pub duration: f64,
-    /// Centre velocity at the segment's start, world units per time unit.
+    /// Velocity of the contact point on the lower plate (the ball's
+    /// centre) at the segment's start, world units per time unit.
     pub velocity: Vector2<f64>,
     /// Turn rate `k` of the velocity (rad per time unit, counter-clockwise).
     pub turn_rate: f64,
 }
 
 impl Segment {
-    /// Distance the centre travels in this segment.
+    /// Distance the contact point travels in this segment.
     pub fn length(&self) -> f64 {
         self.velocity.norm() * self.duration
     }
 
-    /// The configuration after rolling for time `t` (any real `t`, usually in
-    /// `[0, duration]`) from `start`, for a ball of radius `r`.
-    pub fn advance(&self, start: &Configuration, r: f64, t: f64) -> Configuration {
-        let v0 = self.velocity;
-        let k = self.turn_rate;
-        let kt = k * t;
-        let jv0 = Vector2::new(-v0.y, v0.x);
-        let half = 0.5 * kt;
-        let dc = v0 * (t * sinc(kt)) + jv0 * (t * half * sinc(half) * sinc(half));
-        let omega0 = Vector3::new(-v0.y, v0.x, 0.0) / r;
-        let body_turn = UnitQuaternion::from_scaled_axis((omega0 - Vector3::z() * k) * t);
-        let frame_turn = UnitQuaternion::from_scaled_axis(Vector3::z() * kt);
-        Configuration {
-            position: start.position + dc,
-            orientation: frame_turn * body_turn * start.orientation,
+    /// The part of this segment after its first `t`: same turn rate, the
+    /// velocity turned by `k t`.
+    fn rest(&self, t: f64) -> Segment {
+        Segment {
+            velocity: Rotation2::new(self.turn_rate * t) * self.velocity,
+            ..*self
         }
     }
 }
 
-/// `sin x / x`, with its series near 0 so that it is smooth there (MATH.md §4).
-pub fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-2 {
-        let x2 = x * x;
-        1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0))
-    } else {
-        x.sin() / x
+/// What rolls between the plates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Roller {
+    /// The ball of this radius (world units).
+    Ball(f64),
+    /// A body of revolution; segments give its contact point's motion.
+    Body(Arc<Surface>),
+}
+
+impl Roller {
+    /// The length unit of tolerances and errors: the ball's radius, or the
+    /// body's size (its largest `ρ`).
+    pub fn unit(&self) -> f64 {
+        match self {
+            Roller::Ball(r) => *r,
+            Roller::Body(s) => s.size,
+        }
+    }
+
+    /// The body's surface, `None` for the ball.
+    pub fn surface(&self) -> Option<&Arc<Surface>> {
+        match self {
+            Roller::Ball(_) => None,
+            Roller::Body(s) => Some(s),
+        }
+    }
+
+    /// Executes `seg` for time `t` from `c`.
+    pub fn advance(&self, seg: &Segment, c: &Configuration, t: f64) -> Configuration {
+        match self {
+            Roller::Ball(r) => ball::advance(seg, c, *r, t),
+            Roller::Body(s) => body::advance(s, c, seg, t),
+        }
+    }
+
+    /// [`Roller::advance`] in closed form only: `None` for a body's segment
+    /// that is neither a `g₁` arc nor a `g₂` line of its chart. Planners
+    /// accept their plans by this, so that a wrong segment is refused, not
+    /// slowly integrated.
+    pub fn advance_closed(
+        &self,
+        seg: &Segment,
+        c: &Configuration,
+        t: f64,
+    ) -> Option<Configuration> {
+        match self {
+            Roller::Ball(r) => Some(ball::advance(seg, c, *r, t)),
+            Roller::Body(s) => body::advance_closed(s, c, seg, t),
+        }
     }
 }
 
-/// Derivative of [`sinc`], `(x cos x − sin x)/x²`, with its series near 0
-/// (MATH.md §5, (C11)).
-pub fn sinc_prime(x: f64) -> f64 {
-    if x.abs() < 0.1 {
-        let x2 = x * x;
-        x * (-1.0 / 3.0 + x2 * (1.0 / 30.0 - x2 * (1.0 / 840.0 - x2 / 45360.0)))
-    } else {
-        (x * x.cos() - x.sin()) / (x * x)
-    }
-}
-
-/// The ball's full state at one instant of a maneuver.
+/// The rolling body's full state at one instant of a maneuver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RollingState {
     /// Maneuver time of this state.
     pub time: f64,
     /// Index of the segment being executed (the last one at the end).
     pub segment: usize,
-    /// Centre position and orientation.
+    /// Contact point (the ball's centre) and orientation.
     pub configuration: Configuration,
-    /// Contact point on the ball, body coordinates (`|contact| = r`).
+    /// Contact point on the body, body coordinates (`|contact| = r` for the
+    /// ball).
     pub contact: Vector3<f64>,
-    /// Upper plate's reference point: it starts above the start centre and
-    /// moves twice as far as the centre (MATH.md §1); for a body, its
-    /// displacement integrates the velocity of the upper contact point.
+    /// Upper plate's reference point: it starts above the upper contact
+    /// and moves with the upper contact's material point; for the ball (and
+    /// any centrally symmetric body) twice as far as the centre (MATH.md §1).
     pub plate: Vector2<f64>,
     /// World position of the body origin (the ball's centre `(x, y, r)`).
     pub centre: Vector3<f64>,
@@ -94,26 +120,64 @@ pub struct RollingState {
 }
 
 /// A start configuration plus segments executed one after another.
+///
+/// ```
+/// use plateball::{Configuration, Maneuver, Segment};
+/// use nalgebra::Vector2;
+/// use std::f64::consts::PI;
+/// // Roll a ball of radius 0.5 straight along +x for one circumference.
+/// let m = Maneuver::ball(0.5, Configuration::identity(), vec![Segment {
+///     duration: 2.0,
+///     velocity: Vector2::new(0.5 * PI, 0.0),
+///     turn_rate: 0.0,
+/// }]);
+/// let end = m.end();
+/// assert!((end.position.x - PI).abs() < 1e-12);
+/// assert!(end.rotation_distance(&m.start) < 1e-12); // a whole turn
+/// assert!((m.plate_travel() - 2.0 * m.path_length()).abs() < 1e-12);
+/// let half = m.state_at(1.0); // half way: the ball is upside down
+/// assert!((half.contact.z - 0.5).abs() < 1e-12);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Maneuver {
-    /// Ball radius, world units.
-    pub radius: f64,
+    /// What rolls.
+    pub roller: Roller,
     /// Where the maneuver starts.
     pub start: Configuration,
     /// The constant-input segments, in order.
     pub segments: Vec<Segment>,
-    /// A non-round body (`None`: the ball of `radius`). Segments then give
-    /// the contact point's motion and `radius` is the body's length unit.
-    pub body: Option<Arc<Surface>>,
 }
 
 impl Maneuver {
+    /// A maneuver of the ball of `radius`.
+    pub fn ball(radius: f64, start: Configuration, segments: Vec<Segment>) -> Self {
+        Self {
+            roller: Roller::Ball(radius),
+            start,
+            segments,
+        }
+    }
+
+    /// A maneuver of a body of revolution.
+    pub fn body(surface: Arc<Surface>, start: Configuration, segments: Vec<Segment>) -> Self {
+        Self {
+            roller: Roller::Body(surface),
+            start,
+            segments,
+        }
+    }
+
+    /// The length unit: the ball's radius, or the body's size.
+    pub fn radius(&self) -> f64 {
+        self.roller.unit()
+    }
+
     /// Total duration (segment durations add up).
     pub fn duration(&self) -> f64 {
         self.segments.iter().fold(0.0, |acc, s| acc + s.duration)
     }
 
-    /// Centre path length, world units.
+    /// Path length of the contact point (the ball's centre), world units.
     pub fn path_length(&self) -> f64 {
         self.segments.iter().fold(0.0, |acc, s| acc + s.length())
     }
@@ -121,25 +185,17 @@ impl Maneuver {
     /// Upper-plate travel: twice the centre's path for the ball (MATH.md
     /// §1); for a body, the integral of the upper contact's speed.
     pub fn plate_travel(&self) -> f64 {
-        match &self.body {
-            None => 2.0 * self.path_length(),
-            Some(b) => {
+        match &self.roller {
+            Roller::Ball(_) => 2.0 * self.path_length(),
+            Roller::Body(b) => {
                 let mut c = self.start;
                 let mut total = 0.0;
                 for s in &self.segments {
-                    total += crate::body::plate_travel(b, &c, s, s.duration);
-                    c = self.advance(s, &c, s.duration);
+                    total += body::plate_travel(b, &c, s, s.duration);
+                    c = self.roller.advance(s, &c, s.duration);
                 }
                 total
             }
-        }
-    }
-
-    /// Executes `s` for time `t` from `c`.
-    fn advance(&self, s: &Segment, c: &Configuration, t: f64) -> Configuration {
-        match &self.body {
-            None => s.advance(c, self.radius, t),
-            Some(b) => crate::body::advance(b, c, s, t),
         }
     }
 
@@ -149,7 +205,7 @@ impl Maneuver {
         let mut c = self.start;
         out.push(c);
         for s in &self.segments {
-            c = self.advance(s, &c, s.duration);
+            c = self.roller.advance(s, &c, s.duration);
             out.push(c);
         }
         out
@@ -159,10 +215,20 @@ impl Maneuver {
     pub fn end(&self) -> Configuration {
         self.segments
             .iter()
-            .fold(self.start, |c, s| self.advance(s, &c, s.duration))
+            .fold(self.start, |c, s| self.roller.advance(s, &c, s.duration))
     }
 
-    /// The state at maneuver time `t`, clamped to `[0, duration]`.
+    /// [`Maneuver::end`] by closed forms only (see [`Roller::advance_closed`]).
+    pub fn end_closed(&self) -> Option<Configuration> {
+        let mut c = self.start;
+        for s in &self.segments {
+            c = self.roller.advance_closed(s, &c, s.duration)?;
+        }
+        Some(c)
+    }
+
+    /// The state at maneuver time `t`, clamped to `[0, duration]`; NaN is
+    /// the start.
     pub fn state_at(&self, t: f64) -> RollingState {
         let t = if t.is_nan() { 0.0 } else { t.max(0.0) };
         let mut c = self.start;
@@ -172,20 +238,20 @@ impl Maneuver {
         for (i, s) in self.segments.iter().enumerate() {
             if t <= t0 + s.duration || i == last {
                 let local = (t - t0).min(s.duration);
-                let end = self.advance(s, &c, local);
+                let end = self.roller.advance(s, &c, local);
                 plate += self.plate_step(s, &c, local);
                 return self.state(t0 + local, i, end, plate);
             }
             plate += self.plate_step(s, &c, s.duration);
-            c = self.advance(s, &c, s.duration);
+            c = self.roller.advance(s, &c, s.duration);
             t0 += s.duration;
         }
         self.state(0.0, 0, c, plate)
     }
 
     /// `per_segment + 1` evenly spaced states in each segment (end points
-    /// shared between neighbours are repeated), for drawing the centre path
-    /// and the contact curve.
+    /// shared between neighbours are repeated), for drawing the contact
+    /// path and the contact curve.
     pub fn sample_path(&self, per_segment: usize) -> Vec<RollingState> {
         let n = per_segment.max(1);
         let mut out = Vec::with_capacity(self.segments.len() * (n + 1) + 1);
@@ -199,34 +265,30 @@ impl Maneuver {
             let mut last = (0.0, c);
             for j in 0..=n {
                 let local = s.duration * j as f64 / n as f64;
-                let here = self.advance(s, &c, local);
-                if self.body.is_some() && j > 0 {
+                let here = self.roller.advance(s, &c, local);
+                if j > 0 && self.roller.surface().is_some() {
                     // The upper plate's displacement, piece by piece.
-                    let rest = Segment {
-                        velocity: nalgebra::Rotation2::new(s.turn_rate * last.0) * s.velocity,
-                        ..*s
-                    };
-                    plate += self.plate_step(&rest, &last.1, local - last.0);
+                    plate += self.plate_step(&s.rest(last.0), &last.1, local - last.0);
                 }
                 out.push(self.state(t0 + local, i, here, plate));
                 last = (local, here);
             }
-            c = self.advance(s, &c, s.duration);
+            c = self.roller.advance(s, &c, s.duration);
             t0 += s.duration;
         }
         out
     }
 
-    /// Where a body's upper-plate reference point starts: above the upper
-    /// contact at the start (the ball's plate follows from its centre).
+    /// Where the upper plate's reference point starts: above the upper
+    /// contact at the start, less twice the start centre when the plate's
+    /// motion follows from the centre's (see [`Maneuver::state`]).
     fn plate_origin(&self) -> Vector2<f64> {
-        match &self.body {
-            None => Vector2::zeros(),
-            Some(b) => {
+        match &self.roller {
+            Roller::Ball(_) => Vector2::zeros(),
+            Roller::Body(b) => {
                 let pose = b.pose(&self.start);
                 let top = Vector2::new(pose.top_world.x, pose.top_world.y);
                 if b.is_centrally_symmetric() {
-                    // `state` adds 2·centre: the plate moves twice as far.
                     top - 2.0 * Vector2::new(pose.centre.x, pose.centre.y)
                 } else {
                     top
@@ -235,12 +297,11 @@ impl Maneuver {
         }
     }
 
-    /// Upper-plate displacement over the first `t` of `s` from `c` (bodies
-    /// only; the ball's plate follows from its centre).
+    /// Upper-plate displacement over the first `t` of `s` from `c`, for
+    /// bodies whose plate does not simply follow the centre.
     fn plate_step(&self, s: &Segment, c: &Configuration, t: f64) -> Vector2<f64> {
-        match &self.body {
-            // The ball's and a spheroid's plates follow from the centre.
-            Some(b) if !b.is_centrally_symmetric() => crate::body::plate_displacement(b, c, s, t).0,
+        match &self.roller {
+            Roller::Body(b) if !b.is_centrally_symmetric() => body::plate_displacement(b, c, s, t),
             _ => Vector2::zeros(),
         }
     }
@@ -252,21 +313,17 @@ impl Maneuver {
         configuration: Configuration,
         plate: Vector2<f64>,
     ) -> RollingState {
-        match &self.body {
-            None => RollingState {
+        match &self.roller {
+            Roller::Ball(r) => RollingState {
                 time,
                 segment,
                 configuration,
-                contact: configuration.contact_direction() * self.radius,
+                contact: configuration.contact_direction() * *r,
                 plate: self.start.position + 2.0 * (configuration.position - self.start.position),
-                centre: Vector3::new(
-                    configuration.position.x,
-                    configuration.position.y,
-                    self.radius,
-                ),
-                plate_height: 2.0 * self.radius,
+                centre: Vector3::new(configuration.position.x, configuration.position.y, *r),
+                plate_height: 2.0 * r,
             },
-            Some(b) => {
+            Roller::Body(b) => {
                 let pose = b.pose(&configuration);
                 let plate = if b.is_centrally_symmetric() {
                     // p_top − c = −(p − c): the plate moves twice as far as c
@@ -296,16 +353,15 @@ mod tests {
 
     #[test]
     fn straight_roll_of_one_circumference_returns_orientation() {
-        let m = Maneuver {
-            radius: 0.7,
-            start: Configuration::identity(),
-            body: None,
-            segments: vec![Segment {
+        let m = Maneuver::ball(
+            0.7,
+            Configuration::identity(),
+            vec![Segment {
                 duration: 2.0,
                 velocity: Vector2::new(0.7 * std::f64::consts::PI, 0.0),
                 turn_rate: 0.0,
             }],
-        };
+        );
         let end = m.end();
         assert_relative_eq!(
             end.position.x,
@@ -317,25 +373,11 @@ mod tests {
     }
 
     #[test]
-    fn rolling_in_x_turns_about_world_y() {
-        // v = (1,0), r = 1: ω = e_z × v = (0, 1, 0).
-        let s = Segment {
-            duration: 0.5,
-            velocity: Vector2::new(1.0, 0.0),
-            turn_rate: 0.0,
-        };
-        let c = s.advance(&Configuration::identity(), 1.0, 0.5);
-        let expected = UnitQuaternion::from_scaled_axis(Vector3::y() * 0.5);
-        assert!(c.orientation.angle_to(&expected) < 1e-15);
-    }
-
-    #[test]
     fn state_at_clamps_and_matches_end() {
-        let m = Maneuver {
-            radius: 1.0,
-            start: Configuration::identity(),
-            body: None,
-            segments: vec![
+        let m = Maneuver::ball(
+            1.0,
+            Configuration::identity(),
+            vec![
                 Segment {
                     duration: 1.0,
                     velocity: Vector2::new(1.0, 0.5),
@@ -347,7 +389,7 @@ mod tests {
                     turn_rate: 0.0,
                 },
             ],
-        };
+        );
         let end = m.end();
         for t in [3.0, 10.0, f64::INFINITY] {
             let s = m.state_at(t);
@@ -356,15 +398,6 @@ mod tests {
         }
         assert_relative_eq!(m.state_at(-1.0).configuration.position, Vector2::zeros());
         assert_eq!(m.sample_path(4).len(), 10);
-    }
-
-    #[test]
-    fn sinc_series_branches_are_continuous() {
-        // Just inside each series branch the series must match the closed form.
-        for x in [1e-2f64 * (1.0 - 1e-9), 0.1 * (1.0 - 1e-9)] {
-            assert_relative_eq!(sinc(x), x.sin() / x, epsilon = 1e-15);
-            let exact = (x * x.cos() - x.sin()) / (x * x);
-            assert_relative_eq!(sinc_prime(x), exact, epsilon = 1e-13);
-        }
+        assert_eq!(m.end_closed(), Some(end));
     }
 }

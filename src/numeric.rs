@@ -1,0 +1,192 @@
+//! Shared numerics, the bottom layer: functions every other module may use
+//! and that know nothing of rolling (sinc and its derivative, angle
+//! wrapping, Gauss–Legendre rules, compensated sums, a seedable PRNG and a
+//! small sort).
+
+use std::f64::consts::{PI, TAU};
+
+/// `sin x / x`, with its series near 0 so that it is smooth there
+/// (docs/MATH.md §4: the straight-line limit of the `g₁` flow).
+pub fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-2 {
+        let x2 = x * x;
+        1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0))
+    } else {
+        x.sin() / x
+    }
+}
+
+/// Derivative of [`sinc`], `(x cos x − sin x)/x²`, with its series near 0
+/// (docs/MATH.md §5).
+pub fn sinc_prime(x: f64) -> f64 {
+    if x.abs() < 0.1 {
+        let x2 = x * x;
+        x * (-1.0 / 3.0 + x2 * (1.0 / 30.0 - x2 * (1.0 / 840.0 - x2 / 45360.0)))
+    } else {
+        (x * x.cos() - x.sin()) / (x * x)
+    }
+}
+
+/// Angle wrapped to `(−π, π]`.
+pub fn wrap(a: f64) -> f64 {
+    let w = a - TAU * (a / TAU).round();
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
+/// Nodes and weights of 3-point Gauss–Legendre on `[−1, 1]`.
+pub const GAUSS3: [(f64, f64); 3] = [
+    (-0.774_596_669_241_483_4, 5.0 / 9.0),
+    (0.0, 8.0 / 9.0),
+    (0.774_596_669_241_483_4, 5.0 / 9.0),
+];
+
+/// Nodes and weights of 8-point Gauss–Legendre on `[−1, 1]`.
+pub const GAUSS8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
+/// Nodes `±x` and weights of 16-point Gauss–Legendre on `[−1, 1]` (one
+/// entry per symmetric pair).
+pub const GAUSS16_PAIRS: [(f64, f64); 8] = [
+    (0.095_012_509_837_637_44, 0.189_450_610_455_068_5),
+    (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
+    (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
+    (0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
+    (0.755_404_408_355_003, 0.124_628_971_255_533_9),
+    (0.865_631_202_387_831_7, 0.095_158_511_682_492_78),
+    (0.944_575_023_073_232_6, 0.062_253_523_938_647_89),
+    (0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
+];
+
+/// `∫_a^b f` by 16-point Gauss–Legendre.
+pub fn gauss_legendre16(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    GAUSS16_PAIRS
+        .iter()
+        .map(|&(x, w)| w * (f(mid - half * x) + f(mid + half * x)))
+        .sum::<f64>()
+        * half
+}
+
+/// Kahan–Babuška compensated summation of 2-vectors: long sums of small
+/// steps far from the origin keep the digits a plain sum would lose.
+#[derive(Debug, Clone, Copy)]
+pub struct Kahan {
+    /// The running sum.
+    pub sum: nalgebra::Vector2<f64>,
+    carry: nalgebra::Vector2<f64>,
+}
+
+impl Kahan {
+    /// A sum that starts at `start`.
+    pub fn new(start: nalgebra::Vector2<f64>) -> Self {
+        Self {
+            sum: start,
+            carry: nalgebra::Vector2::zeros(),
+        }
+    }
+
+    /// Adds `x`.
+    pub fn add(&mut self, x: nalgebra::Vector2<f64>) {
+        let y = x - self.carry;
+        let t = self.sum + y;
+        self.carry = (t - self.sum) - y;
+        self.sum = t;
+    }
+}
+
+/// Sorts `(score, item)` pairs by ascending score, stably. An insertion
+/// sort: the lists are short (at most ~130), and the standard library's
+/// sorts would add several kilobytes per element type to the wasm module.
+pub fn sort_by_score<T>(items: &mut [(f64, T)]) {
+    for i in 1..items.len() {
+        let mut j = i;
+        while j > 0 && items[j - 1].0 > items[j].0 {
+            items.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+/// A small, fast, seedable PRNG (Vigna's SplitMix64): deterministic and
+/// needs no OS randomness, so it runs the same on wasm.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn sinc_series_branches_are_continuous() {
+        // Just inside each series branch the series must match the closed form.
+        for x in [1e-2f64 * (1.0 - 1e-9), 0.1 * (1.0 - 1e-9)] {
+            assert_relative_eq!(sinc(x), x.sin() / x, epsilon = 1e-15);
+            let exact = (x * x.cos() - x.sin()) / (x * x);
+            assert_relative_eq!(sinc_prime(x), exact, epsilon = 1e-13);
+        }
+    }
+
+    #[test]
+    fn wrap_is_into_the_half_open_interval() {
+        assert_eq!(wrap(PI), PI);
+        assert!((wrap(-PI) - PI).abs() < 1e-15);
+        assert!((wrap(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn gauss_rules_integrate_polynomials_exactly() {
+        // An n-point rule is exact for degree 2n − 1.
+        let rule = |r: &[(f64, f64)], f: &dyn Fn(f64) -> f64| -> f64 {
+            r.iter().map(|&(x, w)| w * f(x)).sum()
+        };
+        assert_relative_eq!(rule(&GAUSS3, &|x| x.powi(4)), 0.4, epsilon = 1e-15);
+        assert_relative_eq!(rule(&GAUSS8, &|x| x.powi(14)), 2.0 / 15.0, epsilon = 1e-15);
+        let f = |x: f64| x.powi(30) + x.powi(3);
+        assert_relative_eq!(gauss_legendre16(f, -1.0, 1.0), 2.0 / 31.0, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn sort_by_score_is_stable() {
+        let mut v = vec![(2.0, 'a'), (1.0, 'b'), (2.0, 'c'), (0.5, 'd')];
+        sort_by_score(&mut v);
+        assert_eq!(v.iter().map(|p| p.1).collect::<String>(), "dbac");
+    }
+
+    #[test]
+    fn kahan_keeps_small_steps_far_from_the_origin() {
+        let mut k = Kahan::new(nalgebra::Vector2::new(1e8, 0.0));
+        for _ in 0..1_000_000 {
+            k.add(nalgebra::Vector2::new(1e-9, 0.0));
+        }
+        assert!((k.sum.x - (1e8 + 1e-3)).abs() < 1e-8);
+    }
+}

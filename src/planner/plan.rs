@@ -1,0 +1,65 @@
+//! A plan: the maneuver a planner found and how it found it.
+
+use super::options::PlannerKind;
+use crate::config::Configuration;
+use crate::flows::Field;
+use crate::rolling::Maneuver;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// How the chart of an alternating solve was chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ChartName {
+    /// The reduced plan's chart, in which the start after the contact roll
+    /// is the origin.
+    Canonical,
+    /// The start's contact on its equator.
+    Equator,
+    /// The start's and the goal's contacts on its equator.
+    Adapted,
+    /// The best of the three axis charts (docs/MATH.md §3).
+    Axis,
+    /// A body's own chart (poles at its tips).
+    Body,
+    /// No solve: the maneuver is empty.
+    None,
+}
+
+/// The chart an alternating solve ran in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartKind {
+    /// How it was chosen.
+    pub name: ChartName,
+    /// Body direction of its north pole.
+    pub pole: Vector3<f64>,
+}
+
+/// A planned maneuver and how it was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The maneuver, executable in the world frame.
+    pub maneuver: Maneuver,
+    /// The goal it reaches.
+    pub goal: Configuration,
+    /// The planner that produced it.
+    pub planner: PlannerKind,
+    /// The chart the alternating solve ran in.
+    pub chart: ChartKind,
+    /// Number of alternating segments (0 for an empty maneuver).
+    pub alternating_segments: usize,
+    /// Whether a straight transfer segment comes first.
+    pub transfer: bool,
+    /// Flow amplitudes `φᵢ` of the alternating segments (rad).
+    pub amplitudes: Vec<f64>,
+    /// Field of the first alternating segment; the others alternate.
+    pub first_field: Field,
+    /// Levenberg–Marquardt iterations spent, over every attempt.
+    pub iterations: usize,
+    /// Solves attempted.
+    pub attempts: usize,
+    /// End position error measured by world-frame execution, in radii.
+    pub position_error: f64,
+    /// End rotation error measured by world-frame execution, in rad.
+    pub rotation_error: f64,
+}

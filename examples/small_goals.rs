@@ -1,4 +1,7 @@
 //! Prints path length against goal size for small goals (issue 2: ≤ 8 ε^(1/3)).
+// Reference values from the platform's own libm (std's f64 methods): a
+// second implementation beside the library's pure-Rust one.
+#![allow(clippy::disallowed_methods)]
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{plan, random_orientation, Configuration, PlanRequest};
 fn main() {

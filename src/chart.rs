@@ -7,6 +7,7 @@
 //! body directions `±Q e_z`, where only `ψ ∓ u` is defined and the triangular
 //! form (paper eq. 12) degenerates (`det[g₁…g₅] = r² cos⁴ v`).
 
+use crate::numeric::{atan2, cos, hypot, sin, sin_cos};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Contact coordinates of an orientation in some chart: the one type for
@@ -82,10 +83,10 @@ impl Chart {
     pub fn coords(&self, r: &Matrix3<f64>) -> ChartPoint {
         let rc = r * self.q;
         let n = contact_of(&rc);
-        let u = n.y.atan2(n.x);
-        let v = n.z.atan2(n.x.hypot(n.y));
-        let a = rc * Vector3::new(-u.sin(), u.cos(), 0.0);
-        let psi = (-a.y).atan2(a.x);
+        let u = atan2(n.y, n.x);
+        let v = atan2(n.z, hypot(n.x, n.y));
+        let a = rc * Vector3::new(-sin(u), cos(u), 0.0);
+        let psi = atan2(-a.y, a.x);
         ChartPoint { u, v, psi }
     }
 
@@ -96,9 +97,9 @@ impl Chart {
 
     /// The orientation with these contact coordinates: `R = W(ψ) B(u,v)ᵀ Qᵀ`.
     pub fn rotation(&self, p: &ChartPoint) -> Matrix3<f64> {
-        let (su, cu) = p.u.sin_cos();
-        let (sv, cv) = p.v.sin_cos();
-        let (sp, cp) = p.psi.sin_cos();
+        let (su, cu) = sin_cos(p.u);
+        let (sv, cv) = sin_cos(p.v);
+        let (sp, cp) = sin_cos(p.psi);
         // Rows of Bᵀ are e_u, e_v, n (body); W(ψ) mixes the first two.
         let bt = Matrix3::new(
             -su,

@@ -12,7 +12,7 @@
 //! this module uses it, so a fault in the executor cannot hide here.
 
 use crate::config::Configuration;
-use crate::numeric::Kahan;
+use crate::numeric::{sin_cos, Kahan};
 use crate::rolling::{Maneuver, Roller, Segment};
 use crate::shape::Shape;
 use crate::surface::Surface;
@@ -89,7 +89,7 @@ pub fn integrate_rk4(maneuver: &Maneuver, step: f64) -> Configuration {
         let n = ((angle / step).ceil() as usize).clamp(1, 50_000_000);
         let h = s.duration / n as f64;
         let vel = |t: f64| {
-            let (sn, cs) = (s.turn_rate * t).sin_cos();
+            let (sn, cs) = sin_cos(s.turn_rate * t);
             Vector2::new(
                 cs * s.velocity.x - sn * s.velocity.y,
                 sn * s.velocity.x + cs * s.velocity.y,
@@ -146,6 +146,7 @@ pub fn integrate_body_rk4(
 /// One RK4 step of rigid-body rolling of a body of revolution.
 mod body_step {
     use crate::config::Configuration;
+    use crate::numeric::sin_cos;
     use crate::rolling::Segment;
     use crate::surface::Surface;
     use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3};
@@ -201,7 +202,7 @@ mod body_step {
     /// One classical RK4 step of length `h` at segment time `t`.
     pub fn rk4(surface: &Surface, s: &State, seg: &Segment, t: f64, h: f64) -> State {
         let vel = |t: f64| {
-            let (sn, cs) = (seg.turn_rate * t).sin_cos();
+            let (sn, cs) = sin_cos(seg.turn_rate * t);
             Vector2::new(
                 cs * seg.velocity.x - sn * seg.velocity.y,
                 sn * seg.velocity.x + cs * seg.velocity.y,

@@ -15,7 +15,7 @@
 //! [`Dynamics`] runs the same two fields for any surface of revolution
 //! (docs/MATH.md §6), with `(x, y)` the contact point in world units.
 
-use crate::numeric::{sinc, sinc_prime};
+use crate::numeric::{cos, sin_cos, sinc, sinc_prime};
 use crate::surface::Surface;
 use nalgebra::Vector2;
 use std::sync::Arc;
@@ -38,7 +38,7 @@ pub(crate) const Y: usize = 4;
 pub(crate) fn arc(q: &State, phi: f64, rho: f64, tau: f64) -> State {
     let sigma = 0.5 * tau * phi;
     let chord = rho * phi * sinc(sigma);
-    let (sm, cm) = (q[PSI] + sigma).sin_cos();
+    let (sm, cm) = sin_cos(q[PSI] + sigma);
     [
         q[U] + phi,
         q[V],
@@ -60,10 +60,10 @@ pub enum Field {
 impl Field {
     /// The field's value at `q`.
     pub fn at(self, q: &State) -> State {
-        let (sp, cp) = q[PSI].sin_cos();
+        let (sp, cp) = sin_cos(q[PSI]);
         match self {
             Field::G1 => {
-                let (sv, cv) = q[V].sin_cos();
+                let (sv, cv) = sin_cos(q[V]);
                 [1.0, 0.0, sv, cv * cp, -cv * sp]
             }
             Field::G2 => [0.0, 1.0, 0.0, -sp, -cp],
@@ -74,11 +74,11 @@ impl Field {
     pub fn flow(self, q: &State, phi: f64) -> State {
         match self {
             Field::G1 => {
-                let (s, c) = q[V].sin_cos();
+                let (s, c) = sin_cos(q[V]);
                 arc(q, phi, c, s)
             }
             Field::G2 => {
-                let (sp, cp) = q[PSI].sin_cos();
+                let (sp, cp) = sin_cos(q[PSI]);
                 [q[U], q[V] + phi, q[PSI], q[X] - phi * sp, q[Y] - phi * cp]
             }
         }
@@ -99,10 +99,10 @@ impl Field {
         // this is the planner's inner loop.
         let (next, g) = match self {
             Field::G1 => {
-                let (s, c) = q[V].sin_cos();
+                let (s, c) = sin_cos(q[V]);
                 let sigma = 0.5 * phi * s;
                 let (e, de) = (sinc(sigma), sinc_prime(sigma));
-                let (sm, cm) = (q[PSI] + sigma).sin_cos();
+                let (sm, cm) = sin_cos(q[PSI] + sigma);
                 let chord = c * phi * e;
                 let (dx, dy) = (chord * cm, -chord * sm);
                 let psi = q[PSI] + phi * s;
@@ -112,11 +112,11 @@ impl Field {
                 let dx_dv = phi * (-s * e * cm + half * (de * cm - e * sm));
                 let dy_dv = -phi * (-s * e * sm + half * (de * sm + e * cm));
                 carry_g1(jac, dpsi_dv, (dx, dy), (dx_dv, dy_dv));
-                let (sp, cp) = psi.sin_cos();
+                let (sp, cp) = sin_cos(psi);
                 (next, [1.0, 0.0, s, c * cp, -c * sp])
             }
             Field::G2 => {
-                let (sp, cp) = q[PSI].sin_cos();
+                let (sp, cp) = sin_cos(q[PSI]);
                 let next = [q[U], q[V] + phi, q[PSI], q[X] - phi * sp, q[Y] - phi * cp];
                 carry_g2(jac, phi, 0.0, (sp, cp));
                 // ψ does not change along g₂, so g₂ at the end uses the same sines.
@@ -135,10 +135,10 @@ impl Field {
     /// rate. `g₁` is an arc with `k = −δ sin v`, `g₂` a line.
     pub fn segment(self, q: &State, phi: f64, duration: f64, r: f64) -> (Vector2<f64>, f64) {
         let delta = phi / duration;
-        let (sp, cp) = q[PSI].sin_cos();
+        let (sp, cp) = sin_cos(q[PSI]);
         match self {
             Field::G1 => {
-                let (sv, cv) = q[V].sin_cos();
+                let (sv, cv) = sin_cos(q[V]);
                 (Vector2::new(cp, -sp) * (r * delta * cv), -delta * sv)
             }
             Field::G2 => (Vector2::new(-sp, -cp) * (r * delta), 0.0),
@@ -149,7 +149,7 @@ impl Field {
     /// (docs/MATH.md §7b).
     pub fn length(self, q: &State, phi: f64) -> f64 {
         match self {
-            Field::G1 => (q[V].cos() * phi).abs(),
+            Field::G1 => (cos(q[V]) * phi).abs(),
             Field::G2 => phi.abs(),
         }
     }
@@ -225,7 +225,7 @@ impl Dynamics {
             Dynamics::UnitSphere => field.at(q),
             Dynamics::Body(s) => {
                 let m = s.meridian(q[V]);
-                let (sp, cp) = q[PSI].sin_cos();
+                let (sp, cp) = sin_cos(q[PSI]);
                 match field {
                     Field::G1 => [1.0, 0.0, m.tau(), m.rho[0] * cp, -m.rho[0] * sp],
                     Field::G2 => {
@@ -249,7 +249,7 @@ impl Dynamics {
                 }
                 Field::G2 => {
                     let len = s.meridian_length(q[V], q[V] + phi);
-                    let (sp, cp) = q[PSI].sin_cos();
+                    let (sp, cp) = sin_cos(q[PSI]);
                     [q[U], q[V] + phi, q[PSI], q[X] - len * sp, q[Y] - len * cp]
                 }
             },
@@ -279,7 +279,7 @@ impl Dynamics {
                 let sigma = 0.5 * tau * phi;
                 let dsigma = 0.5 * dtau * phi;
                 let (e, de) = (sinc(sigma), sinc_prime(sigma));
-                let (sm, cm) = (q[PSI] + sigma).sin_cos();
+                let (sm, cm) = sin_cos(q[PSI] + sigma);
                 let chord = rho * phi * e;
                 let (dx, dy) = (chord * cm, -chord * sm);
                 let psi = q[PSI] + tau * phi;
@@ -288,13 +288,13 @@ impl Dynamics {
                 let dx_dv = phi * (drho * e * cm + rho * dsigma * (de * cm - e * sm));
                 let dy_dv = -phi * (drho * e * sm + rho * dsigma * (de * sm + e * cm));
                 carry_g1(jac, dpsi_dv, (dx, dy), (dx_dv, dy_dv));
-                let (sp, cp) = psi.sin_cos();
+                let (sp, cp) = sin_cos(psi);
                 (next, [1.0, 0.0, tau, rho * cp, -rho * sp])
             }
             Field::G2 => {
                 let len = s.meridian_length(q[V], q[V] + phi);
                 let (l0, l1) = (m.speed(), s.meridian(q[V] + phi).speed());
-                let (sp, cp) = q[PSI].sin_cos();
+                let (sp, cp) = sin_cos(q[PSI]);
                 let next = [q[U], q[V] + phi, q[PSI], q[X] - len * sp, q[Y] - len * cp];
                 carry_g2(jac, len, l1 - l0, (sp, cp));
                 (next, [0.0, 1.0, 0.0, -l1 * sp, -l1 * cp])
@@ -334,7 +334,7 @@ impl Dynamics {
             Dynamics::UnitSphere => field.segment(q, phi, duration, r),
             Dynamics::Body(s) => {
                 let delta = phi / duration;
-                let (sp, cp) = q[PSI].sin_cos();
+                let (sp, cp) = sin_cos(q[PSI]);
                 match field {
                     Field::G1 => {
                         let m = s.meridian(q[V]);
@@ -351,6 +351,8 @@ impl Dynamics {
 }
 
 #[cfg(test)]
+// Reference values from the platform's own libm: a second implementation.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
 

@@ -1,15 +1,15 @@
 //! Seeded goal sets for benchmarks and tests.
 
 use crate::config::Configuration;
-use crate::numeric::SplitMix64;
+use crate::numeric::{sin_cos, SplitMix64};
 use nalgebra::{Quaternion, UnitQuaternion, Vector2};
 use std::f64::consts::TAU;
 
 /// A rotation uniform on SO(3) from three uniforms in `[0, 1)` (Shoemake).
 pub fn random_orientation(u1: f64, u2: f64, u3: f64) -> UnitQuaternion<f64> {
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-    let (s2, c2) = (TAU * u2).sin_cos();
-    let (s3, c3) = (TAU * u3).sin_cos();
+    let (s2, c2) = sin_cos(TAU * u2);
+    let (s3, c3) = sin_cos(TAU * u3);
     UnitQuaternion::new_normalize(Quaternion::new(b * c3, a * s2, a * c2, b * s3))
 }
 

@@ -4,6 +4,7 @@
 //! Profiles are written once, generic over [`Real`]; evaluating them on a
 //! jet gives their derivatives exactly (no finite differences).
 
+use crate::numeric::{cos, sin, sin_cos};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// The arithmetic a meridian profile uses.
@@ -39,10 +40,10 @@ impl Real for f64 {
         *self
     }
     fn sin(self) -> Self {
-        f64::sin(self)
+        sin(self)
     }
     fn cos(self) -> Self {
-        f64::cos(self)
+        cos(self)
     }
     fn sqrt(self) -> Self {
         f64::sqrt(self)
@@ -217,7 +218,7 @@ impl Jet {
 
     /// `sin` and `cos` at once.
     pub fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.c[0].sin_cos();
+        let (s, c) = sin_cos(self.c[0]);
         // n-th derivatives cycle sin, cos, −sin, −cos (for sin).
         let cycle = [s, c, -s, -c];
         let (mut ts, mut tc) = ([0.0; JET_ORDER + 1], [0.0; JET_ORDER + 1]);
@@ -327,6 +328,8 @@ impl Real for Jet {
 }
 
 #[cfg(test)]
+// Reference values from the platform's own libm: a second implementation.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
 

@@ -1,9 +1,77 @@
 //! Shared numerics, the bottom layer: functions every other module may use
-//! and that know nothing of rolling (sinc and its derivative, angle
-//! wrapping, Gauss–Legendre rules, compensated sums, a seedable PRNG and a
-//! small sort).
+//! and that know nothing of rolling (elementary functions, sinc and its
+//! derivative, angle wrapping, Gauss–Legendre rules, compensated sums, a
+//! seedable PRNG and a small sort).
+//!
+//! **Elementary functions come from here, never from `f64`'s methods.** The
+//! standard library's `sin`, `atan2`, `powf`, … call the platform's C
+//! library natively but a Rust port of musl's on wasm32, and the two differ
+//! in the last bits; through a nonlinear solve such bits decide which
+//! solution a plan converges to. These wrappers call the pure-Rust `libm`
+//! crate on every target (and nalgebra is built with `libm-force`), so the
+//! CLI, Node and the browser make the same plan for the same request.
+//! `clippy.toml` forbids the `f64` methods in the crate. `sqrt` and the
+//! arithmetic operators are correctly rounded by IEEE 754 everywhere.
 
 use std::f64::consts::{PI, TAU};
+
+/// Sine.
+#[inline]
+pub fn sin(x: f64) -> f64 {
+    libm::sin(x)
+}
+
+/// Cosine.
+#[inline]
+pub fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+/// `(sin x, cos x)`.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
+/// Four-quadrant arctangent of `y / x`, in `[−π, π]`.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
+/// `xʸ`.
+#[inline]
+pub fn powf(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
+/// `xⁿ` by repeated squaring (the same operations on every target).
+#[inline]
+pub fn powi(x: f64, n: i32) -> f64 {
+    let mut base = if n < 0 { 1.0 / x } else { x };
+    let mut e = n.unsigned_abs();
+    let mut acc = 1.0;
+    while e > 0 {
+        if e & 1 == 1 {
+            acc *= base;
+        }
+        base *= base;
+        e >>= 1;
+    }
+    acc
+}
+
+/// Cube root.
+#[inline]
+pub fn cbrt(x: f64) -> f64 {
+    libm::cbrt(x)
+}
+
+/// `√(x² + y²)` without undue overflow or underflow.
+#[inline]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    libm::hypot(x, y)
+}
 
 /// `sin x / x`, with its series near 0 so that it is smooth there
 /// (docs/MATH.md §4: the straight-line limit of the `g₁` flow).
@@ -12,7 +80,7 @@ pub fn sinc(x: f64) -> f64 {
         let x2 = x * x;
         1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0))
     } else {
-        x.sin() / x
+        sin(x) / x
     }
 }
 
@@ -23,7 +91,7 @@ pub fn sinc_prime(x: f64) -> f64 {
         let x2 = x * x;
         x * (-1.0 / 3.0 + x2 * (1.0 / 30.0 - x2 * (1.0 / 840.0 - x2 / 45360.0)))
     } else {
-        (x * x.cos() - x.sin()) / (x * x)
+        (x * cos(x) - sin(x)) / (x * x)
     }
 }
 
@@ -141,6 +209,8 @@ impl SplitMix64 {
 }
 
 #[cfg(test)]
+// Reference values from the platform's own libm: a second implementation.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;

@@ -1,6 +1,9 @@
 //! Controllability analysis (`plateball::analyse`): growth vectors of the
 //! rolling fields and the closed forms of MATH.md §6 for their brackets.
 //! Runs natively and, under wasm-bindgen-test, in Node.
+// Reference values from the platform's own libm (std's f64 methods): a
+// second implementation beside the library's pure-Rust one.
+#![allow(clippy::disallowed_methods)]
 
 mod common;
 

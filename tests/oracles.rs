@@ -1,4 +1,7 @@
 //! The test oracles of MATH.md §7, checked on the world-frame executor.
+// Reference values from the platform's own libm (std's f64 methods): a
+// second implementation beside the library's pure-Rust one.
+#![allow(clippy::disallowed_methods)]
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{

@@ -1,5 +1,8 @@
 //! The planner on seeded random goals and on each hard category of issue 2.
 //! Runs natively and, under wasm-bindgen-test, in Node.
+// Reference values from the platform's own libm (std's f64 methods): a
+// second implementation beside the library's pure-Rust one.
+#![allow(clippy::disallowed_methods)]
 
 mod common;
 

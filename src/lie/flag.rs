@@ -260,6 +260,8 @@ pub(super) fn filtration(
 }
 
 #[cfg(test)]
+// Reference values from the platform's own libm: a second implementation.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
     use crate::shape::Shape;

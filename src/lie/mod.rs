@@ -24,6 +24,7 @@ pub use flag::{montana_fields, triangular_fields, JetField};
 
 use crate::chart::ChartPoint;
 use crate::jet::{Jet, Real, JET_ORDER};
+use crate::numeric::{atan2, hypot, sin_cos};
 use crate::shape::{Shape, ShapeError, MIN_RELATIVE_CURVATURE};
 use crate::surface::{analysable_surface, Surface};
 use explain::Findings;
@@ -190,7 +191,7 @@ pub fn contact_state(
 ) -> Result<ChartPoint, LieError> {
     let r = orientation.to_rotation_matrix().into_inner();
     let n = -r.row(2).transpose();
-    let horizontal = n.x.hypot(n.y);
+    let horizontal = hypot(n.x, n.y);
     if surface.is_closed() {
         let mut p = surface.chart_of(&r);
         if matches!(surface.shape, Shape::Profile { .. }) {
@@ -201,7 +202,7 @@ pub fn contact_state(
     let (lo, hi) = surface.parameter_range();
     let mid = 0.5 * (lo + hi);
     let lateral = surface.normal_elevation(mid);
-    let elevation = n.z.atan2(horizontal);
+    let elevation = atan2(n.z, horizontal);
     let kind = surface.shape.kind().name();
     if (elevation - lateral).abs() > LATERAL_TOLERANCE {
         let on = match (kind, elevation > lateral) {
@@ -211,10 +212,10 @@ pub fn contact_state(
         };
         return Err(LieError::NotLateral { kind, on });
     }
-    let u = n.y.atan2(n.x);
-    let (su, cu) = u.sin_cos();
+    let u = atan2(n.y, n.x);
+    let (su, cu) = sin_cos(u);
     let a = r * Vector3::new(-su, cu, 0.0);
-    Ok(ChartPoint::new(u, mid, (-a.y).atan2(a.x)))
+    Ok(ChartPoint::new(u, mid, atan2(-a.y, a.x)))
 }
 
 /// The latitude of the point a possibly non-convex meridian rests on, for

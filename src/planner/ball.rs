@@ -11,7 +11,9 @@ use super::options::{PlanError, PlanRequest};
 use super::plan::{ChartKind, ChartName, Plan};
 use crate::chart::{contact_of, pair_chart, Chart};
 use crate::flows::{Dynamics, Field, State, PSI, U, V, X, Y};
-use crate::numeric::{sort_by_score, wrap, SplitMix64};
+use crate::numeric::{
+    atan2, cbrt, cos, hypot, powi, sin, sin_cos, sort_by_score, wrap, SplitMix64,
+};
 use crate::rolling::{Roller, Segment};
 use nalgebra::{Matrix3, Matrix5, Rotation2, UnitQuaternion, Vector2, Vector3, Vector5};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -152,7 +154,7 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
     // a ∥ w × e_z, by the angle between them; rolling along d = a × e_z.
     let w = local.start * (local.goal.transpose() * Vector3::z());
     let axis = w.cross(&Vector3::z());
-    let alpha = axis.norm().atan2(w.z);
+    let alpha = atan2(axis.norm(), w.z);
     // Any non-zero axis is accurate: w × e_z = (w_y, −w_x, 0) has no cancellation.
     let d = if axis.norm() > 0.0 {
         let a = axis.normalize();
@@ -186,7 +188,7 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
             let turn = nalgebra::Rotation3::from_scaled_axis(Vector3::new(-d.y, d.x, 0.0) * length);
             let after = *turn.matrix() * local.start;
             let spin = local.goal * after.transpose();
-            let beta = spin[(1, 0)].atan2(spin[(0, 0)]);
+            let beta = atan2(spin[(1, 0)], spin[(0, 0)]);
             let rest = local.offset - d * length;
             let rho = rest.norm();
             if !canonical::in_range(beta, rho) {
@@ -195,7 +197,7 @@ fn reduced(local: &Local, request: &PlanRequest, effort: &mut Effort) -> Option<
             for table in tables {
                 // The canonical offset lies `skew` from the g₁ heading: turn by that.
                 let heading = if rho > 1e-300 {
-                    rest.y.atan2(rest.x)
+                    atan2(rest.y, rest.x)
                 } else {
                     0.0
                 } - table.skew;
@@ -365,7 +367,7 @@ fn detours(local: &Local, r: f64) -> Vec<(Segment, Local)> {
     let mut out = Vec::new();
     for len in [1.0, 2.0] {
         for k in 0..8 {
-            let dir = Vector2::new((k as f64 * PI / 4.0).cos(), (k as f64 * PI / 4.0).sin());
+            let dir = Vector2::new(cos(k as f64 * PI / 4.0), sin(k as f64 * PI / 4.0));
             let axis = Vector3::new(-dir.y, dir.x, 0.0);
             let mid = *nalgebra::Rotation3::from_scaled_axis(axis * len).matrix() * local.start;
             let rest = Local {
@@ -480,7 +482,7 @@ fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
     let reach = FRAC_PI_2 - 0.15;
     for i in 0..A_STEPS {
         let a = -reach + 2.0 * reach * (i as f64 + 0.5) / A_STEPS as f64 - p.q0[V];
-        let s = Vector3::new(p.q0[V].sin(), (p.q0[V] + a).sin(), p.target[V].sin());
+        let s = Vector3::new(sin(p.q0[V]), sin(p.q0[V] + a), sin(p.target[V]));
         let ones = Vector3::repeat(1.0);
         let null = ones.cross(&s);
         if null.norm() < 1e-3 {
@@ -498,7 +500,7 @@ fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
             let odd = base + null * t;
             let phi = [odd[0], a, odd[1], dv - a, odd[2]];
             let end = p.knots(&phi)[5];
-            let miss = (end[X] - p.target[X]).hypot(end[Y] - p.target[Y]);
+            let miss = hypot(end[X] - p.target[X], end[Y] - p.target[Y]);
             let length: f64 = phi.iter().map(|x| x.abs()).sum();
             scored.push((miss + 0.05 * length, phi));
         }
@@ -554,15 +556,15 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
         .abs()
         .max(c[1].abs())
         .max(c[2].abs().sqrt())
-        .max(c[3].abs().cbrt())
-        .max(c[4].abs().cbrt());
+        .max(cbrt(c[3].abs()))
+        .max(cbrt(c[4].abs()));
     let l = lambda.clamp(1e-300, 1.0);
     let weights = Matrix5::from_diagonal(&Vector5::new(
         1.0 / l,
         1.0 / l,
         1.0 / (l * l),
-        1.0 / l.powi(3),
-        1.0 / l.powi(3),
+        1.0 / powi(l, 3),
+        1.0 / powi(l, 3),
     ));
     Some(Based {
         problem: Problem {
@@ -582,8 +584,8 @@ fn problem(local: &Local, chart: &Chart, tolerance: f64) -> Option<Based> {
 /// `[g₁ g₂ g₃ g₄ g₅]` at `q` for the sphere (docs/MATH.md §6):
 /// `g₃ = [g₁,g₂] = −cos v ∂ψ`, `g₄`, `g₅` the third-order brackets.
 fn bracket_basis(q: &State) -> Matrix5<f64> {
-    let (sv, cv) = q[V].sin_cos();
-    let (sp, cp) = q[PSI].sin_cos();
+    let (sv, cv) = sin_cos(q[V]);
+    let (sp, cp) = sin_cos(q[PSI]);
     let g1 = Field::G1.at(q);
     let g2 = Field::G2.at(q);
     let g3 = [0.0, 0.0, -cv, 0.0, 0.0];
@@ -655,8 +657,8 @@ fn seed_vector(n: usize, attempt: usize, seed: u64, lambda: f64) -> Vec<f64> {
 /// may cross a pole: only the distance to the pole, `|cos v| ≥ sin margin`,
 /// counts. `v` changes only on lines, so the knots bound it.
 fn near_pole(problem: &Problem, phi: &[f64], margin: f64) -> bool {
-    let bound = margin.sin();
-    problem.knots(phi).iter().any(|q| q[V].cos().abs() < bound)
+    let bound = sin(margin);
+    problem.knots(phi).iter().any(|q| cos(q[V]).abs() < bound)
 }
 
 fn rotation(q: &UnitQuaternion<f64>) -> Matrix3<f64> {

@@ -29,7 +29,7 @@ use super::plan::{ChartKind, ChartName, Plan};
 use crate::chart::ChartPoint;
 use crate::config::Configuration;
 use crate::flows::{Dynamics, Field, State, PSI, U, V, X, Y};
-use crate::numeric::{sort_by_score, wrap, SplitMix64};
+use crate::numeric::{atan2, cbrt, cos, hypot, sin, sort_by_score, wrap, SplitMix64};
 use crate::rolling::Roller;
 use crate::surface::Surface;
 use nalgebra::{Matrix5, Vector3, Vector5};
@@ -156,12 +156,12 @@ fn stages(s: &Surface, d: &Dynamics, q_start: &State, q_goal: &State, a: &Attemp
         let tau = s.meridian(q[V]).tau();
         let (dx, dy) = (target[X] - q[X], target[Y] - q[Y]);
         // g₂ moves along −(sin ψ, cos ψ)·sign(φ): aim the line, either way.
-        let want = (-dx).atan2(-dy);
+        let want = atan2(-dx, -dy);
         let turn = wrap(2.0 * (want - q[PSI])) / 2.0;
         let amplitude = turn / tau;
         prefix.push((Field::G1, amplitude));
         q = d.flow(Field::G1, &q, amplitude);
-        let dir = (-q[PSI].sin(), -q[PSI].cos());
+        let dir = (-sin(q[PSI]), -cos(q[PSI]));
         let along = (target[X] - q[X]) * dir.0 + (target[Y] - q[Y]) * dir.1;
         // Stop where the contact is back at the goal's latitude: the
         // crossings of the extended meridian are v_g + 2πk and π − v_g + 2πk.
@@ -359,8 +359,8 @@ fn seed(p: &Problem, n: usize, rng: &mut SplitMix64, scale: f64) -> Vec<f64> {
 /// nilpotent approximation (spin weight 2, sideways offset weight 3).
 fn loop_scale(p: &Problem, size: f64) -> f64 {
     let dpsi = wrap(p.target[PSI] - p.q0[PSI]).abs();
-    let dp = ((p.target[X] - p.q0[X]).hypot(p.target[Y] - p.q0[Y])) / size;
-    (dpsi.sqrt() + dp.cbrt()).clamp(0.2, 2.5)
+    let dp = (hypot(p.target[X] - p.q0[X], p.target[Y] - p.q0[Y])) / size;
+    (dpsi.sqrt() + cbrt(dp)).clamp(0.2, 2.5)
 }
 
 fn solve(
@@ -373,7 +373,7 @@ fn solve(
     let mut rng = SplitMix64(request.options.seed ^ 0xB0D1_5EED);
     let scale = loop_scale(p, size);
     let max_it = request.options.max_iterations;
-    let margin = request.options.pole_margin.sin() * size;
+    let margin = sin(request.options.pole_margin) * size;
     let ok = |phi: &[f64]| {
         // g₁ arcs must run off the tips (the chart degenerates there).
         let knots = p.knots(phi);
@@ -471,7 +471,7 @@ fn grid_seeds5(p: &Problem, size: f64) -> Vec<Vec<f64>> {
                         }
                     };
                     let end = *p.knots(&phi).last().expect("non-empty");
-                    let miss = (end[X] - p.target[X]).hypot(end[Y] - p.target[Y]) / size;
+                    let miss = hypot(end[X] - p.target[X], end[Y] - p.target[Y]) / size;
                     if miss.is_finite() {
                         scored.push((miss, phi));
                     }
@@ -490,7 +490,7 @@ fn grid_seeds5(p: &Problem, size: f64) -> Vec<Vec<f64>> {
 fn p_rho(p: &Problem, v: f64) -> f64 {
     match &p.dynamics {
         Dynamics::Body(s) => s.meridian(v).rho[0].abs(),
-        Dynamics::UnitSphere => v.cos().abs(),
+        Dynamics::UnitSphere => cos(v).abs(),
     }
 }
 

@@ -22,7 +22,7 @@
 
 use super::lm::Problem;
 use crate::flows::{Dynamics, Field};
-use crate::numeric::{sort_by_score, SplitMix64};
+use crate::numeric::{atan2, cos, powf, powi, sin, sin_cos, sort_by_score, SplitMix64};
 use nalgebra::{Matrix5, Vector5};
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
@@ -47,21 +47,21 @@ const BUILD_ITERATIONS: usize = 80;
 
 /// Size and direction `(λ, θ)` of the canonical goal `(β, ρ)`.
 pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
-    let lambda = (beta * beta + rho.abs().powf(4.0 / 3.0)).sqrt().sqrt();
+    let lambda = (beta * beta + powf(rho.abs(), 4.0 / 3.0)).sqrt().sqrt();
     if lambda == 0.0 {
         return (0.0, 0.0);
     }
     let c = beta / (lambda * lambda);
-    let s = (rho.abs() / lambda.powi(3)).powf(2.0 / 3.0).copysign(rho);
-    (lambda, s.atan2(c).rem_euclid(TAU))
+    let s = powf(rho.abs() / powi(lambda, 3), 2.0 / 3.0).copysign(rho);
+    (lambda, atan2(s, c).rem_euclid(TAU))
 }
 
 /// The canonical goal `(β, ρ)` at `(λ, θ)`.
 fn goal_at(lambda: f64, theta: f64) -> (f64, f64) {
-    let (s, c) = theta.sin_cos();
+    let (s, c) = sin_cos(theta);
     (
         lambda * lambda * c,
-        lambda.powi(3) * s.abs().powf(1.5).copysign(s),
+        powi(lambda, 3) * powf(s.abs(), 1.5).copysign(s),
     )
 }
 
@@ -82,15 +82,15 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
         1.0 / l,
         1.0 / l,
         1.0 / (l * l),
-        l.powi(-3),
-        l.powi(-3),
+        powi(l, -3),
+        powi(l, -3),
     ));
     Problem {
         dynamics: Dynamics::UnitSphere,
         length: 1.0,
         first: Field::G1,
         q0: [0.0; 5],
-        target: [0.0, 0.0, -beta, rho * skew.cos(), rho * skew.sin()],
+        target: [0.0, 0.0, -beta, rho * cos(skew), rho * sin(skew)],
         scale: weights * basis_inverse,
         max_step: (0.6 * lambda).clamp(1e-9, 0.6),
         tolerance,

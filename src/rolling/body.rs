@@ -14,7 +14,7 @@ use super::Segment;
 use crate::chart::ChartPoint;
 use crate::config::Configuration;
 use crate::flows::arc;
-use crate::numeric::{sinc, GAUSS3, GAUSS8};
+use crate::numeric::{atan2, cos, hypot, sin, sin_cos, sinc, GAUSS3, GAUSS8};
 use crate::surface::Surface;
 use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 
@@ -39,7 +39,7 @@ fn classify(surface: &Surface, chart: &ChartPoint, seg: &Segment) -> Flow {
     if speed == 0.0 {
         return Flow::Line(0.0);
     }
-    let (s, c) = psi.sin_cos();
+    let (s, c) = sin_cos(psi);
     let along = Vector2::new(c, -s);
     let across = Vector2::new(-s, -c);
     let m = surface.meridian(v);
@@ -87,7 +87,7 @@ pub(super) fn advance_closed(
     // runs along the meridian (north tip: (u + δ, ψ + δ) is the same pose).
     let tip = surface.meridian(v).rho[0].abs() <= 1e-9 * surface.size;
     if tip && seg.turn_rate == 0.0 && seg.velocity.norm() > 0.0 {
-        let want = (-seg.velocity.x).atan2(-seg.velocity.y);
+        let want = atan2(-seg.velocity.x, -seg.velocity.y);
         let delta = want - psi;
         psi = want;
         u += if v > 0.0 { delta } else { -delta };
@@ -102,7 +102,7 @@ pub(super) fn advance_closed(
         Flow::Line(speed) => {
             let len = speed * t;
             let v1 = surface.advance_along_meridian(v, len);
-            let (sp, cp) = psi.sin_cos();
+            let (sp, cp) = sin_cos(psi);
             [u, v1, psi, x - len * sp, y - len * cp]
         }
         Flow::Other => return None,
@@ -128,15 +128,15 @@ fn integrate(surface: &Surface, start: &Configuration, seg: &Segment, t: f64) ->
             .to_rotation_matrix()
             .matrix();
         let normal = -r.row(2).transpose();
-        let horizontal = normal.x.hypot(normal.y);
-        let v = surface.latitude_of_elevation(normal.z.atan2(horizontal));
+        let horizontal = hypot(normal.x, normal.y);
+        let v = surface.latitude_of_elevation(atan2(normal.z, horizontal));
         let (k_parallel, k_meridian) = surface.principal_curvatures(v);
         let u = if horizontal > 0.0 {
-            normal.y.atan2(normal.x)
+            atan2(normal.y, normal.x)
         } else {
             0.0
         };
-        let a = r * Vector3::new(-u.sin(), u.cos(), 0.0);
+        let a = r * Vector3::new(-sin(u), cos(u), 0.0);
         let pdot = nalgebra::Rotation2::new(seg.turn_rate * time) * seg.velocity;
         let along = a.x * pdot.x + a.y * pdot.y;
         let w = pdot * k_meridian + Vector2::new(a.x, a.y) * ((k_parallel - k_meridian) * along);

@@ -8,6 +8,7 @@
 
 use super::spline::PolarSpline;
 use crate::jet::Real;
+use crate::numeric::{powi, sin_cos};
 
 /// Meridian value and first three derivatives in the profile parameter:
 /// `rho = [ρ, ρ′, ρ″, ρ‴]`, `h = [h, h′, h″, h‴]`.
@@ -33,7 +34,7 @@ impl Meridian {
     }
     /// Normal curvature along the meridian, `κ = (ρ′h″ − h′ρ″)/L³`.
     pub fn kappa(&self) -> f64 {
-        (self.rho[1] * self.h[2] - self.h[1] * self.rho[2]) / self.speed().powi(3)
+        (self.rho[1] * self.h[2] - self.h[1] * self.rho[2]) / powi(self.speed(), 3)
     }
     /// `k = (ρ′/L)′ = −h′κ` (so `τ′ = −k`); `g₃ = k ∂_ψ`.
     pub fn k(&self) -> f64 {
@@ -82,14 +83,14 @@ impl Profile {
     pub(super) fn meridian(&self, v: f64) -> Meridian {
         match self {
             Profile::Spheroid { a, c } => {
-                let (s, co) = v.sin_cos();
+                let (s, co) = sin_cos(v);
                 Meridian {
                     rho: [a * co, -a * s, -a * co, a * s],
                     h: [c * s, c * co, -c * s, -c * co],
                 }
             }
             Profile::Egg { a, c, e } => {
-                let (s, co) = v.sin_cos();
+                let (s, co) = sin_cos(v);
                 let (s2, c2) = (2.0 * s * co, co * co - s * s);
                 Meridian {
                     rho: [
@@ -103,7 +104,7 @@ impl Profile {
             }
             Profile::Polar(spline) => {
                 let [r0, r1, r2, r3] = spline.radius(v);
-                let (s, c) = v.sin_cos();
+                let (s, c) = sin_cos(v);
                 Meridian {
                     rho: [
                         r0 * c,

@@ -25,7 +25,7 @@ pub use meridian::Meridian;
 use crate::chart::ChartPoint;
 use crate::config::Configuration;
 use crate::jet::Real;
-use crate::numeric::gauss_legendre16;
+use crate::numeric::{atan2, gauss_legendre16, hypot, sin_cos};
 use crate::shape::{Shape, ShapeError, MIN_RELATIVE_CURVATURE};
 use arc_table::ArcTable;
 use meridian::Profile;
@@ -234,7 +234,7 @@ impl Surface {
     /// Elevation of the outward normal at `v`: `atan2(−ρ′, h′)`.
     pub fn normal_elevation(&self, v: f64) -> f64 {
         let m = self.meridian(v);
-        (-m.rho[1]).atan2(m.h[1])
+        atan2(-m.rho[1], m.h[1])
     }
 
     /// The parameter `v ∈ [−π/2, π/2]` whose normal has elevation `el`
@@ -244,14 +244,14 @@ impl Surface {
         let el = el.clamp(-FRAC_PI_2, FRAC_PI_2);
         if let Profile::Spheroid { a, c } = self.profile {
             // tan el = (a/c) tan β (MATH.md §6).
-            let (s, co) = el.sin_cos();
-            return (c * s).atan2(a * co);
+            let (s, co) = sin_cos(el);
+            return atan2(c * s, a * co);
         }
         let (mut lo, mut hi) = (-FRAC_PI_2, FRAC_PI_2);
         let mut v = el;
         for _ in 0..100 {
             let m = self.meridian(v);
-            let f = (-m.rho[1]).atan2(m.h[1]) - el;
+            let f = atan2(-m.rho[1], m.h[1]) - el;
             if f.abs() < 1e-15 {
                 break;
             }
@@ -277,7 +277,7 @@ impl Surface {
     /// Body point `f(u, v)`.
     pub fn point(&self, u: f64, v: f64) -> Vector3<f64> {
         let (rho, h) = self.meridian_in(v);
-        let (su, cu) = u.sin_cos();
+        let (su, cu) = sin_cos(u);
         Vector3::new(rho * cu, rho * su, h)
     }
 
@@ -285,7 +285,7 @@ impl Surface {
     pub fn normal(&self, u: f64, v: f64) -> Vector3<f64> {
         let m = self.meridian(v);
         let l = m.speed();
-        let (su, cu) = u.sin_cos();
+        let (su, cu) = sin_cos(u);
         Vector3::new(m.h[1] * cu, m.h[1] * su, -m.rho[1]) / l
     }
 
@@ -293,7 +293,7 @@ impl Surface {
     pub fn frame(&self, u: f64, v: f64) -> Matrix3<f64> {
         let m = self.meridian(v);
         let l = m.speed();
-        let (su, cu) = u.sin_cos();
+        let (su, cu) = sin_cos(u);
         let xo = Vector3::new(-su, cu, 0.0);
         let yo = Vector3::new(m.rho[1] * cu, m.rho[1] * su, m.h[1]) / l;
         let n = Vector3::new(m.h[1] * cu, m.h[1] * su, -m.rho[1]) / l;
@@ -305,25 +305,25 @@ impl Surface {
     /// the clockwise heading of `R x_o` (MATH.md §3, §6). At a tip `u = 0`.
     pub fn chart_of(&self, r: &Matrix3<f64>) -> ChartPoint {
         let n = -r.row(2).transpose();
-        let horizontal = n.x.hypot(n.y);
+        let horizontal = hypot(n.x, n.y);
         let u = if horizontal > 0.0 {
-            n.y.atan2(n.x)
+            atan2(n.y, n.x)
         } else {
             0.0
         };
-        let v = self.latitude_of_elevation(n.z.atan2(horizontal));
-        let (su, cu) = u.sin_cos();
+        let v = self.latitude_of_elevation(atan2(n.z, horizontal));
+        let (su, cu) = sin_cos(u);
         let a = r * Vector3::new(-su, cu, 0.0);
         ChartPoint {
             u,
             v,
-            psi: (-a.y).atan2(a.x),
+            psi: atan2(-a.y, a.x),
         }
     }
 
     /// Orientation of chart point `(u, v, ψ)`: `R = W(ψ) [x_o y_o n]ᵀ`.
     pub fn rotation_of(&self, p: &ChartPoint) -> Matrix3<f64> {
-        let (sp, cp) = p.psi.sin_cos();
+        let (sp, cp) = sin_cos(p.psi);
         let w = Matrix3::new(cp, -sp, 0.0, -sp, -cp, 0.0, 0.0, 0.0, -1.0);
         w * self.frame(p.u, p.v).transpose()
     }
@@ -341,7 +341,7 @@ impl Surface {
     pub fn meridian_length(&self, v0: f64, v1: f64) -> f64 {
         match (&self.arc, &self.profile) {
             (_, Profile::Cylinder { half, .. }) => half * (v1 - v0),
-            (_, Profile::Cone { r, height }) => r.hypot(*height) * (v1 - v0),
+            (_, Profile::Cone { r, height }) => hypot(*r, *height) * (v1 - v0),
             (Some(arc), _) => arc.length_to(v1) - arc.length_to(v0),
             // A surface built for analysis only: direct quadrature.
             (None, _) => {
@@ -492,7 +492,7 @@ impl Surface {
     /// the curvature form in world axes (docs/MATH.md §6, Proposition 1).
     pub fn angular_velocity(&self, v: f64, psi: f64, pdot: Vector2<f64>) -> Vector3<f64> {
         let (k1, k2) = self.principal_curvatures(v);
-        let (s, c) = psi.sin_cos();
+        let (s, c) = sin_cos(psi);
         // R_ψ = [[c, −s], [−s, −c]] (symmetric, its own inverse).
         let a = Vector2::new(c * pdot.x - s * pdot.y, -s * pdot.x - c * pdot.y);
         let b = Vector2::new(k1 * a.x, k2 * a.y);
@@ -502,6 +502,8 @@ impl Surface {
 }
 
 #[cfg(test)]
+// Reference values from the platform's own libm: a second implementation.
+#[allow(clippy::disallowed_methods)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;

@@ -95,6 +95,48 @@ pub fn sinc_prime(x: f64) -> f64 {
     }
 }
 
+/// The root of an increasing function in `[lo, hi]` (`f(lo) ≤ 0 ≤ f(hi)`),
+/// by Newton's method safeguarded by bisection (Numerical Recipes' `rtsafe`):
+/// a step that leaves the bracket, or does not at least halve the step
+/// before last, is replaced by bisection. Newton alone can cycle inside the
+/// bracket (regression: a flat egg's inverse Gauss map bounced between two
+/// latitudes for 100 iterations). `f` returns the value and the slope;
+/// stops when a step or the bracket is below `x_tol`.
+pub fn increasing_root(
+    f: impl Fn(f64) -> (f64, f64),
+    mut lo: f64,
+    mut hi: f64,
+    guess: f64,
+    x_tol: f64,
+) -> f64 {
+    let mut x = guess.clamp(lo, hi);
+    let (mut step, mut step_before) = (hi - lo, hi - lo);
+    for _ in 0..200 {
+        let (fx, slope) = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if fx < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let newton = x - fx / slope;
+        let ok = slope > 0.0
+            && newton > lo
+            && newton < hi
+            && (2.0 * fx).abs() <= (step_before * slope).abs();
+        step_before = step;
+        let next = if ok { newton } else { 0.5 * (lo + hi) };
+        step = (next - x).abs();
+        x = next;
+        if step <= x_tol || hi - lo <= x_tol {
+            return x;
+        }
+    }
+    x
+}
+
 /// Angle wrapped to `(−π, π]`.
 pub fn wrap(a: f64) -> f64 {
     let w = a - TAU * (a / TAU).round();
@@ -242,6 +284,19 @@ mod tests {
         assert_relative_eq!(rule(&GAUSS8, &|x| x.powi(14)), 2.0 / 15.0, epsilon = 1e-15);
         let f = |x: f64| x.powi(30) + x.powi(3);
         assert_relative_eq!(gauss_legendre16(f, -1.0, 1.0), 2.0 / 31.0, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn increasing_root_converges_where_plain_newton_cycles() {
+        // Newton on atan(x) from x₀ = 1.5 diverges in a widening cycle; the
+        // safeguard bisects instead.
+        let f = |x: f64| (x.atan(), 1.0 / (1.0 + x * x));
+        let x = increasing_root(f, -10.0, 10.0, 1.5, 1e-15);
+        assert!(x.abs() < 1e-14, "{x}");
+        // x³ − 2 from the far end of the bracket.
+        let g = |x: f64| (x * x * x - 2.0, 3.0 * x * x);
+        let r = increasing_root(g, 0.0, 10.0, 10.0, 1e-15);
+        assert!((r - 2f64.cbrt()).abs() < 1e-14);
     }
 
     #[test]

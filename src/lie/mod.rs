@@ -24,7 +24,7 @@ pub use flag::{montana_fields, triangular_fields, JetField};
 
 use crate::chart::ChartPoint;
 use crate::jet::{Jet, Real, JET_ORDER};
-use crate::numeric::{atan2, hypot, sin_cos};
+use crate::numeric::{atan2, hypot, increasing_root, sin_cos};
 use crate::shape::{Shape, ShapeError, MIN_RELATIVE_CURVATURE};
 use crate::surface::{analysable_surface, Surface};
 use explain::Findings;
@@ -236,31 +236,16 @@ fn support_latitude(surface: &Surface, horizontal: f64, nz: f64, guess: f64) -> 
     if support(grid(best)) <= support(guess) + 1e-12 * surface.size {
         return guess;
     }
-    // Newton on s′ = 0, kept inside the neighbouring grid cells (s′ > 0
-    // left of the maximum), bisecting when a step leaves them.
-    let (mut lo, mut hi) = (grid(best.saturating_sub(1)), grid((best + 1).min(N)));
-    let mut v = grid(best);
-    for _ in 0..60 {
+    // The root of −s′ (increasing through the maximum), kept inside the
+    // neighbouring grid cells.
+    let falling = |v: f64| {
         let m = surface.meridian(v);
         let slope = m.rho[1] * horizontal + m.h[1] * nz;
         let curve = m.rho[2] * horizontal + m.h[2] * nz;
-        if slope > 0.0 {
-            lo = v;
-        } else {
-            hi = v;
-        }
-        let next = v - slope / curve;
-        let next = if next > lo && next < hi {
-            next
-        } else {
-            0.5 * (lo + hi)
-        };
-        if (next - v).abs() <= 1e-15 {
-            return next;
-        }
-        v = next;
-    }
-    v
+        (-slope, -curve)
+    };
+    let (lo, hi) = (grid(best.saturating_sub(1)), grid((best + 1).min(N)));
+    increasing_root(falling, lo, hi, grid(best), 1e-15)
 }
 
 /// Analyses `shape` at `orientation` (body → world), or at

@@ -25,7 +25,7 @@ pub use meridian::Meridian;
 use crate::chart::ChartPoint;
 use crate::config::Configuration;
 use crate::jet::Real;
-use crate::numeric::{atan2, gauss_legendre16, hypot, sin_cos};
+use crate::numeric::{atan2, gauss_legendre16, hypot, increasing_root, sin_cos};
 use crate::shape::{Shape, ShapeError, MIN_RELATIVE_CURVATURE};
 use arc_table::ArcTable;
 use meridian::Profile;
@@ -247,31 +247,13 @@ impl Surface {
             let (s, co) = sin_cos(el);
             return atan2(c * s, a * co);
         }
-        let (mut lo, mut hi) = (-FRAC_PI_2, FRAC_PI_2);
-        let mut v = el;
-        for _ in 0..100 {
+        // The normal elevation grows with v at the rate κL > 0 (strictly
+        // convex), so the root is unique in [−π/2, π/2].
+        let elevation = |v: f64| {
             let m = self.meridian(v);
-            let f = atan2(-m.rho[1], m.h[1]) - el;
-            if f.abs() < 1e-15 {
-                break;
-            }
-            if f > 0.0 {
-                hi = v;
-            } else {
-                lo = v;
-            }
-            let slope = m.kappa() * m.speed();
-            let next = v - f / slope;
-            v = if next > lo && next < hi && slope > 0.0 {
-                next
-            } else {
-                0.5 * (lo + hi)
-            };
-            if hi - lo < 1e-15 {
-                break;
-            }
-        }
-        v
+            (atan2(-m.rho[1], m.h[1]) - el, m.kappa() * m.speed())
+        };
+        increasing_root(elevation, -FRAC_PI_2, FRAC_PI_2, el, 1e-15)
     }
 
     /// Body point `f(u, v)`.
@@ -381,31 +363,9 @@ impl Surface {
             lo -= width;
             width *= 2.0;
         }
-        let mut v = 0.5 * (lo + hi);
-        for _ in 0..200 {
-            let fv = f(v);
-            if fv == 0.0 {
-                return v;
-            }
-            if fv < 0.0 {
-                lo = v;
-            } else {
-                hi = v;
-            }
-            let next = v - fv / self.meridian(v).speed();
-            let next = if next > lo && next < hi {
-                next
-            } else {
-                0.5 * (lo + hi)
-            };
-            if (next - v).abs() <= 4.0 * f64::EPSILON * (1.0 + v.abs())
-                || hi - lo <= 4.0 * f64::EPSILON * (1.0 + v.abs())
-            {
-                return next;
-            }
-            v = next;
-        }
-        v
+        let length = |v: f64| (f(v), self.meridian(v).speed());
+        let tol = 4.0 * f64::EPSILON * (1.0 + lo.abs().max(hi.abs()));
+        increasing_root(length, lo, hi, 0.5 * (lo + hi), tol)
     }
 
     /// Length of one meridian from the south tip to the north tip.

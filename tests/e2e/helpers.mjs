@@ -128,7 +128,7 @@ export function frames(page) {
 /** Screen position (page pixels) of the goal ball's centre in a playground's view. */
 export async function goalOnScreen(page, selector) {
   return page.evaluate(async (sel) => {
-    const { makeView } = await import('/js/camera.js');
+    const { makeView } = await import('/js/views.js');
     const el = document.querySelector(sel);
     const canvas = el.shadowRoot.querySelector('canvas.view');
     const box = canvas.getBoundingClientRect();

@@ -1,12 +1,24 @@
-// Input: pointer, wheel and keyboard on the 3D view and on the goal-ball
-// widget. Handlers only change the camera in the state or report what the
-// user asked for through `actions` (the element plans and redraws); they
-// never draw and never call the planner.
+// Input: pointer, wheel and keyboard on the 3D view, the goal-ball widget
+// and the profile editor. Handlers only change the camera (or an editor's
+// view) in the state or report what the user asked for through `actions`
+// (the element plans and redraws); they never draw and never call the
+// planner. Screen ↔ world mappings come from views.js, the same ones the
+// renderers draw with.
 
-import { clampCamera, makeView } from './camera.js';
-import { fromAxisAngle, fromTwoVectors, multiply, normalize, normalize3 } from './quat.js';
-import { goalBallView, handleAngle, profileScale, profileView } from './render.js';
+import { fromAxisAngle, fromTwoVectors, multiply, normalize } from './quat.js';
 import { PROFILE_MAX, PROFILE_MIN } from './shapes.js';
+import {
+  clampCamera,
+  goalBallPoint,
+  goalBallView,
+  handleRadiusAt,
+  hitsBody,
+  makeView,
+  nearestHandle,
+  plateDirections,
+  profileEditorView,
+  profileScale,
+} from './views.js';
 
 const ORBIT_PER_PIXEL = 0.008; // radians of camera turn per pixel dragged
 const ORBIT_PER_KEY = (10 * Math.PI) / 180;
@@ -34,11 +46,7 @@ export function attachViewInput(canvas, state, actions) {
   const view = () => makeView(state.camera, canvas.clientWidth, canvas.clientHeight);
 
   function overGoal(x, y) {
-    if (!state.current) return false;
-    const r = state.mesh.bound;
-    const v = view();
-    const [sx, sy, depth] = v.project(state.goalPose.centre);
-    return depth > 0 && Math.hypot(x - sx, y - sy) <= 1.1 * v.pixelRadius(r, depth);
+    return Boolean(state.current) && hitsBody(view(), state.goalPose.centre, state.mesh.bound, x, y);
   }
 
   /** The body is dragged in the plane of its centre, so it stays under the pointer. */
@@ -113,10 +121,8 @@ export function attachViewInput(canvas, state, actions) {
 
   function onKeyDown(e) {
     const step = e.shiftKey ? 1 : 0.25; // in radii
-    const v = view();
     // Goal moves follow the screen: "up" is away from the viewer on the plate.
-    const ahead = normalize3([v.forward[0], v.forward[1], 0]);
-    const side = normalize3([v.right[0], v.right[1], 0]);
+    const { ahead, side } = plateDirections(view());
     const moveGoal = (a, s) => {
       const r = state.unit;
       const [x, y] = state.goal.position;
@@ -184,24 +190,7 @@ export function attachGoalBallInput(canvas, state, actions) {
   let drag = null; // {pointerId, from: unit vector, orientation at grab}
 
   /** The world direction of the ball point under (x, y), or the nearest rim point. */
-  function ballPoint(x, y) {
-    const size = canvas.clientWidth;
-    const v = goalBallView(state.camera, size);
-    const [cx, cy, depth] = v.project([0, 0, 0]);
-    const rho = v.pixelRadius(1, depth);
-    let a = (x - cx) / rho;
-    let b = -(y - cy) / rho;
-    const d2 = a * a + b * b;
-    let c = 0;
-    if (d2 <= 1) c = Math.sqrt(1 - d2);
-    else [a, b] = [a / Math.sqrt(d2), b / Math.sqrt(d2)];
-    // Screen right, screen up and towards the viewer, in world coordinates.
-    return normalize3([
-      a * v.right[0] + b * v.up[0] - c * v.forward[0],
-      a * v.right[1] + b * v.up[1] - c * v.forward[1],
-      a * v.right[2] + b * v.up[2] - c * v.forward[2],
-    ]);
-  }
+  const ballPoint = (x, y) => goalBallPoint(goalBallView(state.camera, canvas.clientWidth), x, y);
 
   function onPointerDown(e) {
     if (e.button !== 0 && e.pointerType === 'mouse') return;
@@ -262,33 +251,11 @@ export function attachProfileInput(canvas, state, actions) {
   let drag = null; // {pointerId, index}
   const editor = state.profileEditor;
   const radii = () => (state.draft.shape.kind === 'profile' ? state.draft.shape.radii : null);
-  const view = () => {
-    const r = radii();
-    return profileView(editor.scale ?? profileScale(r), canvas.clientWidth, canvas.clientHeight, { half: true });
-  };
+  const view = () => profileEditorView(radii(), editor.scale, canvas.clientWidth, canvas.clientHeight);
   const clamp = (r) => Math.min(PROFILE_MAX, Math.max(PROFILE_MIN, Math.round(r * 1000) / 1000));
-
-  function nearest(x, y) {
-    const r = radii();
-    const v = view();
-    let best = 0;
-    let bestD = Infinity;
-    r.forEach((ri, i) => {
-      const a = handleAngle(i, r.length);
-      const [hx, hy] = v.toScreen(ri * Math.cos(a), ri * Math.sin(a));
-      const d = Math.hypot(hx - x, hy - y);
-      if (d < bestD) [best, bestD] = [i, d];
-    });
-    return { index: best, distance: bestD };
-  }
-
+  const nearest = (x, y) => nearestHandle(view(), radii(), x, y);
   /** Radius of handle i under the pointer: the pointer projected on the handle's ray. */
-  function radiusAt(i, x, y) {
-    const r = radii();
-    const [rho, h] = view().fromScreen(x, y);
-    const a = handleAngle(i, r.length);
-    return clamp(rho * Math.cos(a) + h * Math.sin(a));
-  }
+  const radiusAt = (i, x, y) => clamp(handleRadiusAt(view(), i, radii().length, x, y));
 
   function onPointerDown(e) {
     if (!radii() || (e.button !== 0 && e.pointerType === 'mouse')) return;

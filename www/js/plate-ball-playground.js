@@ -32,9 +32,8 @@
 // controls.js) changes the state or asks this element to re-plan; planning
 // goes through planner.js; the loop samples the maneuver (and, when the panel
 // shows it, the controllability analysis of the sampled state, once per
-// changed orientation) and draws (render.js).
+// changed orientation) and draws (render/).
 
-import { clampCamera } from './camera.js';
 import { createControls } from './controls.js';
 import { attachGoalBallInput, attachProfileInput, attachViewInput } from './input.js';
 import {
@@ -51,7 +50,10 @@ import {
 } from './planner.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
 import { multiply } from './quat.js';
-import { createGoalBallRenderer, createMeridianRenderer, createProfileEditorRenderer, createRenderer } from './render.js';
+import { createGoalBallRenderer } from './render/goal-ball.js';
+import { createMeridianRenderer } from './render/meridian.js';
+import { createProfileEditorRenderer } from './render/profile-editor.js';
+import { createSceneRenderer } from './render/scene.js';
 import {
   buildMesh,
   copyShape,
@@ -74,6 +76,7 @@ import {
   setUnplannable,
   TRACE_SAMPLES,
 } from './state.js';
+import { clampCamera } from './views.js';
 
 /**
  * Trace samples per segment of a body other than the ball: its trace costs
@@ -142,7 +145,7 @@ class PlateBallPlayground extends HTMLElement {
     link.addEventListener('error', styled);
 
     this.#canvas = shadow.querySelector('canvas.view');
-    this.#renderer = createRenderer(this.#canvas);
+    this.#renderer = createSceneRenderer(this.#canvas);
     attachViewInput(this.#canvas, this.#state, {
       setGoalPosition: (x, y) => this.#setGoalPosition(x, y),
       grabGoal: (grabbed) => {

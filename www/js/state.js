@@ -5,9 +5,9 @@
 // the goal changes, and the renderer draws whatever it holds. `dirty` tells
 // the animation loop that something changed and a frame must be drawn.
 
-import { distanceToFit } from './camera.js';
 import { IDENTITY, normalize } from './quat.js';
 import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
+import { distanceToFit } from './views.js';
 
 const DEFAULT_START = Object.freeze({ position: [0, 0], orientation: IDENTITY });
 const DEFAULT_GOAL = Object.freeze({

@@ -1,4 +1,4 @@
-// Drawing: turns a playground state into pixels on a 2D canvas.
+// The 3D view: turns a playground state into pixels on a 2D canvas.
 //
 // There is no depth buffer, so the scene is painted back to front, which is
 // simple here because the eye always looks down on the lower plate:
@@ -13,11 +13,11 @@
 // drawn at the height the sample gives (it rides up and down on an egg).
 // Nothing here changes the state or calls the planner.
 
-import { makeView, NEAR } from './camera.js';
-import { applyMatrix, dot3, normalize3, sub3, toMatrix } from './quat.js';
-import { kindColour, segmentColour } from './palette.js';
-import { curvatureSigns, singularSets } from './shapes.js';
-import { segmentAt } from './state.js';
+import { kindColour, segmentColour } from '../palette.js';
+import { applyMatrix, dot3, sub3, toMatrix } from '../quat.js';
+import { segmentAt } from '../state.js';
+import { makeView, NEAR } from '../views.js';
+import { paintBody, placeBody, sameKey } from './paint.js';
 
 const GHOST_ALPHA = 0.42;
 
@@ -85,87 +85,6 @@ function horizontalCircle(x, y, z, radius, n = 32) {
     pts.push([x + radius * Math.cos(a), y + radius * Math.sin(a), z]);
   }
   return pts;
-}
-
-/** The view's light: from the viewer's upper left, so shading reads the same however the camera is turned. */
-function lightOf(view) {
-  return normalize3([
-    -0.45 * view.right[0] + 0.75 * view.up[0] - 0.5 * view.forward[0],
-    -0.45 * view.right[1] + 0.75 * view.up[1] - 0.5 * view.forward[1],
-    -0.45 * view.right[2] + 0.75 * view.up[2] - 0.5 * view.forward[2],
-  ]);
-}
-
-/**
- * World positions of a body mesh's vertices, placed at origin `c` (world)
- * with rotation matrix `m` (body→world), scaled by `scale`; and their
- * screen positions. Null when the eye is too close to draw the body.
- */
-function placeBody(view, mesh, c, m, scale = 1) {
-  const world = new Array(mesh.vertices.length);
-  const screen = new Array(mesh.vertices.length);
-  let x0 = Infinity;
-  let y0 = Infinity;
-  let x1 = -Infinity;
-  let y1 = -Infinity;
-  for (let k = 0; k < mesh.vertices.length; k++) {
-    const w = applyMatrix(m, mesh.vertices[k]);
-    const p = [c[0] + scale * w[0], c[1] + scale * w[1], c[2] + scale * w[2]];
-    const s = view.project(p);
-    if (s[2] < NEAR) return null;
-    world[k] = p;
-    screen[k] = s;
-    if (s[0] < x0) x0 = s[0];
-    if (s[0] > x1) x1 = s[0];
-    if (s[1] < y0) y0 = s[1];
-    if (s[1] > y1) y1 = s[1];
-  }
-  return { world, screen, box: [x0, y0, x1, y1] };
-}
-
-/**
- * Paint a body: mesh (shapes.js buildMesh) at origin c (world), rotation
- * matrix m (body→world), scaled by `scale`. Only patches facing the eye
- * are painted; a non-convex mesh is painted back to front.
- */
-function paintBody(ctx, view, mesh, c, m, scale = 1, placed = placeBody(view, mesh, c, m, scale)) {
-  if (!placed) return; // the eye is too close to draw it
-  const light = lightOf(view);
-  const { screen } = placed;
-  const visible = [];
-  for (const patch of mesh.patches) {
-    const n = applyMatrix(m, patch.normal);
-    const a = applyMatrix(m, patch.anchor);
-    const p = [c[0] + scale * a[0], c[1] + scale * a[1], c[2] + scale * a[2]];
-    const toEye = normalize3(sub3(view.eye, p));
-    if (dot3(n, toEye) <= 0) continue; // faces away from the eye
-    visible.push({ patch, n, toEye, depth: mesh.convex ? 0 : dot3(sub3(p, view.eye), view.forward) });
-  }
-  if (!mesh.convex) visible.sort((x, y) => y.depth - x.depth);
-
-  ctx.lineWidth = 0.8;
-  ctx.lineJoin = 'round';
-  for (const { patch, n, toEye } of visible) {
-    const diffuse = Math.max(0, dot3(n, light));
-    const half = normalize3([light[0] + toEye[0], light[1] + toEye[1], light[2] + toEye[2]]);
-    const specular = 0.35 * Math.pow(Math.max(0, dot3(n, half)), 24);
-    const shade = 0.5 + 0.55 * diffuse;
-    const [R, G, B] = patch.rgb.map((k) => Math.min(255, Math.round(k * shade + 255 * specular)));
-    const colour = `rgb(${R},${G},${B})`;
-    ctx.beginPath();
-    patch.corners.forEach((k, i) => {
-      const s = screen[k];
-      if (i === 0) ctx.moveTo(s[0], s[1]);
-      else ctx.lineTo(s[0], s[1]);
-    });
-    ctx.closePath();
-    ctx.fillStyle = colour;
-    ctx.fill();
-    // Stroking with the fill colour closes the hairline seams that
-    // anti-aliasing leaves between neighbouring patches.
-    ctx.strokeStyle = colour;
-    ctx.stroke();
-  }
 }
 
 /** Convex hull (monotone chain) of 2D points [[x, y, ...]], counter-clockwise. */
@@ -237,17 +156,13 @@ function viewKey(camera) {
   return [camera.yaw, camera.pitch, camera.distance, ...camera.target];
 }
 
-function sameKey(a, b) {
-  return b !== null && a.length === b.length && a.every((x, i) => x === b[i]);
-}
-
 /** World position of the body origin in a sample (the ball's centre when the module gives none). */
 function centreOf(sample, unit) {
   return sample.centre ? sample.centre : [sample.position[0], sample.position[1], unit];
 }
 
 /** Creates the renderer of one playground; it owns the canvases it draws on. */
-export function createRenderer(canvas) {
+export function createSceneRenderer(canvas) {
   const ctx = canvas.getContext('2d');
   // The ghost body is painted opaque here, then copied translucent onto the
   // main canvas: painting translucent patches directly would darken every seam.
@@ -563,271 +478,4 @@ function paintLegend(ctx, state) {
   const seg = state.maneuver.segments.length;
   ctx.fillStyle = '#495057';
   ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, y);
-}
-
-/** Eye distance that makes a unit ball (any body scaled to fit one) fill most of the goal-ball widget. */
-const GOAL_BALL_DISTANCE = 3.4;
-
-/**
- * The goal-ball widget: the goal orientation of the body (scaled to the
- * unit ball) seen from the main camera's direction, so turning it here
- * matches what the 3D view shows.
- */
-export function createGoalBallRenderer(canvas) {
-  const ctx = canvas.getContext('2d');
-  let size = 1;
-  let dpr = 1;
-  let drawn = null;
-  return {
-    resize(cssSize, pixelRatio) {
-      size = Math.max(1, cssSize);
-      dpr = pixelRatio;
-      canvas.width = canvas.height = Math.round(size * dpr);
-      drawn = null;
-    },
-    render(state) {
-      const { mesh } = state;
-      const q = state.goalPose.orientation ?? state.goal.orientation;
-      // Redrawn only when the goal, the body or the camera's direction changed (not while playing).
-      const key = [mesh, ...q, state.camera.yaw, state.camera.pitch, size, dpr];
-      if (sameKey(key, drawn)) return;
-      drawn = key;
-      const view = goalBallView(state.camera, size);
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ctx.clearRect(0, 0, size, size);
-      paintBody(ctx, view, mesh, [0, 0, 0], toMatrix(q), 1 / mesh.bound);
-    },
-  };
-}
-
-/** The view used by the goal-ball widget (shared with its arcball input). */
-export function goalBallView(camera, size) {
-  return makeView({ yaw: camera.yaw, pitch: camera.pitch, distance: GOAL_BALL_DISTANCE, target: [0, 0, 0] }, size, size);
-}
-
-// ---- shape diagrams (the profile editor, the controllability panel) ------
-
-/** The radius the profile editor's frame shows: the largest radius with a margin, in steps of 0.25. */
-export function profileScale(radii) {
-  return Math.max(1, Math.ceil((Math.max(...radii) * 1.2) / 0.25) * 0.25);
-}
-
-/**
- * The profile editor's mapping between body meridian coordinates (rho to
- * the right, h up; the symmetry axis is the vertical through the middle)
- * and canvas CSS pixels, for a frame of radius `scale`. Shared with its input.
- */
-export function profileView(scale, width, height, { half = false } = {}) {
-  const pad = 12;
-  // A half view shows the right half (rho ≥ 0) large and a strip of the mirror image.
-  const left = half ? 0.35 : 1;
-  const k = Math.min((width - 2 * pad) / ((1 + left) * scale), (height - 2 * pad) / (2 * scale));
-  const cx = pad + (width - 2 * pad - (1 + left) * scale * k) / 2 + left * scale * k;
-  const cy = height / 2;
-  return {
-    k,
-    toScreen: (rho, h) => [cx + k * rho, cy - k * h],
-    fromScreen: (x, y) => [(x - cx) / k, (cy - y) / k],
-  };
-}
-
-/** Polar angle of handle i of n (−90° … 90°). */
-export function handleAngle(i, n) {
-  return -Math.PI / 2 + (Math.PI * i) / (n - 1);
-}
-
-const SIGNS = new WeakMap();
-const SINGULAR = new WeakMap();
-
-/** Curvature signs of a shape_info's meridian, computed once per info. */
-function signsOf(info) {
-  if (!SIGNS.has(info)) SIGNS.set(info, curvatureSigns(info));
-  return SIGNS.get(info);
-}
-
-function singularOf(info) {
-  if (!SINGULAR.has(info)) SINGULAR.set(info, singularSets(info));
-  return SINGULAR.get(info);
-}
-
-/** Paint a meridian (and its mirror image, faint) from shape_info samples; concave parts red. */
-function paintMeridian(ctx, view, info, { mirror = true, width = 2, singular = null } = {}) {
-  const { rho, h } = info;
-  if (mirror) {
-    ctx.beginPath();
-    for (let i = 0; i < rho.length; i++) {
-      const [x, y] = view.toScreen(-rho[i], h[i]);
-      if (i === 0) ctx.moveTo(x, y);
-      else ctx.lineTo(x, y);
-    }
-    ctx.lineWidth = 1;
-    ctx.strokeStyle = 'rgba(73,80,87,0.35)';
-    ctx.stroke();
-  }
-  const signs = info.closed ? signsOf(info) : null;
-  const bad = (i) => (singular?.everywhere ? true : signs ? signs[i] < 0 : false);
-  ctx.lineCap = 'round';
-  for (let i = 0; i < rho.length - 1; i++) {
-    const [x0, y0] = view.toScreen(rho[i], h[i]);
-    const [x1, y1] = view.toScreen(rho[i + 1], h[i + 1]);
-    ctx.beginPath();
-    ctx.moveTo(x0, y0);
-    ctx.lineTo(x1, y1);
-    ctx.lineWidth = bad(i) ? width + 2 : width;
-    ctx.strokeStyle = bad(i) ? '#e03131' : '#1971c2';
-    ctx.stroke();
-  }
-}
-
-/** The symmetry axis and the equatorial line through the body origin. */
-function paintMeridianAxes(ctx, view, scale) {
-  ctx.beginPath();
-  const [ax0, ay0] = view.toScreen(0, -scale);
-  const [ax1, ay1] = view.toScreen(0, scale);
-  ctx.moveTo(ax0, ay0);
-  ctx.lineTo(ax1, ay1);
-  const [ex0, ey0] = view.toScreen(-scale, 0);
-  const [ex1, ey1] = view.toScreen(scale, 0);
-  ctx.moveTo(ex0, ey0);
-  ctx.lineTo(ex1, ey1);
-  ctx.setLineDash([3, 3]);
-  ctx.lineWidth = 1;
-  ctx.strokeStyle = 'rgba(73,80,87,0.35)';
-  ctx.stroke();
-  ctx.setLineDash([]);
-}
-
-/**
- * The profile editor: the draft profile's meridian (the core's spline, from
- * shape_info; red where it is not convex), and its radius handles at equally
- * spaced polar angles. The active handle is ringed while the editor has focus.
- */
-export function createProfileEditorRenderer(canvas) {
-  const ctx = canvas.getContext('2d');
-  let width = 1;
-  let height = 1;
-  let dpr = 1;
-  return {
-    resize(cssWidth, cssHeight, pixelRatio) {
-      width = Math.max(1, cssWidth);
-      height = Math.max(1, cssHeight);
-      dpr = pixelRatio;
-      canvas.width = Math.round(width * dpr);
-      canvas.height = Math.round(height * dpr);
-    },
-    render(state) {
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ctx.clearRect(0, 0, width, height);
-      const { shape, info } = state.draft;
-      if (shape.kind !== 'profile') return;
-      const radii = shape.radii;
-      const editor = state.profileEditor;
-      const scale = editor.scale ?? profileScale(radii);
-      const view = profileView(scale, width, height, { half: true });
-      paintMeridianAxes(ctx, view, scale);
-      const n = radii.length;
-      if (info) {
-        paintMeridian(ctx, view, info);
-      } else {
-        // No spline (the radii were refused): straight lines between the handles.
-        ctx.beginPath();
-        radii.forEach((r, i) => {
-          const a = handleAngle(i, n);
-          const [x, y] = view.toScreen(r * Math.cos(a), r * Math.sin(a));
-          if (i === 0) ctx.moveTo(x, y);
-          else ctx.lineTo(x, y);
-        });
-        ctx.lineWidth = 2;
-        ctx.strokeStyle = '#e03131';
-        ctx.stroke();
-      }
-      const focused = canvas.getRootNode().activeElement === canvas;
-      radii.forEach((r, i) => {
-        const a = handleAngle(i, n);
-        const [x, y] = view.toScreen(r * Math.cos(a), r * Math.sin(a));
-        // The ray the handle slides on.
-        const [ox, oy] = view.toScreen(0, 0);
-        ctx.beginPath();
-        ctx.moveTo(ox, oy);
-        ctx.lineTo(x, y);
-        ctx.lineWidth = 1;
-        ctx.strokeStyle = 'rgba(73,80,87,0.12)';
-        ctx.stroke();
-        ctx.beginPath();
-        ctx.arc(x, y, 5.5, 0, 2 * Math.PI);
-        ctx.fillStyle = '#fff';
-        ctx.fill();
-        ctx.lineWidth = 2;
-        ctx.strokeStyle = '#212529';
-        ctx.stroke();
-        if (i === editor.active && (focused || editor.dragging)) {
-          ctx.beginPath();
-          ctx.arc(x, y, 9, 0, 2 * Math.PI);
-          ctx.lineWidth = 2;
-          ctx.strokeStyle = '#c2255c';
-          ctx.stroke();
-        }
-      });
-    },
-  };
-}
-
-/**
- * The controllability panel's diagram: the body's meridian with its
- * singular sets in red (tips, latitudes where k = 0; all of a cylinder or
- * cone), and the current lower contact point.
- */
-export function createMeridianRenderer(canvas) {
-  const ctx = canvas.getContext('2d');
-  let width = 1;
-  let height = 1;
-  let dpr = 1;
-  let drawn = null; // [info, contact x, y, z] of the last drawing: redraw only on change
-  return {
-    resize(cssWidth, cssHeight, pixelRatio) {
-      width = Math.max(1, cssWidth);
-      height = Math.max(1, cssHeight);
-      dpr = pixelRatio;
-      canvas.width = Math.round(width * dpr);
-      canvas.height = Math.round(height * dpr);
-      drawn = null;
-    },
-    render(state) {
-      const info = state.shapeInfo;
-      const contact = state.current?.contact;
-      const key = [info, ...(contact ?? [])];
-      if (drawn && drawn.length === key.length && drawn.every((x, i) => x === key[i])) return;
-      drawn = key;
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ctx.clearRect(0, 0, width, height);
-      let scale = 0;
-      for (let i = 0; i < info.rho.length; i++) scale = Math.max(scale, Math.abs(info.rho[i]), Math.abs(info.h[i]));
-      scale *= 1.1;
-      const view = profileView(scale, width, height);
-      paintMeridianAxes(ctx, view, scale);
-      const singular = singularOf(info);
-      paintMeridian(ctx, view, info, { singular });
-      const n = info.rho.length - 1;
-      const dot = (s, colour, radius) => {
-        const i = Math.round(s * n);
-        const [x, y] = view.toScreen(info.rho[i], info.h[i]);
-        ctx.beginPath();
-        ctx.arc(x, y, radius, 0, 2 * Math.PI);
-        ctx.fillStyle = colour;
-        ctx.fill();
-      };
-      for (const s of [...singular.tips, ...singular.circles]) dot(s, '#e03131', 4);
-      if (contact) {
-        // The contact point in its meridian plane: (distance from the axis, height).
-        const [x, y] = view.toScreen(Math.hypot(contact[0], contact[1]), contact[2]);
-        ctx.beginPath();
-        ctx.arc(x, y, 5, 0, 2 * Math.PI);
-        ctx.fillStyle = '#212529';
-        ctx.fill();
-        ctx.lineWidth = 2;
-        ctx.strokeStyle = '#fff';
-        ctx.stroke();
-      }
-    },
-  };
 }

@@ -45,9 +45,9 @@ test('prolate spheroid: plan, play to the end, end = goal, plate height follows 
 
   // The upper plate rides on the body: its height (what the view draws) changes.
   const heights = await page.evaluate(async (sel) => {
-    const { sampleAt } = await import('/js/planner.js');
+    const { planner } = await import('/js/planner.js');
     const m = document.querySelector(sel).maneuver;
-    return Array.from({ length: 41 }, (_, i) => sampleAt(m, (m.duration * i) / 40).plate_height);
+    return Array.from({ length: 41 }, (_, i) => planner.sample(m, (m.duration * i) / 40).plate_height);
   }, EL);
   const range = Math.max(...heights) - Math.min(...heights);
   assert.ok(range > 0.2, `plate height range ${range.toFixed(3)} (${Math.min(...heights).toFixed(3)} … ${Math.max(...heights).toFixed(3)})`);

@@ -1,11 +1,11 @@
 // One playground's state, and the pure functions that read or update it.
 //
 // Everything the view shows is derived from this object: input handlers and
-// controls change it, the element asks the planner for a new maneuver when
-// the goal changes, and the renderer draws whatever it holds. `dirty` tells
-// the animation loop that something changed and a frame must be drawn.
+// controls change it or ask for a new plan (model.js turns `wanted` into the
+// shown plan), and the renderers draw whatever it holds. `dirty` tells the
+// animation loop that something changed and a frame must be drawn.
 
-import { IDENTITY, normalize } from './quat.js';
+import { IDENTITY } from './quat.js';
 import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
 import { distanceToFit } from './views.js';
 
@@ -26,11 +26,17 @@ export const PLAYBACK_RATE = 1;
 export const TRACE_SAMPLES = 48;
 
 export function createState() {
-  return {
+  const state = {
+    // The accepted request: what the shown plan was made for.
     start: copyConfiguration(DEFAULT_START),
     goal: copyConfiguration(DEFAULT_GOAL),
     planner: 'auto',
     segments: null,
+    // What the page or the user asked for (model.js request): it becomes the
+    // accepted request above only when the planner accepts it, and is reset
+    // to it when the planner refuses. Held as given, unchecked.
+    wanted: null,
+    shapeAsked: false, // a new shape was asked for: the shape editor shows it, accepted or not
 
     // The body (see setShape): its shape, the core's description of it
     // (shape_info), the drawing mesh, and the length unit (largest rho).
@@ -84,37 +90,18 @@ export function createState() {
     errorKind: null, // 'goal' | 'shape': what was refused
     dirty: true,
   };
+  state.wanted = acceptedRequest(state);
+  return state;
+}
+
+/** The request the shown plan was made for, as a fresh `wanted`. */
+export function acceptedRequest(state) {
+  const { start, goal, shape, planner, segments } = state;
+  return { start, goal, shape, planner, segments };
 }
 
 export function copyConfiguration(c) {
   return { position: [c.position[0], c.position[1]], orientation: [...c.orientation] };
-}
-
-/**
- * A configuration from a JSON string or an object, checked for shape only:
- * the planner itself rejects values it cannot plan for (e.g. non-finite
- * numbers), with its own message. The quaternion is normalised so that
- * widgets and readouts can rely on unit length.
- */
-export function parseConfiguration(value, what) {
-  let c = value;
-  if (typeof value === 'string') {
-    try {
-      c = JSON.parse(value);
-    } catch (e) {
-      throw new Error(`${what} is not valid JSON: ${e.message}`);
-    }
-  }
-  const isNumbers = (a, n) => Array.isArray(a) && a.length === n && a.every((x) => typeof x === 'number');
-  if (!c || !isNumbers(c.position, 2)) throw new Error(`${what}.position must be an array of 2 numbers`);
-  if (!isNumbers(c.orientation, 4)) throw new Error(`${what}.orientation must be an array of 4 numbers [w,x,y,z]`);
-  const norm = Math.hypot(...c.orientation);
-  // A zero quaternion is no rotation at all; NaN norms are left for the planner to reject.
-  if (norm === 0) throw new Error(`${what}.orientation must not be zero`);
-  return {
-    position: [c.position[0], c.position[1]],
-    orientation: Number.isFinite(norm) ? normalize(c.orientation) : [...c.orientation],
-  };
 }
 
 /** Adopt a body: its shape, the core's shape_info and the mesh drawn for it. */

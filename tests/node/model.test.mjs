@@ -1,0 +1,234 @@
+// The playground's model (www/js/model.js) with the Node build of the planner
+// passed in: the plan transaction, the controllability fallback, and the
+// per-frame and control logic that needs no DOM.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { assertClose, axisAngle, loadPkg } from './helpers.mjs';
+import {
+  advance,
+  analyseShown,
+  BODY_TRACE_SAMPLES,
+  goalMoved,
+  goalTurned,
+  nextSegmentTime,
+  planWanted,
+  profileRadiusChange,
+  request,
+  requestOf,
+  sampleShown,
+  shapeParamChange,
+} from '../../www/js/model.js';
+import { createState, TRACE_SAMPLES } from '../../www/js/state.js';
+
+const pkg = await loadPkg();
+
+const PROLATE = { kind: 'spheroid', equatorial: 1, polar: 1.6 };
+const CYLINDER = { kind: 'cylinder', radius: 1, height: 2 };
+const GOAL = { position: [2, -1], orientation: axisAngle([1, 0.4, 0], 1.9) };
+
+/** A state that has made its first plan (the default request), as the element does once loaded. */
+function plannedState(api = pkg) {
+  const state = createState();
+  const first = planWanted(state, api, { frame: true });
+  assert.ok(first.maneuver, 'the default request plans');
+  return state;
+}
+
+test('plan transaction, good goal: the state adopts the maneuver, its trace and timing', () => {
+  const state = plannedState();
+  request(state, { goal: GOAL });
+  const outcome = planWanted(state, pkg);
+  const m = outcome.maneuver;
+  assert.ok(m && !outcome.error);
+  assert.equal(state.maneuver, m);
+  assert.deepEqual(state.goal, GOAL);
+  assert.deepEqual(m.goal.position, GOAL.position);
+  assert.equal(state.trace.t.length, pkg.trace(m, TRACE_SAMPLES).t.length, 'traced at the ball rate');
+  assert.ok(state.solveMs >= 0 && Number.isFinite(state.solveMs));
+  assert.equal(state.segmentStarts.length, m.segments.length + 1);
+  assert.ok(Math.abs(state.segmentStarts.at(-1) - m.duration) < 1e-9);
+  assert.deepEqual(state.goalPose.centre, [2, -1, 1], 'the ball is posed without a call');
+  assert.equal(state.error, null);
+  // Shown after sampling: the end of the maneuver is the goal.
+  state.t = m.duration;
+  sampleShown(state, pkg);
+  assertClose(state.current.position, GOAL.position, 1e-9, 'end position');
+});
+
+test('plan transaction, bad goal: the error is returned and the state is unchanged', () => {
+  const state = plannedState();
+  const before = { maneuver: state.maneuver, trace: state.trace, goal: state.goal, t: state.t, goalPose: state.goalPose };
+  request(state, { goal: { position: [Number.NaN, 1], orientation: [1, 0, 0, 0] } });
+  const outcome = planWanted(state, pkg);
+  assert.deepEqual(outcome, { error: { message: 'goal.position: not a finite number', kind: 'goal' } });
+  assert.equal(state.maneuver, before.maneuver, 'the last good plan is kept');
+  assert.equal(state.trace, before.trace);
+  assert.equal(state.goal, before.goal);
+  assert.equal(state.goalPose, before.goalPose);
+  assert.equal(state.wanted.goal, before.goal, 'what is wanted is the last good request again');
+  assert.equal(state.error, 'goal.position: not a finite number');
+  assert.equal(state.errorKind, 'goal');
+  // The next good request plans and clears the error.
+  request(state, { goal: GOAL });
+  assert.ok(planWanted(state, pkg).maneuver);
+  assert.equal(state.error, null);
+});
+
+test('plan transaction: a failure after the plan (trace) leaves nothing half adopted', () => {
+  const state = plannedState();
+  const before = state.maneuver;
+  const api = { ...pkg, trace: () => { throw new Error('trace: broken'); } };
+  request(state, { goal: GOAL });
+  assert.equal(planWanted(state, api).error.message, 'trace: broken');
+  assert.equal(state.maneuver, before);
+  assert.notDeepEqual(state.goal, GOAL);
+});
+
+test('a body: sent as shape, traced at the body rate; a refused profile keeps the last body', () => {
+  const state = plannedState();
+  request(state, { shape: PROLATE, goal: GOAL });
+  const m = planWanted(state, pkg).maneuver;
+  assert.deepEqual(m.shape, PROLATE);
+  assert.deepEqual(state.shape, PROLATE);
+  assert.equal(state.trace.t.length, pkg.trace(m, BODY_TRACE_SAMPLES).t.length);
+  assert.ok(state.aim, 'a new body is framed');
+  assertClose(state.goalPose.centre, pkg.pose(PROLATE, GOAL).centre, 1e-12, 'goal pose from the core');
+
+  const dented = { kind: 'profile', radii: [1, 1, 1, 1, 0.3, 1, 1, 1, 1] };
+  request(state, { shape: dented });
+  const outcome = planWanted(state, pkg);
+  assert.equal(outcome.error.kind, 'shape');
+  assert.match(outcome.error.message, /not strictly convex/);
+  assert.deepEqual(state.shape, PROLATE, 'the body stays');
+  assert.equal(state.maneuver, m);
+  assert.deepEqual(state.draft.shape, dented, 'the editor shows what was asked for');
+  assert.match(state.draft.error, /not strictly convex/);
+});
+
+test('a cylinder is adopted without a plan, lying on its side', () => {
+  const state = plannedState();
+  request(state, { shape: CYLINDER });
+  const outcome = planWanted(state, pkg);
+  assert.match(outcome.unplannable, /a cylinder cannot be steered/);
+  assert.equal(state.maneuver, null);
+  assert.equal(state.unplannable, outcome.unplannable);
+  assert.deepEqual(state.shape, CYLINDER);
+  // Lying: the body axis is horizontal, and the lowest point is on the plate.
+  const q = state.current.orientation;
+  const axisZ = 1 - 2 * (q[1] * q[1] + q[2] * q[2]); // z component of the body z axis in the world
+  assert.ok(Math.abs(axisZ) < 1e-9, `axis z ${axisZ}`);
+  assert.ok(Math.abs(state.current.centre[2] - 1) < 1e-9, 'centre one radius up');
+});
+
+test('requests: a ball is sent as radius, other bodies as shape', () => {
+  const base = { start: 's', goal: 'g', planner: 'auto', segments: null };
+  assert.deepEqual(requestOf({ ...base, shape: { kind: 'sphere', radius: 1 } }), { start: 's', goal: 'g', planner: 'auto' });
+  assert.deepEqual(requestOf({ ...base, shape: { kind: 'sphere', radius: 2 }, segments: 7 }), {
+    start: 's', goal: 'g', planner: 'auto', segments: 7, radius: 2,
+  });
+  assert.deepEqual(requestOf({ ...base, shape: PROLATE }), { start: 's', goal: 'g', planner: 'auto', shape: PROLATE });
+});
+
+// ---- the controllability fallback ---------------------------------------
+
+/** A state showing `shape` at orientation q (what the loop analyses). */
+function shownState(shape, q) {
+  const state = createState();
+  state.shape = shape;
+  state.current = { orientation: q };
+  return state;
+}
+
+/** Rotation angle between two unit quaternions. */
+const angleBetween = (a, b) => 2 * Math.acos(Math.min(1, Math.abs(a.reduce((s, x, i) => s + x * b[i], 0))));
+
+test('controllability at a spheroid tip: the core analyses beside the tip itself', () => {
+  // Identity: the body's south tip touches the plate.
+  const state = shownState(PROLATE, [1, 0, 0, 0]);
+  analyseShown(state, pkg);
+  assert.deepEqual(state.lie.growth_vector, [2, 3, 5]);
+  assert.equal(state.lie.singular.pole, true);
+  assert.equal(state.lieNote, null, 'no fallback needed');
+});
+
+test('controllability fallback: a tip refused by lie() is analysed 1 mrad away', () => {
+  // A planner whose lie() refuses the exact tip, as a singular chart would.
+  const asked = [];
+  const api = {
+    ...pkg,
+    lie(shape, q) {
+      asked.push(q);
+      const atTip = q && Math.abs(1 - 2 * (q[1] * q[1] + q[2] * q[2])) > 1 - 1e-12; // body z vertical
+      if (atTip) throw new Error('orientation: the contact is at a tip, where the chart is singular');
+      return pkg.lie(shape, q);
+    },
+  };
+  const q = [1, 0, 0, 0];
+  const state = shownState(PROLATE, q);
+  analyseShown(state, api);
+  assert.equal(asked.length, 2);
+  assert.ok(Math.abs(angleBetween(asked[1], q) - 1e-3) < 1e-12, 'turned 1 mrad');
+  assert.ok(Math.abs(asked[1][1]) > 0 && asked[1][2] === 0 && asked[1][3] === 0, 'about world x');
+  assert.equal(state.lieNote, 'orientation: the contact is at a tip, where the chart is singular');
+  assert.equal(state.lieWhere, 'at an orientation 1 mrad away');
+  assert.deepEqual(state.lie.growth_vector, [2, 3, 5]);
+  assert.equal(state.lie.singular.pole, false, 'beside the tip');
+  assert.equal(state.lieError, null);
+
+  // Analysed once per orientation: the same frame again makes no call.
+  analyseShown(state, api);
+  assert.equal(asked.length, 2);
+  state.current = { orientation: axisAngle([1, 0, 0], 0.5) };
+  analyseShown(state, api);
+  assert.equal(asked.length, 3);
+  assert.equal(state.lieNote, null);
+});
+
+test('controllability fallback: a cylinder on its cap is analysed at a generic state', () => {
+  const state = shownState(CYLINDER, [1, 0, 0, 0]);
+  analyseShown(state, pkg);
+  assert.match(state.lieNote, /^orientation: the cylinder would rest on an end cap/);
+  assert.equal(state.lieWhere, 'at a generic state of the body');
+  assert.deepEqual(state.lie.growth_vector, [2, 2]);
+  assert.equal(state.lie.controllable, false);
+});
+
+test('controllability: no lie() in the planner is said, not thrown', () => {
+  const state = shownState(PROLATE, [1, 0, 0, 0]);
+  analyseShown(state, { ...pkg, lie: undefined });
+  assert.equal(state.lie, null);
+  assert.match(state.lieError, /not available/);
+});
+
+// ---- each frame, and the controls' changes -------------------------------
+
+test('playback advances to the end once; the camera glides to its aim', () => {
+  const state = plannedState();
+  state.playing = true;
+  const d = state.maneuver.duration;
+  let ends = 0;
+  for (let i = 0; i < 1000 && state.playing; i++) ends += advance(state, 0.05) ? 1 : 0;
+  assert.equal(ends, 1);
+  assert.equal(state.t, d);
+  assert.equal(advance(state, 0.05), false, 'stopped at the end');
+  state.aim = { target: [3, 2, 1], distance: 20 };
+  for (let i = 0; i < 200 && state.aim; i++) advance(state, 1 / 60);
+  assert.equal(state.aim, null, 'arrived');
+  assertClose(state.camera.target, [3, 2, 1], 1e-3, 'camera target');
+});
+
+test('control changes: goal moves keep the orientation, turns keep the position', () => {
+  const state = plannedState();
+  assert.deepEqual(goalMoved(state, 1, 2).goal, { position: [1, 2], orientation: state.goal.orientation });
+  const q = axisAngle([0, 1, 0], 1);
+  assert.deepEqual(goalTurned(state, q).goal, { position: state.goal.position, orientation: q });
+  assert.equal(profileRadiusChange(state, 0, 1.2), null, 'the ball has no radii to edit');
+  assert.deepEqual(shapeParamChange(state, 'radius', 2).shape, { kind: 'sphere', radius: 2 });
+  state.draft = { shape: { kind: 'profile', radii: [1, 1, 1] }, info: null, error: null };
+  assert.deepEqual(profileRadiusChange(state, 1, 1.5).shape.radii, [1, 1.5, 1]);
+  assert.equal(profileRadiusChange(state, 3, 1.5), null, 'no such handle');
+  state.t = 0;
+  assert.equal(nextSegmentTime(state), state.segmentStarts[1]);
+  state.t = state.maneuver.duration;
+  assert.equal(nextSegmentTime(state), 0, 'after the last segment: back to the start');
+});

@@ -1,0 +1,396 @@
+// The playground's model: how what the page or the user asks for becomes
+// the shown plan, and what is analysed of the shown state. It works on one
+// state object (state.js) and never touches the DOM.
+//
+// The planner is passed in: `api` is an object with the functions of
+// docs/wasm-api.md (plan, sample, trace, shape_info, pose, lie). The page
+// passes planner.js's `planner`; Node tests pass pkg/node/plateball.js.
+//
+// Flow: request(state, changes) records what is wanted; planWanted(state,
+// api) plans it, as one transaction: every planner call is made first, and
+// the state changes only if all of them succeed. Otherwise the last good
+// plan stays, and the error to report is returned.
+
+import { fromAxisAngle, multiply, normalize } from './quat.js';
+import { PRESETS, presetGoal, randomGoal } from './presets.js';
+import {
+  buildMesh,
+  copyShape,
+  DEFAULT_SHAPE,
+  lyingOrientation,
+  parseShape,
+  profileFrom,
+  restingPose,
+  SHAPE_PRESETS,
+  sphereInfo,
+} from './shapes.js';
+import {
+  acceptedRequest,
+  aimAtManeuver,
+  PLAYBACK_RATE,
+  setManeuver,
+  setShape,
+  setUnplannable,
+  TRACE_SAMPLES,
+} from './state.js';
+
+/**
+ * Trace samples per segment of a body other than the ball: its trace costs
+ * about 0.4 ms per sample (the ball's 0.3 µs), and it is redone on every
+ * re-plan while the goal is dragged.
+ */
+export const BODY_TRACE_SAMPLES = 24;
+
+const UNIT_BALL = Object.freeze({ kind: 'sphere', radius: 1 });
+
+// ---- reading attributes and properties -----------------------------------
+
+/**
+ * A copy of a JSON-like value (arrays and plain objects copied, anything
+ * else kept), so that a page changing its object later does not change the
+ * request. Unlike a JSON round trip it keeps NaN, which the core then names.
+ */
+export function copyValue(value) {
+  if (Array.isArray(value)) return value.map(copyValue);
+  if (value && typeof value === 'object' && Object.getPrototypeOf(value) === Object.prototype) {
+    return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, copyValue(v)]));
+  }
+  return value;
+}
+
+/**
+ * A configuration from a JSON string or an object, checked for shape only:
+ * the planner itself rejects values it cannot plan for (e.g. non-finite
+ * numbers), with its own message. The quaternion is normalised so that
+ * widgets and readouts can rely on unit length.
+ */
+export function parseConfiguration(value, what) {
+  let c = value;
+  if (typeof value === 'string') {
+    try {
+      c = JSON.parse(value);
+    } catch (e) {
+      throw new Error(`${what} is not valid JSON: ${e.message}`);
+    }
+  }
+  const isNumbers = (a, n) => Array.isArray(a) && a.length === n && a.every((x) => typeof x === 'number');
+  if (!c || !isNumbers(c.position, 2)) throw new Error(`${what}.position must be an array of 2 numbers`);
+  if (!isNumbers(c.orientation, 4)) throw new Error(`${what}.orientation must be an array of 4 numbers [w,x,y,z]`);
+  const norm = Math.hypot(...c.orientation);
+  // A zero quaternion is no rotation at all; NaN norms are left for the planner to reject.
+  if (norm === 0) throw new Error(`${what}.orientation must not be zero`);
+  return {
+    position: [c.position[0], c.position[1]],
+    orientation: Number.isFinite(norm) ? normalize(c.orientation) : [...c.orientation],
+  };
+}
+
+export { parseShape };
+
+/**
+ * The request changes an attribute asks for (null: none). Throws an Error
+ * naming the attribute when its value cannot be read.
+ */
+export function attributeChanges(name, value) {
+  switch (name) {
+    case 'start':
+    case 'goal':
+      // Removing the attribute keeps the configuration it gave.
+      return value === null ? null : { [name]: parseConfiguration(value, name) };
+    case 'shape':
+      return { shape: value ? parseShape(value) : copyShape(DEFAULT_SHAPE) };
+    case 'planner':
+      return { planner: value || 'auto' };
+    case 'segments':
+      return { segments: value ? Number(value) : null };
+    default:
+      return null;
+  }
+}
+
+/** What an attribute (or property) is about, for the status line: 'shape' or 'goal'. */
+export function errorKindOf(name) {
+  return name === 'shape' ? 'shape' : 'goal';
+}
+
+// ---- the plan transaction ------------------------------------------------
+
+/** Ask for new start/goal/shape/planner/segments; planWanted() plans them. */
+export function request(state, changes) {
+  state.wanted = { ...state.wanted, ...changes };
+  if ('shape' in changes) state.shapeAsked = true;
+}
+
+/** The sphere's radius if `shape` is a ball (or absent: the unit ball), else null. */
+export function sphereRadius(shape) {
+  if (!shape) return 1;
+  return shape.kind === 'sphere' ? shape.radius : null;
+}
+
+/**
+ * The plan() request for `wanted`. A ball is sent as `radius` (omitted for
+ * 1), the core's own fast path; any other body as `shape`. Options are sent
+ * as given when set (null: the planner's default).
+ */
+export function requestOf(wanted) {
+  const req = { start: wanted.start, goal: wanted.goal };
+  if (wanted.planner) req.planner = wanted.planner;
+  if (wanted.segments) req.segments = wanted.segments;
+  const r = sphereRadius(wanted.shape);
+  if (r === null) req.shape = wanted.shape;
+  else if (r !== 1) req.radius = r;
+  return req;
+}
+
+// shape_info answers per planner, per shape JSON: a session sees few shapes,
+// and instances on one page share them.
+const INFOS = new WeakMap();
+
+/** The core's description of a shape (cached); throws its message for an invalid one. */
+export function describeShape(api, shape) {
+  if (!INFOS.has(api)) INFOS.set(api, new Map());
+  const cache = INFOS.get(api);
+  const key = JSON.stringify(shape);
+  let info = cache.get(key);
+  if (!info) {
+    // The ball's meridian is known here; its size is checked by plan().
+    const r = sphereRadius(shape);
+    if (r !== null && Number.isFinite(r) && r > 0) info = sphereInfo(r);
+    else if (typeof api.shape_info === 'function' && typeof api.pose === 'function') info = api.shape_info(shape);
+    else throw new Error('this build of the planner has no body shapes (shape_info is missing)');
+    if (cache.size > 16) cache.clear();
+    cache.set(key, info);
+  }
+  return info;
+}
+
+/**
+ * Where a body of `shape` is at `configuration`: {centre, contact, top_world, chart}.
+ * The ball's pose is computed here, without a call into the planner.
+ */
+export function poseOf(api, shape, configuration) {
+  const r = sphereRadius(shape);
+  const [x, y] = configuration.position;
+  if (r !== null) return { centre: [x, y, r], top_world: [x, y, 2 * r], contact: null, chart: null };
+  return api.pose(shape, configuration);
+}
+
+/**
+ * Plan what is wanted (state.wanted), as one transaction. On success the
+ * state adopts the request, the body, the maneuver, its trace and timing,
+ * and the result is {maneuver}. A body that can never be steered (an open
+ * patch: cylinder, cone) is adopted without a plan: {unplannable: reason}.
+ * On failure the last good plan and body stay, `wanted` is reset to them,
+ * the state records the error, and the result is {error: {message, kind}}.
+ * `frame`: glide the camera to frame the new plan (the body changing always does).
+ */
+export function planWanted(state, api, { frame = false } = {}) {
+  const s = state;
+  const w = s.wanted;
+  const shapeChanged = JSON.stringify(w.shape) !== JSON.stringify(s.shape);
+  const asked = s.shapeAsked;
+  s.shapeAsked = false;
+  let info = null;
+  let planned = null; // {maneuver, trace, ms}
+  let startPose = null;
+  let goalPose;
+  try {
+    info = describeShape(api, w.shape);
+    if (asked) s.draft = { shape: copyShape(w.shape), info, error: null };
+    if (!info.closed) {
+      // No plan, and the core has no pose for an open patch: it is shown
+      // laid on its side (its model's only contact), resting on the plate.
+      const mesh = buildMesh(info);
+      const lying = (c) => ({ position: c.position, orientation: lyingOrientation(info, c.orientation) });
+      startPose = restingPose(mesh, lying(w.start));
+      goalPose = restingPose(mesh, lying(w.goal));
+    } else if (!info.plannable) {
+      throw new Error(info.error || 'this shape cannot be planned for');
+    } else {
+      const t0 = performance.now();
+      const maneuver = api.plan(requestOf(w));
+      const ms = performance.now() - t0;
+      const samples = sphereRadius(w.shape) === null ? BODY_TRACE_SAMPLES : TRACE_SAMPLES;
+      planned = { maneuver, trace: api.trace(maneuver, samples), ms };
+      goalPose = poseOf(api, w.shape, w.goal);
+    }
+  } catch (e) {
+    const kind = shapeChanged ? 'shape' : 'goal';
+    // The shape editor keeps what was asked for, to be fixed from there.
+    if (asked) s.draft = { shape: copyShape(w.shape), info, error: e.message };
+    s.wanted = acceptedRequest(s);
+    setError(s, e.message, kind);
+    return { error: { message: e.message, kind } };
+  }
+
+  const previous = s.maneuver;
+  // A finished playback would hide the ghost under the ball: show the start.
+  // Otherwise keep the same fraction of the (new) maneuver.
+  const finished = previous && !s.playing && s.t >= previous.duration;
+  const fraction = previous ? s.t / previous.duration : 0;
+  Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments });
+  if (shapeChanged) setShape(s, w.shape, info);
+  s.goalPose = goalPose;
+  s.error = null;
+  s.errorKind = null;
+  if (!planned) {
+    const reason = info.error || `a ${info.kind} cannot be steered`;
+    setUnplannable(s, reason, startPose);
+    if (frame || shapeChanged) aimAtManeuver(s);
+    return { unplannable: reason };
+  }
+  setManeuver(s, planned.maneuver, planned.trace, planned.ms);
+  s.t = finished ? 0 : fraction * planned.maneuver.duration;
+  if (frame || shapeChanged) aimAtManeuver(s);
+  return { maneuver: planned.maneuver };
+}
+
+/** Record a refused request (shown in the status line); the last good plan stays. */
+export function setError(state, message, kind) {
+  state.error = message;
+  state.errorKind = kind;
+  state.dirty = true;
+}
+
+// ---- changes asked for by the controls -----------------------------------
+
+/** The goal moved to (x, y), turned as wanted. */
+export function goalMoved(state, x, y) {
+  return { goal: { position: [x, y], orientation: state.wanted.goal?.orientation } };
+}
+
+/** The goal turned to q, where it is wanted. */
+export function goalTurned(state, q) {
+  return { goal: { position: state.wanted.goal?.position, orientation: q } };
+}
+
+/** A preset goal (presets.js), relative to the start, or null for an unknown id. */
+export function presetGoalChange(state, id) {
+  const preset = PRESETS.find((p) => p.id === id);
+  return preset ? { goal: presetGoal(preset, state.start, state.unit) } : null;
+}
+
+export function randomGoalChange(state, rand = Math.random) {
+  return { goal: randomGoal(state.start, state.unit, rand) };
+}
+
+/** A shape from the selector: a preset, or a custom profile shaped like the body shown in the editor. */
+export function presetShapeChange(state, id) {
+  const preset = SHAPE_PRESETS.find((p) => p.id === id);
+  if (!preset) return null;
+  return { shape: preset.shape ? copyShape(preset.shape) : profileFrom(state.draft.info ?? state.shapeInfo) };
+}
+
+/** One number of the shape being edited (the draft, which may be one the planner refused). */
+export function shapeParamChange(state, key, value) {
+  return { shape: { ...copyShape(state.draft.shape), [key]: value } };
+}
+
+/** Radius i of the custom profile being edited, or null when the draft is no profile. */
+export function profileRadiusChange(state, i, r) {
+  const draft = state.draft.shape;
+  if (draft.kind !== 'profile' || !(i >= 0 && i < draft.radii.length)) return null;
+  const radii = [...draft.radii];
+  radii[i] = r;
+  return { shape: { kind: 'profile', radii } };
+}
+
+/** Maneuver time of the next segment's start after t (wrapping to 0 after the last). */
+export function nextSegmentTime(state) {
+  return state.segmentStarts.find((start) => start > state.t + 1e-9) ?? 0;
+}
+
+// ---- each frame ----------------------------------------------------------
+
+/**
+ * Advance playback and the camera glide by dt seconds of wall time.
+ * Returns true when playback reached the end in this step.
+ */
+export function advance(state, dt) {
+  const s = state;
+  let ended = false;
+  if (s.playing && s.maneuver) {
+    s.t += dt * s.speed * PLAYBACK_RATE;
+    if (s.t >= s.maneuver.duration) {
+      s.t = s.maneuver.duration;
+      s.playing = false;
+      ended = true;
+    }
+    s.dirty = true;
+  }
+  if (s.aim) glideCamera(s, dt);
+  return ended;
+}
+
+/** Ease the camera towards its aim; about 90% of the way in a quarter second. */
+function glideCamera(state, dt) {
+  const k = 1 - Math.exp(-9 * dt);
+  const c = state.camera;
+  const aim = state.aim;
+  c.target = c.target.map((x, i) => x + k * (aim.target[i] - x));
+  c.distance += k * (aim.distance - c.distance);
+  if (Math.abs(c.distance - aim.distance) < 1e-3 && c.target.every((x, i) => Math.abs(x - aim.target[i]) < 1e-3)) {
+    state.aim = null;
+  }
+  state.dirty = true;
+}
+
+/** Move the camera straight to where it is gliding (used for the first view). */
+export function jumpToAim(state) {
+  if (!state.aim) return;
+  state.camera.target = state.aim.target;
+  state.camera.distance = state.aim.distance;
+  state.aim = null;
+}
+
+/** Sample the maneuver at the shown time into state.current (a body that cannot be steered keeps its pose). */
+export function sampleShown(state, api) {
+  if (state.maneuver) state.current = api.sample(state.maneuver, state.t);
+}
+
+/**
+ * The controllability analysis of the shown state, redone only when the
+ * body or its orientation changed. Where the core cannot analyse the
+ * orientation itself (a cylinder standing on a cap; the contact at a tip of
+ * a non-round body, when the core refuses a singular chart), the analysis
+ * is made at the orientation turned 1 mrad about world x, else at a generic
+ * state of the body; `lieNote` says why and `lieWhere` where.
+ */
+export function analyseShown(state, api) {
+  const s = state;
+  if (!s.current) return;
+  const q = s.current.orientation;
+  const f = s.lieFor;
+  if (f && f.shape === s.shape && f.orientation.every((x, i) => x === q[i])) return;
+  s.lieFor = { shape: s.shape, orientation: [...q] };
+  s.lie = null;
+  s.lieNote = null;
+  s.lieError = null;
+  s.lieWhere = null;
+  if (typeof api.lie !== 'function') {
+    s.lieError = 'not available in this build of the planner';
+    return;
+  }
+  const shape = s.shape ?? UNIT_BALL;
+  try {
+    s.lie = api.lie(shape, q);
+    return;
+  } catch (e) {
+    s.lieNote = e.message;
+  }
+  // 1 mrad about a horizontal axis moves the contact off a tip.
+  const tilted = multiply(fromAxisAngle([1, 0, 0], 1e-3), q);
+  for (const [orientation, where] of [
+    [tilted, 'at an orientation 1 mrad away'],
+    [undefined, 'at a generic state of the body'],
+  ]) {
+    try {
+      s.lie = api.lie(shape, orientation);
+      s.lieWhere = where;
+      s.lieError = null;
+      return;
+    } catch (e) {
+      s.lieError = e.message;
+    }
+  }
+}

@@ -272,7 +272,7 @@ test('shape attribute and embed.html hash; two bodies on one page', { timeout: 6
   assert.deepEqual(result.second, { kind: 'spheroid', equatorial: 1, polar: 1.6 });
   assert.ok(configurationError(result.end, { position: [1, 1], orientation: [1, 0, 0, 0] }) < 1e-6);
 
-  // A malformed shape attribute is reported, not thrown.
+  // A malformed shape attribute is reported, not thrown, with the core's message.
   const message = await page.evaluate(() => {
     const el = document.querySelectorAll('plate-ball-playground')[1];
     let detail = null;
@@ -280,7 +280,7 @@ test('shape attribute and embed.html hash; two bodies on one page', { timeout: 6
     el.setAttribute('shape', '{"kind":"torus"}');
     return detail?.message;
   });
-  assert.match(message, /shape\.kind must be one of/);
+  assert.match(message, /^shape: unknown kind "torus", expected sphere, spheroid/);
   assert.deepEqual(problems, []);
   await page.close();
 });

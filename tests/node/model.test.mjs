@@ -7,10 +7,13 @@ import { assertClose, axisAngle, loadPkg } from './helpers.mjs';
 import {
   advance,
   analyseShown,
+  attributeChanges,
   BODY_TRACE_SAMPLES,
   goalMoved,
   goalTurned,
   nextSegmentTime,
+  parsePlanner,
+  parseSegments,
   planWanted,
   profileRadiusChange,
   request,
@@ -127,6 +130,74 @@ test('requests: a ball is sent as radius, other bodies as shape', () => {
     start: 's', goal: 'g', planner: 'auto', segments: 7, radius: 2,
   });
   assert.deepEqual(requestOf({ ...base, shape: PROLATE }), { start: 's', goal: 'g', planner: 'auto', shape: PROLATE });
+});
+
+// ---- attributes and properties follow the core's rules --------------------
+
+test('attributes: JSON that does not parse and non-numeric segments are refused, naming the attribute', () => {
+  for (const name of ['start', 'goal', 'shape']) {
+    assert.throws(() => attributeChanges(name, '{"position":[0,'), (e) => e.message.startsWith(`${name}: not valid JSON (`));
+  }
+  assert.equal(attributeChanges('goal', null), null, 'removing start or goal keeps the last one');
+  assert.deepEqual(attributeChanges('shape', null), { shape: { kind: 'sphere', radius: 1 } });
+  for (const [text, value] of [[null, null], ['', null], ['  ', null], ['7', 7], [' 9 ', 9], ['4', 4], ['5.5', 5.5], ['1e1', 10]]) {
+    assert.equal(parseSegments(text), value, `segments=${JSON.stringify(text)}`);
+  }
+  for (const text of ['abc', 'auto', '"7"', '[7]', 'null', 'NaN', '0x10']) {
+    assert.throws(() => parseSegments(text), { message: `segments: expected a whole number, got ${JSON.stringify(text)}` });
+  }
+  assert.equal(parsePlanner(null), 'auto');
+  assert.equal(parsePlanner(''), 'auto');
+  assert.equal(parsePlanner('Alternating'), 'Alternating', 'passed on as given: the core judges it');
+});
+
+/** Plan `changes` on a planned state; returns the outcome and whether the last plan was kept. */
+function tryChanges(changes, state = plannedState()) {
+  const before = state.maneuver;
+  request(state, changes);
+  const outcome = planWanted(state, pkg);
+  return { outcome, kept: state.maneuver === before, state };
+}
+
+test('the core judges what is asked for: norms, segments, planner, shapes, unknown fields', () => {
+  const refused = [
+    [{ goal: { position: [1, 0], orientation: [2, 0, 0, 0] } }, 'goal', /^goal\.orientation: quaternion norm 2 is not 1 /],
+    [{ goal: { position: [1, 0], orientation: [1e-300, 0, 0, 0] } }, 'goal', /^goal\.orientation: quaternion norm 0 is not 1 /],
+    [{ start: { position: [0, 0], orientation: [0, 0, 0, 2] } }, 'request', /^start\.orientation: quaternion norm 2/],
+    [{ goal: { position: [1, 0], orientation: [1, 0, 0, 0], spin: 1 } }, 'goal', /^goal: unknown field `spin`/],
+    [{ goal: { position: [1, 0], orientation: [1, 0, 0] } }, 'goal', /^goal\.orientation: expected an array of 4 numbers/],
+    [{ goal: 7 }, 'goal', /^goal: expected an object/],
+    [{ segments: 4 }, 'request', /^segments: must be 5, 7 or 9, got 4/],
+    [{ segments: 5.5 }, 'request', /^segments: expected a whole number/],
+    [{ planner: 'fast' }, 'request', /^planner: must be "auto" or "alternating", got "fast"/],
+    [{ shape: { kind: 'sphere', radius: 1, polar: 2 } }, 'shape', /^shape: a sphere has no field `polar`/],
+    [{ shape: { kind: 'torus' } }, 'shape', /^shape: unknown kind "torus"/],
+    [{ shape: 7 }, 'shape', /^shape: expected an object/],
+  ];
+  for (const [changes, kind, message] of refused) {
+    const { outcome, kept, state } = tryChanges(changes);
+    assert.ok(outcome.error, `${JSON.stringify(changes)} is refused`);
+    assert.equal(outcome.error.kind, kind, JSON.stringify(changes));
+    assert.match(outcome.error.message, message);
+    assert.ok(kept, 'the last good plan is kept');
+    assert.deepEqual(state.shape, { kind: 'sphere', radius: 1 });
+    assert.ok(state.draft.shape && state.draft.shape.kind === 'sphere', 'the editor still shows a shape it can show');
+  }
+  // Not normalised here: a norm within the core's 1e-6 is accepted and kept as given.
+  const q = [1 + 5e-7, 0, 0, 0];
+  const { outcome, state } = tryChanges({ goal: { position: [1, 0], orientation: q }, segments: 7 });
+  assert.ok(outcome.maneuver);
+  assert.deepEqual(state.goal.orientation, q);
+  assert.equal(outcome.maneuver.segments.filter((seg) => seg.kind !== 'transfer').length, 7);
+});
+
+test('a body that cannot be steered still has its request checked by the core', () => {
+  const state = plannedState();
+  const { outcome, kept } = tryChanges({ shape: CYLINDER, goal: { position: [1, 0], orientation: [2, 0, 0, 0] } }, state);
+  assert.match(outcome.error.message, /^goal\.orientation: quaternion norm 2 is not 1/);
+  assert.ok(kept);
+  assert.deepEqual(state.shape, { kind: 'sphere', radius: 1 }, 'the cylinder is not adopted with that goal');
+  assert.match(tryChanges({ shape: CYLINDER, planner: 'fast' }).outcome.error.message, /^planner: /);
 });
 
 // ---- the controllability fallback ---------------------------------------

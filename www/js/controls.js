@@ -206,9 +206,9 @@ function shapeMessage(message) {
 /** The status line: why the last request was refused, or why this body cannot be planned for. */
 function statusText(state) {
   if (state.error) {
-    return state.errorKind === 'shape'
-      ? `Cannot plan for this shape: ${shapeMessage(state.error)}`
-      : `Cannot plan this goal: ${state.error}`;
+    if (state.errorKind === 'shape') return `Cannot plan for this shape: ${shapeMessage(state.error)}`;
+    if (state.errorKind === 'goal') return `Cannot plan this goal: ${state.error}`;
+    return `Cannot plan: ${state.error}`;
   }
   if (state.unplannable) return `Cannot plan: ${shapeMessage(state.unplannable)}.`;
   return '';

@@ -6,19 +6,24 @@
 // docs/wasm-api.md (plan, sample, trace, shape_info, pose, lie). The page
 // passes planner.js's `planner`; Node tests pass pkg/node/plateball.js.
 //
+// The checks are the core's: values are passed to the planner as given, and
+// what it refuses is reported with its message (which names the field). Only
+// attribute text that has no value to pass is refused here: JSON that does
+// not parse, and a `segments` that is not a number.
+//
 // Flow: request(state, changes) records what is wanted; planWanted(state,
 // api) plans it, as one transaction: every planner call is made first, and
 // the state changes only if all of them succeed. Otherwise the last good
 // plan stays, and the error to report is returned.
 
-import { fromAxisAngle, multiply, normalize } from './quat.js';
+import { fromAxisAngle, multiply } from './quat.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
 import {
   buildMesh,
   copyShape,
   DEFAULT_SHAPE,
+  isEditable,
   lyingOrientation,
-  parseShape,
   profileFrom,
   restingPose,
   SHAPE_PRESETS,
@@ -58,38 +63,51 @@ export function copyValue(value) {
   return value;
 }
 
-/**
- * A configuration from a JSON string or an object, checked for shape only:
- * the planner itself rejects values it cannot plan for (e.g. non-finite
- * numbers), with its own message. The quaternion is normalised so that
- * widgets and readouts can rely on unit length.
- */
-export function parseConfiguration(value, what) {
-  let c = value;
-  if (typeof value === 'string') {
-    try {
-      c = JSON.parse(value);
-    } catch (e) {
-      throw new Error(`${what} is not valid JSON: ${e.message}`);
-    }
+/** A JSON string parsed (or an object copied); the error names `name`. */
+function parseJson(value, name) {
+  if (typeof value !== 'string') return copyValue(value);
+  try {
+    return JSON.parse(value);
+  } catch (e) {
+    throw new Error(`${name}: not valid JSON (${e.message})`);
   }
-  const isNumbers = (a, n) => Array.isArray(a) && a.length === n && a.every((x) => typeof x === 'number');
-  if (!c || !isNumbers(c.position, 2)) throw new Error(`${what}.position must be an array of 2 numbers`);
-  if (!isNumbers(c.orientation, 4)) throw new Error(`${what}.orientation must be an array of 4 numbers [w,x,y,z]`);
-  const norm = Math.hypot(...c.orientation);
-  // A zero quaternion is no rotation at all; NaN norms are left for the planner to reject.
-  if (norm === 0) throw new Error(`${what}.orientation must not be zero`);
-  return {
-    position: [c.position[0], c.position[1]],
-    orientation: Number.isFinite(norm) ? normalize(c.orientation) : [...c.orientation],
-  };
 }
 
-export { parseShape };
+/** A configuration (start or goal) from JSON or an object, as given: the planner checks it. */
+export function parseConfiguration(value, name) {
+  return parseJson(value, name);
+}
+
+/** A shape from JSON or an object, as given: shape_info checks it. */
+export function parseShape(value) {
+  return parseJson(value, 'shape');
+}
+
+/**
+ * The `segments` attribute: absent or empty, the planner chooses; a JSON
+ * number is passed on as it is (the core accepts 5, 7 and 9 and names
+ * anything else); other text is no number to pass, so it is refused here.
+ */
+export function parseSegments(value) {
+  if (value === null || value === undefined || value.trim() === '') return null;
+  let n;
+  try {
+    n = JSON.parse(value);
+  } catch {
+    n = undefined;
+  }
+  if (typeof n !== 'number') throw new Error(`segments: expected a whole number, got ${JSON.stringify(value)}`);
+  return n;
+}
+
+/** The `planner` attribute: absent or empty means "auto"; any other value is the core's to judge. */
+export function parsePlanner(value) {
+  return value === null || value === undefined || value === '' ? 'auto' : value;
+}
 
 /**
  * The request changes an attribute asks for (null: none). Throws an Error
- * naming the attribute when its value cannot be read.
+ * naming the attribute when its value cannot even be read.
  */
 export function attributeChanges(name, value) {
   switch (name) {
@@ -100,17 +118,17 @@ export function attributeChanges(name, value) {
     case 'shape':
       return { shape: value ? parseShape(value) : copyShape(DEFAULT_SHAPE) };
     case 'planner':
-      return { planner: value || 'auto' };
+      return { planner: parsePlanner(value) };
     case 'segments':
-      return { segments: value ? Number(value) : null };
+      return { segments: parseSegments(value) };
     default:
       return null;
   }
 }
 
-/** What an attribute (or property) is about, for the status line: 'shape' or 'goal'. */
+/** What an attribute (or property) is about, for the status line: 'shape', 'goal' or 'request'. */
 export function errorKindOf(name) {
-  return name === 'shape' ? 'shape' : 'goal';
+  return name === 'shape' || name === 'goal' ? name : 'request';
 }
 
 // ---- the plan transaction ------------------------------------------------
@@ -134,8 +152,8 @@ export function sphereRadius(shape) {
  */
 export function requestOf(wanted) {
   const req = { start: wanted.start, goal: wanted.goal };
-  if (wanted.planner) req.planner = wanted.planner;
-  if (wanted.segments) req.segments = wanted.segments;
+  if (wanted.planner !== null && wanted.planner !== undefined) req.planner = wanted.planner;
+  if (wanted.segments !== null && wanted.segments !== undefined) req.segments = wanted.segments;
   const r = sphereRadius(wanted.shape);
   if (r === null) req.shape = wanted.shape;
   else if (r !== 1) req.radius = r;
@@ -153,11 +171,18 @@ export function describeShape(api, shape) {
   const key = JSON.stringify(shape);
   let info = cache.get(key);
   if (!info) {
-    // The ball's meridian is known here; its size is checked by plan().
-    const r = sphereRadius(shape);
-    if (r !== null && Number.isFinite(r) && r > 0) info = sphereInfo(r);
-    else if (typeof api.shape_info === 'function' && typeof api.pose === 'function') info = api.shape_info(shape);
-    else throw new Error('this build of the planner has no body shapes (shape_info is missing)');
+    if (typeof api.shape_info === 'function') {
+      // The ball too: it is sent to plan() as a radius, so this is where the
+      // core checks its fields.
+      info = api.shape_info(shape);
+    } else {
+      // A build without bodies: only the ball, whose meridian is known here.
+      const r = sphereRadius(shape);
+      if (!(shape?.kind === 'sphere' && Number.isFinite(r) && r > 0)) {
+        throw new Error('this build of the planner has no body shapes (shape_info is missing)');
+      }
+      info = sphereInfo(r);
+    }
     if (cache.size > 16) cache.clear();
     cache.set(key, info);
   }
@@ -173,6 +198,15 @@ export function poseOf(api, shape, configuration) {
   const [x, y] = configuration.position;
   if (r !== null) return { centre: [x, y, r], top_world: [x, y, 2 * r], contact: null, chart: null };
   return api.pose(shape, configuration);
+}
+
+/**
+ * The core's checks of a request that is not planned (a body that cannot be
+ * steered): it has no check-only call, so the unit ball is planned with the
+ * same start, goal and options (~0.1 ms). Throws the core's message.
+ */
+function checkRequest(api, wanted) {
+  api.plan(requestOf({ ...wanted, shape: UNIT_BALL }));
 }
 
 /**
@@ -200,6 +234,7 @@ export function planWanted(state, api, { frame = false } = {}) {
     if (!info.closed) {
       // No plan, and the core has no pose for an open patch: it is shown
       // laid on its side (its model's only contact), resting on the plate.
+      checkRequest(api, w);
       const mesh = buildMesh(info);
       const lying = (c) => ({ position: c.position, orientation: lyingOrientation(info, c.orientation) });
       startPose = restingPose(mesh, lying(w.start));
@@ -215,9 +250,10 @@ export function planWanted(state, api, { frame = false } = {}) {
       goalPose = poseOf(api, w.shape, w.goal);
     }
   } catch (e) {
-    const kind = shapeChanged ? 'shape' : 'goal';
-    // The shape editor keeps what was asked for, to be fixed from there.
-    if (asked) s.draft = { shape: copyShape(w.shape), info, error: e.message };
+    const goalChanged = JSON.stringify(w.goal) !== JSON.stringify(s.goal);
+    const kind = shapeChanged ? 'shape' : goalChanged ? 'goal' : 'request';
+    // The shape editor keeps what was asked for, to be fixed from there (if it can show it).
+    if (asked) s.draft = isEditable(w.shape) ? { shape: copyShape(w.shape), info, error: e.message } : { ...s.draft, error: e.message };
     s.wanted = acceptedRequest(s);
     setError(s, e.message, kind);
     return { error: { message: e.message, kind } };

@@ -12,10 +12,16 @@
 //                 (radii at equal polar angles from the south tip to the north tip).
 //                 Cylinders and cones cannot be steered: the element shows the body at
 //                 the start, says why, and has no maneuver (playback is disabled).
-//   planner       "auto" | "alternating"          segments  5 | 7 | 9 (default: per goal)
+//   planner       "auto" (default; also when empty) | "alternating"
+//   segments      5 | 7 | 9, forced alternating segment count (absent or empty: per goal)
 //   autoplay      play once the first plan is ready (not with prefers-reduced-motion)
 //   controls      "full" (with the shape editor and the controllability panel)
 //                 | "minimal" (default) | "none"
+//   Values are passed to the planner core as given and checked there, by its
+//   rules (README: Command line); e.g. a quaternion's norm must be 1 within
+//   1e-6 (it is not normalised here). What the core refuses, a JSON attribute
+//   that is not JSON, or a `segments` that is not a number is reported by
+//   plateball-error (the message names the field), and the last good plan stays.
 // Properties and methods
 //   .goal (get/set a configuration), .shape (get/set a shape object), .maneuver
 //   (null while the body cannot be steered), .camera (get/set),
@@ -286,7 +292,7 @@ class PlateBallPlayground extends HTMLElement {
   }
 
   /** A request that could not even be read (or no planner): reported like a refused one. */
-  #fail(message, kind = 'goal') {
+  #fail(message, kind = 'request') {
     setError(this.#state, message, kind);
     this.#emit('plateball-error', { message });
   }

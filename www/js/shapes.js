@@ -51,8 +51,6 @@ export const SHAPE_PARAMS = {
   profile: [],
 };
 
-const KINDS = Object.keys(SHAPE_PARAMS);
-
 /** The selector entry showing `shape`. */
 export function presetIdOf(shape) {
   if (!shape) return 'sphere';
@@ -64,35 +62,14 @@ export function copyShape(shape) {
   return shape.kind === 'profile' ? { kind: 'profile', radii: [...shape.radii] } : { ...shape };
 }
 
-/** A shape from a JSON string or an object, checked for form only: the core checks the numbers. */
-export function parseShape(value) {
-  let s = value;
-  if (typeof value === 'string') {
-    try {
-      s = JSON.parse(value);
-    } catch (e) {
-      throw new Error(`shape is not valid JSON: ${e.message}`);
-    }
-  }
-  if (!s || typeof s !== 'object' || Array.isArray(s)) throw new Error('shape must be an object {"kind": …}');
-  if (!KINDS.includes(s.kind)) throw new Error(`shape.kind must be one of ${KINDS.join(', ')}, got ${JSON.stringify(s.kind)}`);
-  if (s.kind === 'profile') {
-    if (!Array.isArray(s.radii) || !s.radii.every((r) => typeof r === 'number')) {
-      throw new Error('shape.radii must be an array of numbers');
-    }
-  } else {
-    for (const [key] of SHAPE_PARAMS[s.kind]) {
-      if (typeof s[key] !== 'number') throw new Error(`shape.${key} must be a number`);
-    }
-  }
-  // Only the fields of the kind: the core rejects unknown ones, and so would a copy.
-  const out = { kind: s.kind };
-  if (s.kind === 'profile') out.radii = [...s.radii];
-  for (const [key] of SHAPE_PARAMS[s.kind]) out[key] = s[key];
-  for (const key of Object.keys(s)) {
-    if (key !== 'kind' && !(key in out)) throw new Error(`shape: unknown field \`${key}\` for kind ${s.kind}`);
-  }
-  return out;
+/**
+ * Whether the shape editor can show `shape`: an object of a known kind (a
+ * profile with an array of radii). Its numbers may still be ones the core
+ * refuses; the shapes themselves are checked by the core (shape_info).
+ */
+export function isEditable(shape) {
+  if (!shape || typeof shape !== 'object' || !Object.hasOwn(SHAPE_PARAMS, shape.kind)) return false;
+  return shape.kind !== 'profile' || Array.isArray(shape.radii);
 }
 
 /** The ball's shape_info, computed here (used before the module answers, and by tests of this file). */

@@ -87,7 +87,7 @@ export function createState() {
 
     goalGrabbed: false, // the goal ball is being dragged: draw it highlighted
     error: null, // message of the last failed plan, cleared by the next good one
-    errorKind: null, // 'goal' | 'shape': what was refused
+    errorKind: null, // 'shape' | 'goal' | 'request' (start, planner, segments): what was refused
     dirty: true,
   };
   state.wanted = acceptedRequest(state);

@@ -4,6 +4,7 @@
 //
 // The wasm must have been built first (scripts/build-wasm.sh → www/pkg/).
 
+import assert from 'node:assert/strict';
 import { after, before } from 'node:test';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -150,4 +151,78 @@ export function configurationError(a, b) {
 export function percentile(values, p) {
   const sorted = [...values].sort((x, y) => x - y);
   return sorted[Math.min(sorted.length - 1, Math.floor((p / 100) * sorted.length))];
+}
+
+// ---- frames: recorded in the page, checked for hangs ----------------------
+
+/**
+ * Start recording requestAnimationFrame timestamps in the page (its own
+ * clock, performance.now()). Returns stop(), which resolves with
+ * {times, from, to}: the frame times and the recording's start and end.
+ */
+export async function recordFrames(page) {
+  await page.evaluate(() => {
+    const rec = { times: [], from: performance.now(), on: true };
+    window.__frameRecorder = rec;
+    const tick = (t) => {
+      if (!rec.on) return;
+      rec.times.push(t);
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  return () =>
+    page.evaluate(() => {
+      const rec = window.__frameRecorder;
+      rec.on = false;
+      return { times: rec.times, from: rec.from, to: performance.now() };
+    });
+}
+
+/** The gaps between frames, counting from the recording's start and up to its end. */
+export function frameGaps({ times, from, to }) {
+  const edges = [from, ...times.filter((t) => t >= from && t <= to), to];
+  return edges.slice(1).map((t, i) => t - edges[i]);
+}
+
+/** Longest time without a frame that a test accepts: a hang, not a slow frame. */
+export const HANG_MS = 250;
+
+/**
+ * Assert that frames kept coming during a recording: at least one frame in
+ * every HANG_MS window, i.e. no gap (from the start, between frames, up to
+ * the end) longer than HANG_MS. Not a speed target: bench/frames.mjs measures speed.
+ */
+export function assertFramesKeepComing(recording, what) {
+  const gaps = frameGaps(recording);
+  const worst = Math.max(...gaps);
+  const windows = Math.floor((recording.to - recording.from) / HANG_MS);
+  assert.ok(recording.times.length >= windows, `${what}: ${recording.times.length} frames in ${windows} windows of ${HANG_MS} ms`);
+  assert.ok(worst <= HANG_MS, `${what}: no frame for ${worst.toFixed(0)} ms (at most ${HANG_MS} ms allowed)`);
+}
+
+/**
+ * Drag the mouse in a smooth circle of `radius` px starting at `from`
+ * ({x, y}, page pixels), for `ms` milliseconds, aiming at one move per
+ * display frame (60 Hz): a move waits only while it is ahead of that
+ * schedule, since each one already waits for the page to handle it (a
+ * re-plan). The button is pressed at `from` and released at the end.
+ * Returns the number of moves.
+ */
+export async function dragInCircle(page, from, { ms, radius = 60, turnMs = 2000 }) {
+  const FRAME_MS = 1000 / 60;
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  const started = Date.now();
+  let moves = 0;
+  for (let elapsed = 0; elapsed < ms; elapsed = Date.now() - started) {
+    // The circle's centre is `radius` below the start, so the drag begins where it grabbed.
+    const a = (2 * Math.PI * elapsed) / turnMs;
+    await page.mouse.move(from.x + radius * Math.sin(a), from.y + radius * (1 - Math.cos(a)));
+    moves++;
+    const ahead = started + moves * FRAME_MS - Date.now();
+    if (ahead > 0) await new Promise((resolve) => setTimeout(resolve, ahead));
+  }
+  await page.mouse.up();
+  return moves;
 }

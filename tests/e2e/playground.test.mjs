@@ -1,19 +1,22 @@
 // The playground page (index.html) in a real browser: drag the goal with the
 // mouse, play the maneuver to its end, and check the ball lands on the goal.
-// Also measures frame times during a live re-planning drag.
+// Also checks that frames keep coming during a live re-planning drag (a hang
+// detector; bench/frames.mjs measures frame times).
 
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { test } from 'node:test';
 import {
+  assertFramesKeepComing,
   configurationError,
+  dragInCircle,
   frames,
   goalOnScreen,
   nextEvent,
   OUT,
   openPage,
-  percentile,
   playgroundsReady,
+  recordFrames,
   useBrowser,
 } from './helpers.mjs';
 
@@ -64,16 +67,8 @@ test('drag the goal, play, and end exactly on the goal', { timeout: 60_000 }, as
 
 for (const shape of [null, { kind: 'spheroid', equatorial: 1, polar: 1.6 }]) {
   const label = shape ? ` (${shape.kind})` : '';
-  test(`frame times while dragging with live re-planning, and time to first frame${label}`, { timeout: 60_000 }, async () => {
+  test(`frames keep coming while dragging with live re-planning${label}`, { timeout: 60_000 }, async () => {
     const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
-    // Time to the first frame that shows a plan: wasm load + first plan + draw.
-    const firstFrame = await page.evaluate(
-      () =>
-        new Promise((resolve) => {
-          const el = document.querySelector('plate-ball-playground');
-          el.ready.then(() => requestAnimationFrame(() => resolve(performance.now())));
-        }),
-    );
     await playgroundsReady(page);
     if (shape) {
       // A non-round body: wait for its first plan before dragging.
@@ -91,41 +86,17 @@ for (const shape of [null, { kind: 'spheroid', equatorial: 1, polar: 1.6 }]) {
 
     const from = await goalOnScreen(page, EL);
     await page.evaluate((sel) => {
-      window.plans = [];
-      document.querySelector(sel).addEventListener('plateball-plan', (e) => window.plans.push(e.detail.solve_time_us));
-      window.frameTimes = [];
-      window.recording = true;
-      const tick = (t) => {
-        window.frameTimes.push(t);
-        if (window.recording) requestAnimationFrame(tick);
-      };
-      requestAnimationFrame(tick);
+      window.plans = 0;
+      document.querySelector(sel).addEventListener('plateball-plan', () => window.plans++);
     }, EL);
     // About two seconds of dragging in a circle, one move per display frame.
-    await page.mouse.move(from.x, from.y);
-    await page.mouse.down();
-    const started = Date.now();
-    let moves = 0;
-    for (; Date.now() - started < 2000; moves++) {
-      const a = moves / 20;
-      await page.mouse.move(from.x + 90 * Math.sin(a), from.y + 40 * (1 - Math.cos(a)));
-      await page.waitForTimeout(16);
-    }
-    await page.mouse.up();
-    const { times, plans } = await page.evaluate(() => {
-      window.recording = false;
-      return { times: window.frameTimes, plans: window.plans };
-  });
+    const stop = await recordFrames(page);
+    const moves = await dragInCircle(page, from, { ms: 2000 });
+    const recording = await stop();
+    const plans = await page.evaluate(() => window.plans);
 
-    const deltas = times.slice(1).map((t, i) => t - times[i]);
-    assert.ok(deltas.length > 20, `frames were rendered during the drag (${deltas.length})`);
-    assert.ok(plans.length > 20, `re-planned during the drag (${plans.length} plans)`);
-    console.log(
-      `${moves} pointer moves and ${deltas.length} frames during a 2 s drag${label}: frame p50 ${percentile(deltas, 50).toFixed(1)} ms, ` +
-        `p95 ${percentile(deltas, 95).toFixed(1)} ms, max ${Math.max(...deltas).toFixed(1)} ms; ` +
-        `${plans.length} plans, core solve p50 ${percentile(plans, 50).toFixed(0)} µs, p95 ${percentile(plans, 95).toFixed(0)} µs; ` +
-        `first frame ${firstFrame.toFixed(0)} ms after navigation start`,
-    );
+    assertFramesKeepComing(recording, `a 2 s drag${label}`);
+    assert.ok(plans > 20, `re-planned during the drag (${plans} plans in ${moves} moves)`);
     assert.deepEqual(problems, []);
     await page.close();
   });

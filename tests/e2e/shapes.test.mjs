@@ -7,7 +7,17 @@
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { test } from 'node:test';
-import { configurationError, frames, nextEvent, OUT, openPage, percentile, playgroundsReady, useBrowser } from './helpers.mjs';
+import {
+  assertFramesKeepComing,
+  configurationError,
+  frames,
+  nextEvent,
+  OUT,
+  openPage,
+  playgroundsReady,
+  recordFrames,
+  useBrowser,
+} from './helpers.mjs';
 
 const EL = 'plate-ball-playground';
 const PROLATE = { kind: 'spheroid', equatorial: 1, polar: 1.6 };
@@ -63,35 +73,19 @@ test('prolate spheroid: plan, play to the end, end = goal, plate height follows 
   assert.equal(await shadowText(page, '.verdict'), 'controllable');
   await page.locator(EL).screenshot({ path: path.join(OUT, 'shapes-prolate-mid.png') });
 
-  // Play from the start at 1× for frame times (a second try when the first
-  // is over budget: another process on a 2-core machine shows up as missed
-  // frames), then at 4× to the end.
+  // Play from the start at 1× for 3 s: frames must keep coming (a hang
+  // detector; bench/frames.mjs measures frame times). Then at 4× to the end.
   const goal = await page.evaluate((sel) => document.querySelector(sel).goal, EL);
-  let p95 = Infinity;
-  for (let attempt = 1; attempt <= 2 && p95 > 20; attempt++) {
-    const times = await page.evaluate(async (sel) => {
-      const el = document.querySelector(sel);
-      const frameTimes = [];
-      let recording = true;
-      const tick = (t) => {
-        frameTimes.push(t);
-        if (recording) requestAnimationFrame(tick);
-      };
-      requestAnimationFrame(tick);
-      el.seek(0);
-      el.play();
-      await new Promise((resolve) => setTimeout(resolve, 3000));
-      recording = false;
-      return frameTimes;
-    }, EL);
-    const deltas = times.slice(1).map((t, i) => t - times[i]);
-    p95 = percentile(deltas, 95);
-    console.log(
-      `playing the prolate spheroid (try ${attempt}): ${deltas.length} frames in 3 s, frame p50 ${percentile(deltas, 50).toFixed(1)} ms, ` +
-        `p95 ${p95.toFixed(1)} ms, max ${Math.max(...deltas).toFixed(1)} ms`,
-    );
-  }
-  assert.ok(p95 <= 20, `frame p95 ${p95.toFixed(1)} ms while playing`);
+  const stop = await recordFrames(page);
+  await page.evaluate(async (sel) => {
+    const el = document.querySelector(sel);
+    el.seek(0);
+    el.play();
+    await new Promise((resolve) => setTimeout(resolve, 3000));
+  }, EL);
+  assertFramesKeepComing(await stop(), 'playing the prolate spheroid');
+  const t = await page.evaluate((sel) => Number(document.querySelector(sel).shadowRoot.querySelector('input.scrub').value), EL);
+  assert.ok(t > 2 && t < 4, `playback advanced with the clock: t = ${t.toFixed(2)} after 3 s at 1×`);
 
   await page.selectOption(`${EL} select.speed`, '4');
   const end = await nextEvent(page, EL, 'plateball-end');

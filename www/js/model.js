@@ -13,8 +13,10 @@
 //
 // Flow: request(state, changes) records what is wanted; planWanted(state,
 // api) plans it, as one transaction: every planner call is made first, and
-// the state changes only if all of them succeed. Otherwise the last good
-// plan stays, and the error to report is returned.
+// the shown request, body and plan change only if all of them succeed.
+// Otherwise the last good plan stays, and the error to report is returned.
+// (The shape editor's draft is the exception: it shows what was asked for,
+// accepted or not, so that it can be fixed from there.)
 
 import { fromAxisAngle, multiply } from './quat.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
@@ -253,7 +255,9 @@ export function planWanted(state, api, { frame = false } = {}) {
     const goalChanged = JSON.stringify(w.goal) !== JSON.stringify(s.goal);
     const kind = shapeChanged ? 'shape' : goalChanged ? 'goal' : 'request';
     // The shape editor keeps what was asked for, to be fixed from there (if it can show it).
-    if (asked) s.draft = isEditable(w.shape) ? { shape: copyShape(w.shape), info, error: e.message } : { ...s.draft, error: e.message };
+    if (asked) {
+      s.draft = isEditable(w.shape) ? { shape: copyShape(w.shape), info, error: e.message } : { ...s.draft, error: e.message };
+    }
     s.wanted = acceptedRequest(s);
     setError(s, e.message, kind);
     return { error: { message: e.message, kind } };

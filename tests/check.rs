@@ -66,7 +66,7 @@ fn omega(s: &Surface, r: &nalgebra::Matrix3<f64>, pdot: Vector2<f64>) -> Vector3
 fn second_integration(s: &Surface, m: &Maneuver, step: f64) -> Configuration {
     let kmax = (0..=400)
         .map(|i| {
-            let v = -1.5707 + 3.1414 * i as f64 / 400.0;
+            let v = (i as f64 / 400.0 - 0.5) * std::f64::consts::PI;
             let me = s.meridian(v);
             let l = (me.rho[1].powi(2) + me.h[1].powi(2)).sqrt();
             ((me.rho[1] * me.h[2] - me.h[1] * me.rho[2]) / l.powi(3)).abs()

@@ -5,11 +5,14 @@ use std::time::Instant;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let shape: Shape = serde_json::from_str(args.get(1).map_or(
-        r#"{"kind":"spheroid","equatorial":1,"polar":2}"#,
-        String::as_str,
-    ))
-    .expect("shape JSON");
+    let shape: Shape = args
+        .get(1)
+        .map_or(
+            r#"{"kind":"spheroid","equatorial":1,"polar":2}"#,
+            String::as_str,
+        )
+        .parse()
+        .expect("shape JSON");
     let n: usize = args.get(2).map_or(1000, |s| s.parse().expect("n"));
     let rk = args.iter().any(|a| a == "--rk4");
     let surface = shared_surface(&shape).expect("shape");

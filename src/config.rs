@@ -4,6 +4,7 @@
 //! ball's centre is at `(x, y, r)`, and the orientation maps body coordinates
 //! to world coordinates (a body point `p_b` sits at `c + R p_b`).
 
+use crate::numeric::Short;
 use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 use thiserror::Error;
 
@@ -22,7 +23,11 @@ pub enum InputError {
     },
     /// A quaternion whose norm is off from 1 by more than
     /// [`QUATERNION_NORM_TOLERANCE`]; within that it is normalised silently.
-    #[error("{field}: quaternion norm {norm} is not 1 (tolerance {QUATERNION_NORM_TOLERANCE})")]
+    #[error(
+        "{field}: quaternion norm {} is not 1 (tolerance {})",
+        Short(*.norm),
+        Short(QUATERNION_NORM_TOLERANCE)
+    )]
     QuaternionNorm {
         /// Where the quaternion was found, e.g. `start.orientation`.
         field: String,
@@ -30,7 +35,11 @@ pub enum InputError {
         norm: f64,
     },
     /// A number is finite but too large to plan with in double precision.
-    #[error("{field}: {value} radii from the origin is beyond the limit of {limit}")]
+    #[error(
+        "{field}: more than {} radii from the origin ({} radii)",
+        Short(*.limit),
+        Short(*.value)
+    )]
     OutOfRange {
         /// Where the number was found.
         field: String,
@@ -40,7 +49,7 @@ pub enum InputError {
         limit: f64,
     },
     /// The ball radius is not a number in `[MIN_RADIUS, MAX_RADIUS]`.
-    #[error("radius: must be a number in [1e-12, 1e12], got {0}")]
+    #[error("radius: must be a number in [1e-12, 1e12], got {}", Short(*.0))]
     Radius(f64),
 }
 

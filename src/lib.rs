@@ -61,8 +61,11 @@ pub use config::{
 };
 pub use flows::{Field, State};
 pub use format::{
-    ChartDoc, ConfigDoc, EndErrorDoc, FormatError, ManeuverDoc, ManeuverInput, RequestDoc,
-    SegmentDoc, SegmentKind, SegmentMotion, MANEUVER_FORMAT,
+    check_record, error_line, plan_record, ChartDoc, ConfigDoc, EndErrorDoc, FormatError,
+    ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc, SegmentDoc,
+    SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES,
+    MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH,
+    MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
@@ -79,7 +82,7 @@ pub use planner::{
 };
 pub use rolling::{Maneuver, Roller, RollingState, Segment};
 pub use shape::{
-    Shape, ShapeDoc, ShapeError, ShapeKind, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
+    Shape, ShapeError, ShapeKind, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
     MIN_RELATIVE_CURVATURE,
 };
 pub use surface::{analysable_surface, shared_surface, BodyPose, Meridian, Surface};

@@ -95,6 +95,48 @@ pub fn sinc_prime(x: f64) -> f64 {
     }
 }
 
+/// A number as messages print it: at most six significant digits, in
+/// positional notation from `1e-4` up to `1e6` and as `1.5e-12` outside
+/// (`{}` of an `f64` would print `1e308` with 309 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Short(pub f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if !x.is_finite() || x == 0.0 {
+            return write!(f, "{}", x + 0.0);
+        }
+        // Rust's exponent formatting rounds correctly: "-1.23457e-12".
+        let text = format!("{x:.5e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        let exponent: i32 = exponent.parse().unwrap_or(0);
+        let (sign, mantissa) = match mantissa.strip_prefix('-') {
+            Some(m) => ("-", m),
+            None => ("", mantissa),
+        };
+        let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+        let digits = digits.trim_end_matches('0');
+        let digits = if digits.is_empty() { "0" } else { digits };
+        if !(-4..6).contains(&exponent) {
+            let (head, tail) = digits.split_at(1);
+            let dot = if tail.is_empty() { "" } else { "." };
+            return write!(f, "{sign}{head}{dot}{tail}e{exponent}");
+        }
+        let point = exponent + 1; // digits before the decimal point
+        if point <= 0 {
+            let zeros = "0".repeat((-point) as usize);
+            write!(f, "{sign}0.{zeros}{digits}")
+        } else if point as usize >= digits.len() {
+            let zeros = "0".repeat(point as usize - digits.len());
+            write!(f, "{sign}{digits}{zeros}")
+        } else {
+            let (head, tail) = digits.split_at(point as usize);
+            write!(f, "{sign}{head}.{tail}")
+        }
+    }
+}
+
 /// The root of an increasing function in `[lo, hi]` (`f(lo) ≤ 0 ≤ f(hi)`),
 /// by Newton's method safeguarded by bisection (Numerical Recipes' `rtsafe`):
 /// a step that leaves the bracket, or does not at least halve the step
@@ -297,6 +339,27 @@ mod tests {
         let g = |x: f64| (x * x * x - 2.0, 3.0 * x * x);
         let r = increasing_root(g, 0.0, 10.0, 10.0, 1e-15);
         assert!((r - 2f64.cbrt()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn short_numbers_have_at_most_six_digits() {
+        let cases = [
+            (1e-9, "1e-9"),
+            (1e308, "1e308"),
+            (5e-324, "4.94066e-324"),
+            (-0.000123456789, "-0.000123457"),
+            (123456.7, "123457"),
+            (999999.7, "1e6"),
+            (0.01, "0.01"),
+            (1e5, "100000"),
+            (2.5, "2.5"),
+            (-0.0, "0"),
+            (100001.0, "100001"),
+            (0.00000000100001, "1.00001e-9"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(Short(x).to_string(), want, "{x:e}");
+        }
     }
 
     #[test]

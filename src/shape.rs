@@ -3,25 +3,26 @@
 //! numbers are in range. The geometry built from it is [`crate::Surface`].
 
 use crate::config::{MAX_RADIUS, MIN_RADIUS};
+use crate::numeric::Short;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// A body shape as JSON, `{"kind": …, …}`; lengths in world units.
-///
-/// Read through a flat struct ([`ShapeDoc`]): serde's internally tagged
-/// enums buffer their input and cost ~25 KB of wasm.
+/// Written by serde; read (`str::parse`, or as a request's `shape`) by the
+/// request reader, which names the field that is wrong.
 ///
 /// ```
 /// use plateball::{Shape, ShapeKind};
-/// let s: Shape = serde_json::from_str(r#"{"kind":"spheroid","equatorial":1,"polar":2}"#).unwrap();
+/// let s: Shape = r#"{"kind":"spheroid","equatorial":1,"polar":2}"#.parse().unwrap();
 /// assert_eq!(s.kind(), ShapeKind::Spheroid);
 /// assert!(s.validate().is_ok());
+/// assert_eq!(serde_json::to_string(&s).unwrap(), r#"{"kind":"spheroid","equatorial":1.0,"polar":2.0}"#);
 /// // A field another kind uses is an error that names it.
-/// let e = serde_json::from_str::<Shape>(r#"{"kind":"sphere","radius":1,"polar":2}"#).unwrap_err();
-/// assert!(e.to_string().contains("`polar`"));
+/// let e = r#"{"kind":"sphere","radius":1,"polar":2}"#.parse::<Shape>().unwrap_err();
+/// assert_eq!(e.to_string(), "shape: a sphere has no field `polar` (its fields: radius)");
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", try_from = "ShapeDoc")]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Shape {
     /// A ball of radius `radius`.
     Sphere {
@@ -187,79 +188,6 @@ impl Shape {
     }
 }
 
-/// The JSON form of a [`Shape`] as read: `kind` plus the fields of that
-/// kind; a field another kind uses, or an unknown one, is an error.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ShapeDoc {
-    kind: String,
-    radius: Option<f64>,
-    equatorial: Option<f64>,
-    polar: Option<f64>,
-    taper: Option<f64>,
-    height: Option<f64>,
-    radii: Option<Vec<f64>>,
-}
-
-impl TryFrom<ShapeDoc> for Shape {
-    type Error = String;
-
-    fn try_from(d: ShapeDoc) -> Result<Self, String> {
-        let given = [
-            ("radius", d.radius.is_some()),
-            ("equatorial", d.equatorial.is_some()),
-            ("polar", d.polar.is_some()),
-            ("taper", d.taper.is_some()),
-            ("height", d.height.is_some()),
-            ("radii", d.radii.is_some()),
-        ];
-        let Some(kind) = ShapeKind::from_name(&d.kind) else {
-            return Err(format!(
-                "unknown kind {:?}, expected sphere, spheroid, egg, cylinder, cone or profile",
-                d.kind
-            ));
-        };
-        let wants = kind.fields();
-        let a = if kind == ShapeKind::Egg { "an" } else { "a" };
-        for (name, present) in given {
-            if present != wants.contains(&name) {
-                let need = wants.join(", ");
-                return Err(if present {
-                    format!("{a} {} has no field `{name}` (its fields: {need})", d.kind)
-                } else {
-                    format!("{a} {} needs `{name}` (its fields: {need})", d.kind)
-                });
-            }
-        }
-        let v = |x: Option<f64>| x.unwrap_or(f64::NAN);
-        Ok(match kind {
-            ShapeKind::Sphere => Shape::Sphere {
-                radius: v(d.radius),
-            },
-            ShapeKind::Spheroid => Shape::Spheroid {
-                equatorial: v(d.equatorial),
-                polar: v(d.polar),
-            },
-            ShapeKind::Egg => Shape::Egg {
-                equatorial: v(d.equatorial),
-                polar: v(d.polar),
-                taper: v(d.taper),
-            },
-            ShapeKind::Cylinder => Shape::Cylinder {
-                radius: v(d.radius),
-                height: v(d.height),
-            },
-            ShapeKind::Cone => Shape::Cone {
-                radius: v(d.radius),
-                height: v(d.height),
-            },
-            ShapeKind::Profile => Shape::Profile {
-                radii: d.radii.unwrap_or_default(),
-            },
-        })
-    }
-}
-
 /// Most samples of a [`Shape::Profile`].
 pub const MAX_PROFILE_SAMPLES: usize = 257;
 /// Largest axis ratio of spheroids and eggs (either way).
@@ -273,7 +201,7 @@ pub const MIN_RELATIVE_CURVATURE: f64 = 1e-6;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ShapeError {
     /// A length is not a finite number in the accepted range.
-    #[error("shape.{field}: must be a finite number in [{MIN_RADIUS}, {MAX_RADIUS}], got {value}")]
+    #[error("shape.{field}: must be a finite number in [1e-12, 1e12], got {}", Short(*.value))]
     Length {
         /// Field name.
         field: &'static str,
@@ -281,13 +209,13 @@ pub enum ShapeError {
         value: f64,
     },
     /// The axis ratio is too extreme.
-    #[error("shape: axis ratio {ratio} is outside [1/{MAX_ASPECT}, {MAX_ASPECT}]")]
+    #[error("shape: axis ratio {} is outside [1/{MAX_ASPECT}, {MAX_ASPECT}]", Short(*.ratio))]
     Aspect {
         /// `polar / equatorial`.
         ratio: f64,
     },
     /// The egg's taper is out of range.
-    #[error("shape.taper: must be in [0, {MAX_TAPER}], got {value}")]
+    #[error("shape.taper: must be in [0, {MAX_TAPER}], got {}", Short(*.value))]
     Taper {
         /// The value given.
         value: f64,
@@ -302,8 +230,9 @@ pub enum ShapeError {
     /// latitude: the planner needs `κ > 0`; `plateball lie` accepts it.
     #[error(
         "shape: the meridian is not strictly convex near latitude {latitude_deg}° \
-         (relative curvature {curvature}); planning needs κ > 0 everywhere, \
-         the controllability analysis accepts it"
+         (relative curvature {}); planning needs κ > 0 everywhere, \
+         the controllability analysis accepts it",
+        Short(*.curvature)
     )]
     NotConvex {
         /// Where, in degrees of the profile parameter.
@@ -346,21 +275,6 @@ fn aspect(a: f64, c: f64) -> Result<(), ShapeError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn shape_json_is_tagged_by_kind() {
-        let s: Shape =
-            serde_json::from_str(r#"{"kind":"spheroid","equatorial":1,"polar":2}"#).unwrap();
-        assert_eq!(
-            s,
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 2.0
-            }
-        );
-        let e = serde_json::from_str::<Shape>(r#"{"kind":"sphere","radius":1,"r":2}"#);
-        assert!(e.is_err());
-    }
 
     #[test]
     fn kind_names_round_trip() {

@@ -1,12 +1,16 @@
 //! The WebAssembly boundary: the only module that knows wasm-bindgen and
-//! `JsValue`. It converts plain JS objects to and from the core's serde types
-//! (`serde-wasm-bindgen`, JSON-compatible) and turns every error into a JS
-//! `Error` carrying the core's message. Nothing here can panic on input:
-//! all fallible steps return `Result`.
+//! `JsValue`. It converts JavaScript values to the core's JSON tree (by the
+//! same limits as text: nesting, counts, sizes, valid Unicode), calls the
+//! core, and converts the answers back; every error becomes a JS `Error`
+//! with the core's message. Nothing here panics on input, and nothing
+//! recurses deeper than the tree's nesting limit, so no input can break
+//! the instance for the calls after it.
 
-use crate::chart::ChartPoint;
-use crate::config::unit_quaternion;
-use crate::format::{struct_fields, ConfigDoc, ManeuverDoc, ManeuverInput, RequestDoc};
+use crate::format::{
+    check_record, error_line, plan_record, quaternion_from_tree, shape_from_tree, ConfigDoc,
+    FormatError, Json, ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc,
+    ShapeInfo, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_VALUES,
+};
 use crate::lie::{analyse, LieOptions};
 use crate::planner::plan as plan_core;
 use crate::rolling::Maneuver;
@@ -22,200 +26,289 @@ extern "C" {
     fn performance_now() -> f64;
 }
 
+fn micros() -> f64 {
+    performance_now() * 1e3
+}
+
+fn js_error(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&e.to_string()))
+        .map_err(js_error)
 }
 
-// serde-wasm-bindgen's messages say what was expected but not where, and
-// it ignores `deny_unknown_fields`; `check_request` runs first so that every
-// message names its field, as the CLI's do. (The CLI's path-tracking wrapper
-// would add ~25 KB to the module.)
-fn from_js<T: serde::de::DeserializeOwned>(value: JsValue) -> Result<T, JsError> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| {
-        let text = e.to_string();
-        JsError::new(text.strip_prefix("Error: ").unwrap_or(&text))
-    })
+/// A JavaScript value as the core's JSON tree, as `JSON.stringify` would
+/// see it (`undefined` members dropped, array holes `null`), within the
+/// limits text has: [`MAX_NESTING`], [`MAX_VALUES`], [`MAX_ENTRIES`], and
+/// [`MAX_RECORD_BYTES`] of strings in all.
+fn tree(value: &JsValue) -> Result<Json, FormatError> {
+    let mut walk = Walk::default();
+    walk.value(value, "", 0)
 }
 
-fn error(path: &str, message: &str) -> JsError {
-    JsError::new(&format!("{path}: {message}"))
+#[derive(Default)]
+struct Walk {
+    values: usize,
+    bytes: usize,
 }
 
-fn is_plain_object(value: &JsValue) -> bool {
-    value.is_object() && !js_sys::Array::is_array(value)
+fn limit(message: String) -> FormatError {
+    FormatError::Limit(message)
 }
 
-/// Rejects keys the struct `T` does not declare, naming the first one.
-fn check_keys<'de, T: serde::Deserialize<'de>>(value: &JsValue, path: &str) -> Result<(), JsError> {
-    if !is_plain_object(value) {
-        return Err(error(path, "expected an object"));
-    }
-    let allowed = struct_fields::<T>();
-    let object: &js_sys::Object = value.unchecked_ref();
-    for key in js_sys::Object::keys(object).iter() {
-        let key = key.as_string().unwrap_or_default();
-        if !allowed.contains(&key.as_str()) {
-            return Err(error(
-                path,
-                &format!(
-                    "unknown field `{key}`, expected one of {}",
-                    allowed.join(", ")
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn field_of(object: &JsValue, key: &str) -> JsValue {
-    js_sys::Reflect::get(object, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
-}
-
-/// An array of `n` numbers (NaN and infinities pass: the core names them).
-fn check_numbers(value: &JsValue, n: usize, path: &str) -> Result<(), JsError> {
-    let ok = js_sys::Array::is_array(value) && {
-        let a: &js_sys::Array = value.unchecked_ref();
-        a.length() as usize == n && a.iter().all(|x| x.as_f64().is_some())
-    };
-    if ok {
-        Ok(())
+fn at(path: &str) -> &str {
+    if path.is_empty() {
+        "request"
     } else {
-        Err(error(path, &format!("expected an array of {n} numbers")))
+        path
     }
 }
 
-/// Deserialises a request. The shape checks, which name the offending field,
-/// run only when serde fails or the keys are more than the fields it read
-/// (an unknown field): on the fast path they would cost more than the plan.
-fn request_of(request: &JsValue) -> Result<RequestDoc, JsError> {
-    let keys =
-        |v: &JsValue| js_sys::Object::keys(v.unchecked_ref::<js_sys::Object>()).length() as usize;
-    match from_js::<RequestDoc>(request.clone()) {
-        Ok(doc) => {
-            let options = [
-                doc.radius.is_some(),
-                doc.shape.is_some(),
-                doc.segments.is_some(),
-                doc.planner.is_some(),
-                doc.seed.is_some(),
-                doc.tolerance.is_some(),
-                doc.max_iterations.is_some(),
-                doc.timing.is_some(),
-                doc.id.is_some(),
-            ];
-            let read = 2 + options.iter().filter(|&&b| b).count();
-            let configs = [field_of(request, "start"), field_of(request, "goal")];
-            if keys(request) != read || configs.iter().any(|c| keys(c) != 2) {
-                check_request(request)?;
+impl Walk {
+    fn value(&mut self, v: &JsValue, path: &str, depth: usize) -> Result<Json, FormatError> {
+        self.values += 1;
+        if self.values > MAX_VALUES {
+            return Err(limit(format!("record: more than {MAX_VALUES} values")));
+        }
+        if v.is_null() {
+            return Ok(Json::Null);
+        }
+        if let Some(b) = v.as_bool() {
+            return Ok(Json::Bool(b));
+        }
+        if let Some(x) = v.as_f64() {
+            return number(x)
+                .map(Json::Number)
+                .ok_or_else(|| FormatError::Field {
+                    field: at(path).into(),
+                    message: format!("not a finite number ({x} is not JSON)"),
+                });
+        }
+        if v.is_string() {
+            let s: &js_sys::JsString = v.unchecked_ref();
+            // Lengths in UTF-16 units bound the UTF-8 bytes to within 3×;
+            // checked before copying, so a 10 MB string costs nothing.
+            self.bytes += s.length() as usize;
+            if self.bytes > MAX_RECORD_BYTES {
+                return Err(limit("record: longer than 1 MiB of text".into()));
             }
-            Ok(doc)
+            if !s.is_valid_utf16() {
+                return Err(FormatError::Field {
+                    field: at(path).into(),
+                    message: "a string with a lone surrogate (not valid Unicode)".into(),
+                });
+            }
+            return Ok(Json::String(String::from(s)));
         }
-        Err(e) => {
-            check_request(request)?;
-            Err(e)
+        if depth >= MAX_NESTING {
+            return Err(limit(format!(
+                "record: nested deeper than {MAX_NESTING} levels"
+            )));
         }
+        if js_sys::Array::is_array(v) {
+            let a: &js_sys::Array = v.unchecked_ref();
+            let n = a.length() as usize;
+            if n > MAX_ENTRIES {
+                return Err(limit(format!(
+                    "record: an array or object with more than {MAX_ENTRIES} entries"
+                )));
+            }
+            let mut items = Vec::with_capacity(n);
+            for i in 0..n {
+                let item = a.get(i as u32);
+                let item = if item.is_undefined() {
+                    JsValue::NULL
+                } else {
+                    item
+                };
+                items.push(self.value(&item, &format!("{path}[{i}]"), depth + 1)?);
+            }
+            return Ok(Json::Array(items));
+        }
+        if v.is_object() && !v.is_function() {
+            let object: &js_sys::Object = v.unchecked_ref();
+            let keys = js_sys::Object::keys(object);
+            let n = keys.length() as usize;
+            if n > MAX_ENTRIES {
+                return Err(limit(format!(
+                    "record: an array or object with more than {MAX_ENTRIES} entries"
+                )));
+            }
+            let mut members = Vec::with_capacity(n);
+            for key in keys.iter() {
+                let name = key.as_string().unwrap_or_default();
+                let child = match js_sys::Reflect::get(v, &key) {
+                    Ok(c) => c,
+                    Err(_) => {
+                        return Err(FormatError::Field {
+                            field: join(path, &name),
+                            message: "could not be read".into(),
+                        })
+                    }
+                };
+                if child.is_undefined() {
+                    continue;
+                }
+                self.bytes += name.len();
+                let value = self.value(&child, &join(path, &name), depth + 1)?;
+                members.push((name, value));
+            }
+            return Ok(Json::Object(members));
+        }
+        let kind = v.js_typeof().as_string().unwrap_or_default();
+        Err(FormatError::Field {
+            field: at(path).into(),
+            message: format!("expected a JSON value, got a {kind}"),
+        })
     }
 }
 
-/// Shape checks of a plan request, so that errors name their field.
-fn check_request(request: &JsValue) -> Result<(), JsError> {
-    check_keys::<RequestDoc>(request, "request")?;
-    for name in ["start", "goal"] {
-        let config = field_of(request, name);
-        if config.is_undefined() {
-            return Err(error(name, "missing field"));
-        }
-        check_keys::<ConfigDoc>(&config, name)?;
-        check_numbers(
-            &field_of(&config, "position"),
-            2,
-            &format!("{name}.position"),
-        )?;
-        check_numbers(
-            &field_of(&config, "orientation"),
-            4,
-            &format!("{name}.orientation"),
-        )?;
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
     }
-    for (name, kind) in [
-        ("shape", "object"),
-        ("radius", "number"),
-        ("tolerance", "number"),
-        ("planner", "string"),
-        ("timing", "string"),
-    ] {
-        let v = field_of(request, name);
-        let ok =
-            v.is_undefined() || v.is_null() || v.js_typeof().as_string().as_deref() == Some(kind);
-        if !ok {
-            let article = if kind == "object" { "an" } else { "a" };
-            return Err(error(name, &format!("expected {article} {kind}")));
-        }
-    }
-    let shape = field_of(request, "shape");
-    if !(shape.is_undefined() || shape.is_null()) {
-        shape_of(shape)?;
-    }
-    for name in ["segments", "seed", "max_iterations"] {
-        let v = field_of(request, name);
-        let whole = v
-            .as_f64()
-            .is_some_and(|x| x >= 0.0 && x.fract() == 0.0 && x <= 9.007_199_254_740_991e15);
-        if !(v.is_undefined() || v.is_null() || whole) {
-            return Err(error(name, "expected a whole number ≥ 0"));
-        }
-    }
-    Ok(())
 }
 
-fn maneuver_of(value: JsValue) -> Result<Maneuver, JsError> {
-    let doc: ManeuverInput = from_js(value)?;
-    doc.to_maneuver().map_err(|e| JsError::new(&e.to_string()))
+/// A JS number as JSON writes it: integers as integers.
+fn number(x: f64) -> Option<serde_json::Number> {
+    if x.fract() == 0.0 && x.abs() <= MAX_SAFE_INTEGER {
+        Some(if x < 0.0 {
+            serde_json::Number::from(x as i64)
+        } else {
+            serde_json::Number::from(x as u64)
+        })
+    } else {
+        serde_json::Number::from_f64(x)
+    }
+}
+
+fn maneuver_of(value: &JsValue) -> Result<Maneuver, JsError> {
+    let doc = ManeuverInput::from_tree(&tree(value)?)?;
+    Ok(doc.to_maneuver()?)
+}
+
+fn shape_of(value: &JsValue) -> Result<Shape, JsError> {
+    Ok(shape_from_tree(&tree(value)?, "shape")?)
 }
 
 /// Plans a maneuver for a request object (the CLI's request JSON) and returns
 /// a `plateball-maneuver/1` object.
 #[wasm_bindgen]
 pub fn plan(request: JsValue) -> Result<JsValue, JsError> {
-    let doc = request_of(&request)?;
-    let request = doc.to_request().map_err(|e| JsError::new(&e.to_string()))?;
-    let started = performance_now();
-    let p = plan_core(&request).map_err(|e| JsError::new(&e.to_string()))?;
-    let micros = (performance_now() - started) * 1e3;
+    let doc = RequestDoc::from_tree(&tree(&request)?)?;
+    let request = doc.to_request()?;
+    let started = micros();
+    let p = plan_core(&request).map_err(js_error)?;
     let mut out = ManeuverDoc::from_plan(&p, doc.id);
-    out.solve_time_us = Some(micros);
+    out.solve_time_us = Some(micros() - started);
     to_js(&out)
 }
 
-#[derive(Serialize)]
-struct SampleDoc {
-    t: f64,
-    segment: usize,
-    position: [f64; 2],
-    orientation: [f64; 4],
-    contact: [f64; 3],
-    plate: [f64; 2],
-    centre: [f64; 3],
-    plate_height: f64,
+/// Plans one request given as JSON text and returns the line `plateball
+/// plan` writes for it: a maneuver, or an error line `{"error","line","id"}`.
+#[wasm_bindgen]
+pub fn plan_line(text: js_sys::JsString) -> String {
+    if !text.is_valid_utf16() {
+        return error_line(
+            "record: a string with a lone surrogate (not valid Unicode)",
+            1,
+            serde_json::Value::Null,
+        );
+    }
+    plan_record(&String::from(&text), 1, &micros).0
+}
+
+/// A JSON Lines stream of plan requests, fed as bytes: the same records,
+/// checks and lines as `plateball plan` (see `Records`).
+#[wasm_bindgen]
+pub struct PlanBatch {
+    records: Records,
+    failed: bool,
+}
+
+#[wasm_bindgen]
+impl PlanBatch {
+    /// An empty stream.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> PlanBatch {
+        PlanBatch {
+            records: Records::new(),
+            failed: false,
+        }
+    }
+
+    /// Takes the next bytes; returns the lines (each ending in `\n`) of the
+    /// records they complete.
+    pub fn push(&mut self, bytes: &[u8]) -> String {
+        let mut out = String::new();
+        let failed = &mut self.failed;
+        self.records.push(bytes, |r| answer(r, &mut out, failed));
+        out
+    }
+
+    /// Ends the stream; returns the lines of the records that were left.
+    pub fn finish(&mut self) -> String {
+        let mut out = String::new();
+        let failed = &mut self.failed;
+        self.records.finish(|r| answer(r, &mut out, failed));
+        out
+    }
+
+    /// Whether any record got an error line.
+    #[wasm_bindgen(getter)]
+    pub fn failed(&self) -> bool {
+        self.failed
+    }
+}
+
+impl Default for PlanBatch {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn answer(record: Record, out: &mut String, failed: &mut bool) {
+    let (line, ok) = match record {
+        Record::Text { line, text } => plan_record(text, line, &micros),
+        Record::Error { line, error } => (
+            error_line(&error.to_string(), line, serde_json::Value::Null),
+            false,
+        ),
+    };
+    *failed |= !ok;
+    out.push_str(&line);
+    out.push('\n');
+}
+
+/// Checks one maneuver given as JSON text by the independent integration;
+/// returns the line `plateball check` writes for it.
+#[wasm_bindgen]
+pub fn check_line(text: js_sys::JsString) -> String {
+    if !text.is_valid_utf16() {
+        return error_line(
+            "record: a string with a lone surrogate (not valid Unicode)",
+            1,
+            serde_json::Value::Null,
+        );
+    }
+    check_record(&String::from(&text), 1).0
 }
 
 /// The state of `maneuver` at time `t` (clamped to its duration).
 #[wasm_bindgen]
 pub fn sample(maneuver: JsValue, t: f64) -> Result<JsValue, JsError> {
-    let m = maneuver_of(maneuver)?;
-    let s = m.state_at(t);
-    to_js(&SampleDoc {
-        t: s.time,
-        segment: s.segment,
-        position: s.configuration.position.into(),
-        orientation: s.configuration.orientation_array(),
-        contact: s.contact.into(),
-        plate: s.plate.into(),
-        centre: s.centre.into(),
-        plate_height: s.plate_height,
-    })
+    if !t.is_finite() {
+        return Err(JsError::new(&format!(
+            "t: expected a finite number, got {t}"
+        )));
+    }
+    let m = maneuver_of(&maneuver)?;
+    to_js(&SampleDoc::from(&m.state_at(t)))
 }
 
 /// `per_segment + 1` samples of each segment as typed arrays: `t`,
@@ -223,168 +316,79 @@ pub fn sample(maneuver: JsValue, t: f64) -> Result<JsValue, JsError> {
 /// `centre` (world x, y, z triples), `plate` (x, y pairs), `plate_height`.
 #[wasm_bindgen]
 pub fn trace(maneuver: JsValue, per_segment: u32) -> Result<JsValue, JsError> {
-    let m = maneuver_of(maneuver)?;
+    let m = maneuver_of(&maneuver)?;
     let states = m.sample_path(per_segment.clamp(1, 10_000) as usize);
-    let t: Vec<f64> = states.iter().map(|s| s.time).collect();
-    let position: Vec<f64> = states
-        .iter()
-        .flat_map(|s| [s.configuration.position.x, s.configuration.position.y])
-        .collect();
-    let contact: Vec<f64> = states
-        .iter()
-        .flat_map(|s| [s.contact.x, s.contact.y, s.contact.z])
-        .collect();
-    let segment: Vec<u32> = states.iter().map(|s| s.segment as u32).collect();
-    let centre: Vec<f64> = states
-        .iter()
-        .flat_map(|s| [s.centre.x, s.centre.y, s.centre.z])
-        .collect();
-    let height: Vec<f64> = states.iter().map(|s| s.plate_height).collect();
-    let plate: Vec<f64> = states.iter().flat_map(|s| [s.plate.x, s.plate.y]).collect();
+    let flat = |f: &dyn Fn(&crate::rolling::RollingState) -> Vec<f64>| -> Vec<f64> {
+        states.iter().flat_map(f).collect()
+    };
     let out = js_sys::Object::new();
-    let set =
-        |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
-    set("t", &js_sys::Float64Array::from(t.as_slice()).into())
-        .and_then(|_| {
-            set(
-                "position",
-                &js_sys::Float64Array::from(position.as_slice()).into(),
-            )
-        })
-        .and_then(|_| {
-            set(
-                "contact",
-                &js_sys::Float64Array::from(contact.as_slice()).into(),
-            )
-        })
-        .and_then(|_| {
-            set(
-                "segment",
-                &js_sys::Uint32Array::from(segment.as_slice()).into(),
-            )
-        })
-        .and_then(|_| {
-            set(
-                "centre",
-                &js_sys::Float64Array::from(centre.as_slice()).into(),
-            )
-        })
-        .and_then(|_| {
-            set(
-                "plate_height",
-                &js_sys::Float64Array::from(height.as_slice()).into(),
-            )
-        })
-        .and_then(|_| {
-            set(
-                "plate",
-                &js_sys::Float64Array::from(plate.as_slice()).into(),
-            )
-        })
-        .map_err(|_| JsError::new("trace: could not build the result object"))?;
+    let arrays: [(&str, Vec<f64>); 6] = [
+        ("t", flat(&|s| vec![s.time])),
+        (
+            "position",
+            flat(&|s| vec![s.configuration.position.x, s.configuration.position.y]),
+        ),
+        ("contact", flat(&|s| s.contact.iter().copied().collect())),
+        ("centre", flat(&|s| s.centre.iter().copied().collect())),
+        ("plate", flat(&|s| vec![s.plate.x, s.plate.y])),
+        ("plate_height", flat(&|s| vec![s.plate_height])),
+    ];
+    for (key, values) in arrays {
+        set(
+            &out,
+            key,
+            &js_sys::Float64Array::from(values.as_slice()).into(),
+        )?;
+    }
+    let segment: Vec<u32> = states.iter().map(|s| s.segment as u32).collect();
+    set(
+        &out,
+        "segment",
+        &js_sys::Uint32Array::from(segment.as_slice()).into(),
+    )?;
     Ok(out.into())
 }
 
-fn shape_of(value: JsValue) -> Result<Shape, JsError> {
-    if !is_plain_object(&value) {
-        return Err(error(
-            "shape",
-            "expected an object such as {\"kind\":\"sphere\",\"radius\":1}",
-        ));
-    }
-    serde_wasm_bindgen::from_value(value).map_err(|e| {
-        let text = e.to_string();
-        error("shape", text.strip_prefix("Error: ").unwrap_or(&text))
-    })
-}
-
-/// Meridian samples per `shape_info`.
-const MERIDIAN_SAMPLES: usize = 129;
-
-#[derive(Serialize)]
-struct ShapeInfo {
-    kind: &'static str,
-    size: f64,
-    closed: bool,
-    plannable: bool,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<String>,
-    range: [f64; 2],
+fn set(object: &JsValue, key: &str, value: &JsValue) -> Result<(), JsError> {
+    js_sys::Reflect::set(object, &JsValue::from_str(key), value)
+        .map(|_| ())
+        .map_err(|_| JsError::new("could not build the result object"))
 }
 
 /// What the page needs to draw a shape: `{kind, size, closed, plannable,
 /// error?, range, rho: Float64Array, h: Float64Array}` (meridian samples
-/// over the parameter range; the body point at longitude `u` is
-/// `(ρ cos u, ρ sin u, h)`).
+/// over the parameter range).
 #[wasm_bindgen]
 pub fn shape_info(shape: JsValue) -> Result<JsValue, JsError> {
-    let shape = shape_of(shape)?;
-    let surface = Surface::analysable(&shape).map_err(|e| JsError::new(&e.to_string()))?;
-    let plannable = Surface::new(&shape).err().map(|e| e.to_string());
-    let (a, b) = surface.parameter_range();
-    let mut rho = Vec::with_capacity(MERIDIAN_SAMPLES);
-    let mut h = Vec::with_capacity(MERIDIAN_SAMPLES);
-    for i in 0..MERIDIAN_SAMPLES {
-        let v = a + (b - a) * i as f64 / (MERIDIAN_SAMPLES - 1) as f64;
-        let (r, z) = surface.meridian_in(v);
-        rho.push(r.max(0.0));
-        h.push(z);
-    }
-    let info = ShapeInfo {
-        kind: shape.kind().name(),
-        size: surface.size,
-        closed: surface.is_closed(),
-        plannable: plannable.is_none(),
-        error: plannable,
-        range: [a, b],
-    };
+    let info = ShapeInfo::of(&shape_of(&shape)?)?;
     let out = to_js(&info)?;
-    let set = |k: &str, v: &[f64]| {
-        js_sys::Reflect::set(
-            &out,
-            &JsValue::from_str(k),
-            &js_sys::Float64Array::from(v).into(),
-        )
-    };
-    set("rho", &rho)
-        .and_then(|_| set("h", &h))
-        .map_err(|_| JsError::new("shape_info: could not build the result object"))?;
+    set(
+        &out,
+        "rho",
+        &js_sys::Float64Array::from(info.rho.as_slice()).into(),
+    )?;
+    set(
+        &out,
+        "h",
+        &js_sys::Float64Array::from(info.h.as_slice()).into(),
+    )?;
     Ok(out)
-}
-
-#[derive(Serialize)]
-struct PoseDoc {
-    centre: [f64; 3],
-    contact: [f64; 3],
-    top_world: [f64; 3],
-    chart: ChartPoint,
 }
 
 /// Where a closed body is at `configuration` (`position` = the contact
 /// point): `{centre, contact (body coordinates), top_world (upper contact;
-/// its z is the plate height), chart: [u, v, ψ]}`.
+/// its z is the plate height), chart: [u, v, psi]}`.
 #[wasm_bindgen]
 pub fn pose(shape: JsValue, configuration: JsValue) -> Result<JsValue, JsError> {
-    let shape = shape_of(shape)?;
-    let surface = Surface::analysable(&shape).map_err(|e| JsError::new(&e.to_string()))?;
+    let surface = Surface::analysable(&shape_of(&shape)?)?;
     if !surface.is_closed() {
-        return Err(error(
-            "shape",
-            "pose() needs a closed body (a cylinder or cone has no single contact point)",
+        return Err(JsError::new(
+            "shape: pose() needs a closed body (a cylinder or cone has no single contact point)",
         ));
     }
-    check_keys::<ConfigDoc>(&configuration, "configuration")?;
-    let doc: ConfigDoc = from_js(configuration)?;
-    let c = doc
-        .to_configuration("configuration")
-        .map_err(|e| JsError::new(&e.to_string()))?;
-    let p = surface.pose(&c);
-    to_js(&PoseDoc {
-        centre: p.centre.into(),
-        contact: p.contact.into(),
-        top_world: p.top_world.into(),
-        chart: p.chart,
-    })
+    let c = ConfigDoc::from_tree(&tree(&configuration)?, "configuration")?
+        .to_configuration("configuration")?;
+    to_js(&PoseDoc::from(&surface.pose(&c)))
 }
 
 /// The controllability analysis of `shape` at a body `orientation`
@@ -393,16 +397,13 @@ pub fn pose(shape: JsValue, configuration: JsValue) -> Result<JsValue, JsError> 
 /// explanation for the UI (see `lie::Analysis`).
 #[wasm_bindgen]
 pub fn lie(shape: JsValue, orientation: JsValue) -> Result<JsValue, JsError> {
-    let shape = shape_of(shape)?;
+    let shape = shape_of(&shape)?;
     let q = if orientation.is_undefined() || orientation.is_null() {
         None
     } else {
-        check_numbers(&orientation, 4, "orientation")?;
-        let a: [f64; 4] = from_js(orientation)?;
-        Some(unit_quaternion(a, "orientation").map_err(|e| JsError::new(&e.to_string()))?)
+        Some(quaternion_from_tree(&tree(&orientation)?, "orientation")?)
     };
-    let analysis = analyse(&shape, q.as_ref(), &LieOptions::default())
-        .map_err(|e| JsError::new(&e.to_string()))?;
+    let analysis = analyse(&shape, q.as_ref(), &LieOptions::default()).map_err(js_error)?;
     to_js(&analysis)
 }
 

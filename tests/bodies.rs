@@ -10,7 +10,8 @@ use common::{egg, oblate, prolate};
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{
     body_bench_pairs, integrate_body_rk4, plan, plan_on_surface, shared_surface, Configuration,
-    ManeuverDoc, Plan, PlanError, PlanRequest, RequestDoc, Shape, ShapeError, Surface,
+    ManeuverDoc, ManeuverInput, Plan, PlanError, PlanRequest, RequestDoc, Shape, ShapeError,
+    Surface,
 };
 use std::sync::Arc;
 #[cfg(target_arch = "wasm32")]
@@ -222,7 +223,7 @@ fn json_requests_and_maneuvers_carry_the_shape() {
     let doc = ManeuverDoc::from_plan(&p, None);
     assert_eq!(doc.shape, Some(prolate()));
     let json = serde_json::to_string(&doc).unwrap();
-    let back = ManeuverDoc::from_json(&json)
+    let back = ManeuverInput::from_json(&json)
         .unwrap()
         .to_maneuver()
         .unwrap();
@@ -246,7 +247,11 @@ fn json_requests_and_maneuvers_carry_the_shape() {
         assert!(e.starts_with("radius"), "{e}");
     }
     let unknown = text.replace("\"polar\":2", "\"polar\":2,\"axis\":1");
-    assert!(RequestDoc::from_json(&unknown).is_err());
+    let e = RequestDoc::from_json(&unknown).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "shape: a spheroid has no field `axis` (its fields: equatorial, polar)"
+    );
 }
 
 #[test]

@@ -2,13 +2,12 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    analyse, bench_goals, body_bench_pairs, check, plan, shared_surface, unit_quaternion,
-    Configuration, LieOptions, ManeuverDoc, ManeuverInput, PlanRequest, RequestDoc, Shape,
-    DEFAULT_TOLERANCE,
+    analyse, bench_goals, body_bench_pairs, check_record, error_line, plan, plan_record,
+    shared_surface, unit_quaternion, ConfigDoc, Configuration, LieOptions, PlanRequest, Record,
+    Records, Shape, DEFAULT_TOLERANCE,
 };
-use serde::Serialize;
 use serde_json::{json, Value};
-use std::io::{self, BufWriter, Read, Write};
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -48,146 +47,83 @@ fn main() -> ExitCode {
     }
 }
 
-/// The records of an input: the whole text if it is one JSON value (a
-/// pretty-printed object), else its non-blank lines, numbered from 1. A line
-/// that is not UTF-8 is an error record; a leading byte-order mark is dropped.
-fn records(bytes: &[u8]) -> Vec<(usize, Result<&str, String>)> {
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if let Ok(text) = std::str::from_utf8(bytes) {
-        if text.trim().is_empty() {
-            return vec![];
-        }
-        if serde_json::from_str::<Value>(text).is_ok() {
-            return vec![(1, Ok(text))];
-        }
-    }
-    bytes
-        .split(|&b| b == b'\n')
-        .enumerate()
-        .filter(|(_, l)| !l.iter().all(u8::is_ascii_whitespace))
-        .map(|(i, l)| {
-            (
-                i + 1,
-                std::str::from_utf8(l).map_err(|_| "line is not valid UTF-8".to_string()),
-            )
-        })
-        .collect()
-}
-
-/// The `id` of a record, if it parses as a JSON object with one.
-fn record_id(text: &str) -> Value {
-    serde_json::from_str::<Value>(text)
-        .ok()
-        .and_then(|v| v.get("id").cloned())
-        .unwrap_or(Value::Null)
-}
-
-fn read_stdin() -> io::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    io::stdin().read_to_end(&mut bytes)?;
-    Ok(bytes)
-}
-
-/// An error line: `{"error","line","id"}`, in that order.
-#[derive(Serialize)]
-struct ErrorLine<'a> {
-    error: &'a str,
-    line: usize,
-    id: Value,
-}
-
-/// A line of `check`: `{"id","position_error","rotation_error"}`.
-#[derive(Serialize)]
-struct CheckLine {
-    id: Value,
-    position_error: f64,
-    rotation_error: f64,
-}
-
-/// Handles every record of `input` and writes one line for each: the
-/// handler's JSON and whether it passed, or an error line. Returns whether
-/// every record passed.
-fn each_record(
-    input: &[u8],
-    mut handle: impl FnMut(&str) -> Result<(String, bool), String>,
+/// Streams `input` through [`Records`], writing `answer(record)` for each:
+/// memory stays bounded by the longest record, and the answers of
+/// complete lines are flushed before the next read blocks, so `plan` can
+/// serve an interactive pipe. Returns whether every record passed.
+fn stream(
+    input: impl Read,
+    mut answer: impl FnMut(&str, usize) -> (String, bool),
 ) -> io::Result<bool> {
+    let mut reader = BufReader::with_capacity(1 << 16, input);
     let mut out = BufWriter::new(io::stdout().lock());
+    let mut records = Records::new();
     let mut all_ok = true;
-    for (line, record) in records(input) {
-        let text = match record.clone().and_then(&mut handle) {
-            Ok((text, ok)) => {
-                all_ok &= ok;
-                text
-            }
-            Err(error) => {
-                all_ok = false;
-                let id = record.map(record_id).unwrap_or(Value::Null);
-                serde_json::to_string(&ErrorLine {
-                    error: &error,
-                    line,
-                    id,
-                })
-                .map_err(io::Error::other)?
+    let mut lines: Vec<String> = Vec::new();
+    let mut take = |record: Record, lines: &mut Vec<String>| {
+        let (text, ok) = match record {
+            Record::Text { line, text } => answer(text, line),
+            Record::Error { line, error } => {
+                (error_line(&error.to_string(), line, Value::Null), false)
             }
         };
-        writeln!(out, "{text}")?;
+        all_ok &= ok;
+        lines.push(text);
+    };
+    loop {
+        let chunk = reader.fill_buf()?;
+        if chunk.is_empty() {
+            break;
+        }
+        let n = chunk.len();
+        records.push(chunk, |r| take(r, &mut lines));
+        reader.consume(n);
+        for line in lines.drain(..) {
+            writeln!(out, "{line}")?;
+        }
+        out.flush()?;
+    }
+    records.finish(|r| take(r, &mut lines));
+    for line in lines.drain(..) {
+        writeln!(out, "{line}")?;
     }
     out.flush()?;
     Ok(all_ok)
 }
 
+fn micros() -> impl Fn() -> f64 {
+    let origin = Instant::now();
+    move || origin.elapsed().as_secs_f64() * 1e6
+}
+
 fn cmd_plan() -> io::Result<bool> {
-    each_record(&read_stdin()?, |text| {
-        let doc = RequestDoc::from_json(text).map_err(|e| e.to_string())?;
-        let request = doc.to_request().map_err(|e| e.to_string())?;
-        let started = Instant::now();
-        let p = plan(&request).map_err(|e| e.to_string())?;
-        let micros = started.elapsed().as_secs_f64() * 1e6;
-        let mut m = ManeuverDoc::from_plan(&p, doc.id.clone());
-        m.solve_time_us = Some(micros);
-        // Serialise the document itself so fields keep the format's order.
-        Ok((serde_json::to_string(&m).map_err(|e| e.to_string())?, true))
+    let clock = micros();
+    stream(io::stdin().lock(), |text, line| {
+        plan_record(text, line, &clock)
     })
 }
 
 fn cmd_check(path: Option<&str>) -> io::Result<bool> {
-    let input = match path {
-        Some(p) if p != "-" => std::fs::read(p)?,
-        _ => read_stdin()?,
-    };
-    each_record(&input, |text| {
-        let upstream = serde_json::from_str::<Value>(text)
-            .ok()
-            .and_then(|v| v.get("error").cloned());
-        if let Some(err) = upstream {
-            return Err(format!("input line is an error line: {err}"));
-        }
-        let doc = ManeuverInput::from_json(text).map_err(|e| e.to_string())?;
-        let maneuver = doc.to_maneuver().map_err(|e| e.to_string())?;
-        let goal: Configuration = doc
-            .goal
-            .ok_or("goal: missing; check needs the maneuver's goal")?
-            .to_configuration("goal")
-            .map_err(|e| e.to_string())?;
-        let report = check(&maneuver, &goal);
-        let line = CheckLine {
-            id: record_id(text),
-            position_error: report.position_error,
-            rotation_error: report.rotation_error,
-        };
-        Ok((
-            serde_json::to_string(&line).map_err(|e| e.to_string())?,
-            report.passed(),
-        ))
-    })
+    match path {
+        Some(p) if p != "-" => stream(std::fs::File::open(p)?, check_record),
+        _ => stream(io::stdin().lock(), check_record),
+    }
 }
+
+/// Most goals one `bench` plans.
+const MAX_BENCH_GOALS: usize = 100_000_000;
 
 fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut n = 1000usize;
     let mut seed = 1u64;
     let mut shape = None;
+    let mut emit = false;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
+        if flag == "--emit-requests" {
+            emit = true;
+            continue;
+        }
         let value = it
             .next()
             .ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
@@ -195,16 +131,17 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         match flag.as_str() {
             "--n" => n = value.parse().map_err(bad)?,
             "--seed" => seed = value.parse().map_err(bad)?,
-            "--shape" => {
-                let s: Shape = serde_json::from_str(value)
-                    .map_err(|e| io::Error::other(format!("--shape: {e}")))?;
-                shape = Some(s);
-            }
+            "--shape" => shape = Some(shape_arg(value)?),
             _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
         }
     }
-    if n == 0 {
-        return Err(io::Error::other("--n must be at least 1"));
+    if !(1..=MAX_BENCH_GOALS).contains(&n) {
+        return Err(io::Error::other(format!(
+            "--n: must be in [1, {MAX_BENCH_GOALS}], got {n}"
+        )));
+    }
+    if emit {
+        return emit_requests(n, seed, shape);
     }
     if let Some(shape) = shape {
         return bench_body(n, seed, shape);
@@ -245,6 +182,38 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     report["table_build_us"] = json!(table_build_us);
     println!("{report}");
     Ok(successes == n)
+}
+
+/// `--shape JSON`, read by the request reader's rules.
+fn shape_arg(text: &str) -> io::Result<Shape> {
+    text.parse::<Shape>()
+        .map_err(|e| io::Error::other(format!("--shape: {e}")))
+}
+
+/// `bench --emit-requests`: the bench's goals as plan requests, one per
+/// line, so that `plateball plan` (or the wasm build) can replay them.
+fn emit_requests(n: usize, seed: u64, shape: Option<Shape>) -> io::Result<bool> {
+    let mut out = BufWriter::new(io::stdout().lock());
+    let start = ConfigDoc::from(&Configuration::identity());
+    match shape {
+        None => {
+            for goal in bench_goals(n, seed) {
+                let r = json!({"start": start, "goal": ConfigDoc::from(&goal)});
+                writeln!(out, "{r}")?;
+            }
+        }
+        Some(shape) => {
+            let size = shared_surface(&shape)
+                .map_err(|e| io::Error::other(e.to_string()))?
+                .size;
+            for (s, g) in body_bench_pairs(n, seed, size) {
+                let r = json!({"shape": shape, "start": ConfigDoc::from(&s), "goal": ConfigDoc::from(&g)});
+                writeln!(out, "{r}")?;
+            }
+        }
+    }
+    out.flush()?;
+    Ok(true)
 }
 
 /// `bench --shape`: the seeded body pairs (both orientations uniform on
@@ -307,21 +276,24 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
 
 /// The orientation of a `lie --state`: `[w,x,y,z]` or `{"orientation":[w,x,y,z]}`.
 fn lie_state(text: &str) -> Result<nalgebra::UnitQuaternion<f64>, String> {
-    let value: Value = serde_json::from_str(text).map_err(|e| format!("--state: not JSON: {e}"))?;
+    let value: Value = serde_json::from_str(text).map_err(|e| format!("not JSON: {e}"))?;
     let quaternion = match &value {
         Value::Object(map) if map.len() == 1 && map.contains_key("orientation") => {
             &map["orientation"]
         }
         Value::Object(_) => {
-            return Err("--state: an object must have exactly one field, \"orientation\"".into())
+            return Err("an object must have exactly one field, \"orientation\"".into())
         }
         other => other,
     };
     let q: [f64; 4] = serde_json::from_value(quaternion.clone())
-        .map_err(|_| "--state: orientation must be a quaternion [w, x, y, z] of numbers")?;
-    unit_quaternion(q, "--state").map_err(|e| e.to_string())
+        .map_err(|_| "orientation must be a quaternion [w, x, y, z] of numbers")?;
+    unit_quaternion(q, "orientation").map_err(|e| e.to_string())
 }
 
+/// `lie`: one line per `--state`, the analysis or an error line
+/// (`{"error","line","id"}` with `line` the state's place among the
+/// `--state` arguments, from 1); exit 1 if any state was bad.
 fn cmd_lie(args: &[String]) -> io::Result<bool> {
     let mut shape = None;
     let mut states = Vec::new();
@@ -332,12 +304,8 @@ fn cmd_lie(args: &[String]) -> io::Result<bool> {
             .next()
             .ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
         match flag.as_str() {
-            "--shape" => {
-                let s: Shape = serde_json::from_str(value)
-                    .map_err(|e| io::Error::other(format!("--shape: {e}")))?;
-                shape = Some(s);
-            }
-            "--state" => states.push(Some(lie_state(value).map_err(io::Error::other)?)),
+            "--shape" => shape = Some(shape_arg(value)?),
+            "--state" => states.push(Some(value.clone())),
             "--tolerance" => {
                 options.tolerance = value
                     .parse()
@@ -355,16 +323,25 @@ fn cmd_lie(args: &[String]) -> io::Result<bool> {
     if states.is_empty() {
         states.push(None);
     }
-    // Analyse every state before printing, so that bad input prints nothing.
-    let mut lines = Vec::with_capacity(states.len());
-    for state in &states {
-        let analysis = analyse(&shape, state.as_ref(), &options).map_err(io::Error::other)?;
-        lines.push(serde_json::to_string(&analysis).map_err(io::Error::other)?);
-    }
     let mut out = BufWriter::new(io::stdout().lock());
-    for line in lines {
+    let mut all_ok = true;
+    for (i, state) in states.iter().enumerate() {
+        let analysis = state
+            .as_deref()
+            .map(lie_state)
+            .transpose()
+            .map_err(|e| format!("--state: {e}"))
+            .and_then(|q| analyse(&shape, q.as_ref(), &options).map_err(|e| e.to_string()));
+        let line = match analysis {
+            Ok(a) => serde_json::to_string(&a).map_err(io::Error::other)?,
+            Err(message) => {
+                all_ok = false;
+                let id = state.clone().map_or(Value::Null, Value::String);
+                error_line(&message, i + 1, id)
+            }
+        };
         writeln!(out, "{line}")?;
     }
     out.flush()?;
-    Ok(true)
+    Ok(all_ok)
 }

@@ -2,6 +2,7 @@
 //! why a plan can fail.
 
 use crate::config::{validate_radius, Configuration, InputError};
+use crate::numeric::Short;
 use crate::shape::{Shape, ShapeError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -13,8 +14,16 @@ pub const DEFAULT_MAX_ITERATIONS: usize = 60;
 /// Farthest a position may lie from the origin, in radii: beyond it double
 /// precision cannot resolve the default 1e-9 radii of the acceptance test.
 pub const MAX_POSITION_RADII: f64 = 1e5;
-/// Smallest accepted tolerance (near the origin; it grows with distance).
+/// Smallest accepted tolerance, radii and rad (near the origin; far from it
+/// [`RELATIVE_POSITION_FLOOR`] of the distance, when that is larger).
 pub const MIN_TOLERANCE: f64 = 1e-13;
+/// Largest accepted tolerance, radii and rad.
+pub const MAX_TOLERANCE: f64 = 1e-2;
+/// The finest tolerance relative to the distance from the origin that
+/// double precision supports.
+pub const RELATIVE_POSITION_FLOOR: f64 = 1e-14;
+/// Most iterations per solve.
+pub const MAX_ITERATIONS: usize = 10_000;
 /// Fewest iterations per solve: fewer cannot converge from any seed.
 pub const MIN_ITERATIONS: usize = 10;
 /// Default margin (rad) that knot latitudes keep from the chart poles.
@@ -32,6 +41,19 @@ pub enum PlannerKind {
     Alternating,
 }
 
+impl PlannerKind {
+    /// Every planner, in the order the documentation lists them.
+    pub const ALL: [PlannerKind; 2] = [PlannerKind::Auto, PlannerKind::Alternating];
+
+    /// The JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Auto => "auto",
+            PlannerKind::Alternating => "alternating",
+        }
+    }
+}
+
 /// How segment durations are chosen (rolling is rate-independent, so this
 /// changes only the timing, not the path).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -43,6 +65,19 @@ pub enum Timing {
     /// Durations proportional to length: the centre moves at one radius per
     /// time unit.
     Length,
+}
+
+impl Timing {
+    /// Every timing, default first.
+    pub const ALL: [Timing; 2] = [Timing::Equal, Timing::Length];
+
+    /// The JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Timing::Equal => "equal",
+            Timing::Length => "length",
+        }
+    }
 }
 
 /// Options of a plan.
@@ -144,9 +179,10 @@ pub enum PlanError {
     /// The solver found no maneuver within its bounded effort. On a valid
     /// goal this is a bug: please report it with the goal printed here.
     #[error(
-        "planner exhausted without a solution (a bug; please report): start {}, goal {}, radius {radius}",
+        "planner exhausted without a solution (a bug; please report): start {}, goal {}, radius {}",
         list(.start),
-        list(.goal)
+        list(.goal),
+        Short(*.radius)
     )]
     Exhausted {
         /// Start as `[x, y, w, qx, qy, qz]`.
@@ -158,11 +194,9 @@ pub enum PlanError {
     },
 }
 
-/// `[a, b, …]` with `Display` (not `Debug`, whose float code would add
-/// ~1.7 KB gzipped to the wasm module).
+/// `[a, b, …]` exactly (shortest round-trip digits), to reproduce a report.
 fn list(xs: &[f64]) -> String {
-    let parts: Vec<String> = xs.iter().map(|x| x.to_string()).collect();
-    format!("[{}]", parts.join(", "))
+    serde_json::to_string(xs).unwrap_or_default()
 }
 
 /// Checks the request's numbers and options against their limits; errors
@@ -183,50 +217,8 @@ pub(super) fn validate(request: &PlanRequest) -> Result<(), PlanError> {
             .into());
         }
     }
-    let o = &request.options;
-    if let Some(n) = o.segments {
-        if ![5, 7, 9].contains(&n) {
-            return Err(PlanError::BadOption {
-                option: "segments",
-                message: format!("must be 5, 7 or 9, got {n}"),
-            });
-        }
-    }
-    // Double precision resolves a position p (radii) to about 1e-16·p, and a
-    // maneuver sums a few dozen such terms: ask for no more than that allows.
-    let far = request
-        .start
-        .position
-        .amax()
-        .max(request.goal.position.amax())
-        / request.radius;
-    let finest = MIN_TOLERANCE.max(1e-14 * far);
-    if !(o.tolerance.is_finite() && o.tolerance >= finest && o.tolerance <= 1e-2) {
-        return Err(PlanError::BadOption {
-            option: "tolerance",
-            // Display, not `{:e}`: LowerExp's float code would push the wasm
-            // module over its size budget.
-            message: format!(
-                "must be in [{finest}, 0.01] for positions {far} radii from the origin, got {}",
-                o.tolerance
-            ),
-        });
-    }
-    if !(MIN_ITERATIONS..=10_000).contains(&o.max_iterations) {
-        return Err(PlanError::BadOption {
-            option: "max_iterations",
-            message: format!(
-                "must be in {MIN_ITERATIONS}..=10000, got {}",
-                o.max_iterations
-            ),
-        });
-    }
-    if !(o.pole_margin.is_finite() && (0.0..=0.5).contains(&o.pole_margin)) {
-        return Err(PlanError::BadOption {
-            option: "pole_margin",
-            message: format!("must be in [0, 0.5], got {}", o.pole_margin),
-        });
-    }
+    // Positions before the options: a tolerance that cannot be met is a
+    // consequence of a far position, so the position is what to name.
     for (config, field) in [(&request.start, "start"), (&request.goal, "goal")] {
         let far = config.position.amax() / request.radius;
         if far > MAX_POSITION_RADII {
@@ -237,6 +229,63 @@ pub(super) fn validate(request: &PlanRequest) -> Result<(), PlanError> {
             }
             .into());
         }
+    }
+    let o = &request.options;
+    if let Some(n) = o.segments {
+        if ![5, 7, 9].contains(&n) {
+            return Err(PlanError::BadOption {
+                option: "segments",
+                message: format!("must be 5, 7 or 9, got {n}"),
+            });
+        }
+    }
+    if !(o.tolerance.is_finite() && (MIN_TOLERANCE..=MAX_TOLERANCE).contains(&o.tolerance)) {
+        return Err(PlanError::BadOption {
+            option: "tolerance",
+            message: format!(
+                "must be in [{}, {}], got {}",
+                Short(MIN_TOLERANCE),
+                Short(MAX_TOLERANCE),
+                Short(o.tolerance)
+            ),
+        });
+    }
+    // Double precision resolves a position p (radii) to about 1e-16·p, and a
+    // maneuver sums a few dozen such terms.
+    let far = request
+        .start
+        .position
+        .amax()
+        .max(request.goal.position.amax())
+        / request.radius;
+    let finest = RELATIVE_POSITION_FLOOR * far;
+    if o.tolerance < finest {
+        return Err(PlanError::BadOption {
+            option: "tolerance",
+            message: format!(
+                "{} is finer than double precision resolves positions {} radii from the \
+                 origin (at least {} of their distance, here {})",
+                Short(o.tolerance),
+                Short(far),
+                Short(RELATIVE_POSITION_FLOOR),
+                Short(finest)
+            ),
+        });
+    }
+    if !(MIN_ITERATIONS..=MAX_ITERATIONS).contains(&o.max_iterations) {
+        return Err(PlanError::BadOption {
+            option: "max_iterations",
+            message: format!(
+                "must be in [{MIN_ITERATIONS}, {MAX_ITERATIONS}], got {}",
+                o.max_iterations
+            ),
+        });
+    }
+    if !(o.pole_margin.is_finite() && (0.0..=0.5).contains(&o.pole_margin)) {
+        return Err(PlanError::BadOption {
+            option: "pole_margin",
+            message: format!("must be in [0, 0.5], got {}", Short(o.pole_margin)),
+        });
     }
     Ok(())
 }

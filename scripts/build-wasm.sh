@@ -21,8 +21,8 @@ target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 web_profile=release
 grep -q '^\[profile\.wasm\]' Cargo.toml && web_profile=wasm
 
-echo "build-wasm: cargo build (release, wasm32)"
-cargo build --release --target wasm32-unknown-unknown --lib
+echo "build-wasm: cargo build (release, wasm32, with the text API) for Node"
+cargo build --release --target wasm32-unknown-unknown --lib --features wasm-text
 if [[ $web_profile != release ]]; then
   echo "build-wasm: cargo build (profile $web_profile, wasm32) for the page"
   cargo build --profile "$web_profile" --target wasm32-unknown-unknown --lib

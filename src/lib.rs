@@ -61,7 +61,7 @@ pub use config::{
 };
 pub use flows::{Field, State};
 pub use format::{
-    check_record, error_line, plan_record, ChartDoc, ConfigDoc, EndErrorDoc, FormatError,
+    check_record, error_line, plan_record, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, Json,
     ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc, SegmentDoc,
     SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES,
     MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH,

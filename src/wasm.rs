@@ -6,10 +6,12 @@
 //! recurses deeper than the tree's nesting limit, so no input can break
 //! the instance for the calls after it.
 
+#[cfg(feature = "wasm-text")]
+use crate::format::{error_line, plan_record, Record, Records};
 use crate::format::{
-    check_record, error_line, plan_record, quaternion_from_tree, shape_from_tree, ConfigDoc,
-    FormatError, Json, ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc,
-    ShapeInfo, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_VALUES,
+    quaternion_from_tree, shape_from_tree, ConfigDoc, FormatError, Json, ManeuverDoc,
+    ManeuverInput, PoseDoc, RequestDoc, SampleDoc, ShapeInfo, MAX_ENTRIES, MAX_NESTING,
+    MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_VALUES,
 };
 use crate::lie::{analyse, LieOptions};
 use crate::planner::plan as plan_core;
@@ -211,13 +213,14 @@ pub fn plan(request: JsValue) -> Result<JsValue, JsError> {
 
 /// Plans one request given as JSON text and returns the line `plateball
 /// plan` writes for it: a maneuver, or an error line `{"error","line","id"}`.
+#[cfg(feature = "wasm-text")]
 #[wasm_bindgen]
 pub fn plan_line(text: js_sys::JsString) -> String {
     if !text.is_valid_utf16() {
         return error_line(
             "record: a string with a lone surrogate (not valid Unicode)",
             1,
-            serde_json::Value::Null,
+            Json::Null,
         );
     }
     plan_record(&String::from(&text), 1, &micros).0
@@ -225,12 +228,14 @@ pub fn plan_line(text: js_sys::JsString) -> String {
 
 /// A JSON Lines stream of plan requests, fed as bytes: the same records,
 /// checks and lines as `plateball plan` (see `Records`).
+#[cfg(feature = "wasm-text")]
 #[wasm_bindgen]
 pub struct PlanBatch {
     records: Records,
     failed: bool,
 }
 
+#[cfg(feature = "wasm-text")]
 #[wasm_bindgen]
 impl PlanBatch {
     /// An empty stream.
@@ -266,37 +271,22 @@ impl PlanBatch {
     }
 }
 
+#[cfg(feature = "wasm-text")]
 impl Default for PlanBatch {
     fn default() -> Self {
         Self::new()
     }
 }
 
+#[cfg(feature = "wasm-text")]
 fn answer(record: Record, out: &mut String, failed: &mut bool) {
     let (line, ok) = match record {
         Record::Text { line, text } => plan_record(text, line, &micros),
-        Record::Error { line, error } => (
-            error_line(&error.to_string(), line, serde_json::Value::Null),
-            false,
-        ),
+        Record::Error { line, error } => (error_line(&error.to_string(), line, Json::Null), false),
     };
     *failed |= !ok;
     out.push_str(&line);
     out.push('\n');
-}
-
-/// Checks one maneuver given as JSON text by the independent integration;
-/// returns the line `plateball check` writes for it.
-#[wasm_bindgen]
-pub fn check_line(text: js_sys::JsString) -> String {
-    if !text.is_valid_utf16() {
-        return error_line(
-            "record: a string with a lone surrogate (not valid Unicode)",
-            1,
-            serde_json::Value::Null,
-        );
-    }
-    check_record(&String::from(&text), 1).0
 }
 
 /// The state of `maneuver` at time `t` (clamped to its duration).

@@ -33,7 +33,7 @@ fn maneuver_json_round_trip_executes_to_the_same_end() {
         1.0,
     ))
     .unwrap();
-    let doc = ManeuverDoc::from_plan(&p, Some(serde_json::json!({"k": [1, 2]})));
+    let doc = ManeuverDoc::from_plan(&p, Some(serde_json::json!({"k": [1, 2]}).into()));
     let text = serde_json::to_string(&doc).unwrap();
     let back = ManeuverInput::from_json(&text).unwrap();
     let m = back.to_maneuver().unwrap();

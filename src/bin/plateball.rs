@@ -3,8 +3,8 @@
 
 use plateball::{
     analyse, bench_goals, body_bench_pairs, check_record, error_line, plan, plan_record,
-    shared_surface, unit_quaternion, ConfigDoc, Configuration, LieOptions, PlanRequest, Record,
-    Records, Shape, DEFAULT_TOLERANCE,
+    shared_surface, unit_quaternion, ConfigDoc, Configuration, Json, LieOptions, PlanRequest,
+    Record, Records, Shape, DEFAULT_TOLERANCE,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
@@ -64,7 +64,7 @@ fn stream(
         let (text, ok) = match record {
             Record::Text { line, text } => answer(text, line),
             Record::Error { line, error } => {
-                (error_line(&error.to_string(), line, Value::Null), false)
+                (error_line(&error.to_string(), line, Json::Null), false)
             }
         };
         all_ok &= ok;
@@ -336,7 +336,7 @@ fn cmd_lie(args: &[String]) -> io::Result<bool> {
             Ok(a) => serde_json::to_string(&a).map_err(io::Error::other)?,
             Err(message) => {
                 all_ok = false;
-                let id = state.clone().map_or(Value::Null, Value::String);
+                let id = state.clone().map_or(Json::Null, Json::String);
                 error_line(&message, i + 1, id)
             }
         };

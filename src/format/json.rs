@@ -87,21 +87,127 @@ impl Json {
         deepest
     }
 
-    /// The value as serde_json's (for copying an `id` to the output).
-    pub fn to_value(&self) -> serde_json::Value {
-        use serde_json::Value;
+    /// The length in bytes of this value as serde_json writes it (compact,
+    /// floats in its shortest round-trip form), computed without writing
+    /// it. Recurses once per level: call it on trees of bounded depth.
+    pub fn written_len(&self) -> usize {
         match self {
-            Json::Null => Value::Null,
-            Json::Bool(b) => Value::Bool(*b),
-            Json::Number(n) => Value::Number(n.clone()),
-            Json::String(s) => Value::String(s.clone()),
-            Json::Array(items) => Value::Array(items.iter().map(Json::to_value).collect()),
-            Json::Object(members) => Value::Object(
-                members
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.to_value()))
-                    .collect(),
-            ),
+            Json::Null => 4,
+            Json::Bool(b) => {
+                if *b {
+                    4
+                } else {
+                    5
+                }
+            }
+            Json::Number(n) => number_len(n),
+            Json::String(s) => string_len(s),
+            Json::Array(items) => {
+                2 + items.len().saturating_sub(1)
+                    + items.iter().map(Json::written_len).sum::<usize>()
+            }
+            Json::Object(members) => {
+                2 + members.len().saturating_sub(1)
+                    + members
+                        .iter()
+                        .map(|(k, v)| string_len(k) + 1 + v.written_len())
+                        .sum::<usize>()
+            }
+        }
+    }
+}
+
+/// Bytes of a JSON string literal as serde_json escapes it.
+fn string_len(s: &str) -> usize {
+    2 + s
+        .bytes()
+        .map(|b| match b {
+            b'"' | b'\\' | b'\n' | b'\r' | b'\t' | 0x08 | 0x0c => 2,
+            0..=0x1f => 6,
+            _ => 1,
+        })
+        .sum::<usize>()
+}
+
+/// Bytes of a number as serde_json writes it: integers in full; floats with
+/// their shortest round-trip digits `d` (count `n`) and decimal exponent
+/// `e`, positional for `e` in `[-5, 15]` (`7.0`, `0.00012`), else
+/// `d.ddde±x` (zmij's layout).
+fn number_len(n: &serde_json::Number) -> usize {
+    let digits = |mut k: u64| {
+        let mut d = 1;
+        while k >= 10 {
+            k /= 10;
+            d += 1;
+        }
+        d
+    };
+    if let Some(k) = n.as_u64() {
+        return digits(k);
+    }
+    if let Some(k) = n.as_i64() {
+        return 1 + digits(k.unsigned_abs());
+    }
+    let x = n.as_f64().unwrap_or(0.0);
+    let text = format!("{:e}", x.abs());
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    let digits = mantissa.bytes().filter(u8::is_ascii_digit).count();
+    let e: i32 = exponent.parse().unwrap_or(0);
+    let sign = usize::from(x.is_sign_negative());
+    let body = if (-5..=15).contains(&e) {
+        if digits as i32 - 1 <= e {
+            e as usize + 3
+        } else if e >= 0 {
+            digits + 1
+        } else {
+            (1 - e) as usize + digits
+        }
+    } else {
+        let exp_digits = e.unsigned_abs().to_string().len();
+        digits + usize::from(digits > 1) + 2 + exp_digits
+    };
+    sign + body
+}
+
+impl serde::Serialize for Json {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{SerializeMap, SerializeSeq};
+        match self {
+            Json::Null => s.serialize_unit(),
+            Json::Bool(b) => s.serialize_bool(*b),
+            Json::Number(n) => n.serialize(s),
+            Json::String(x) => s.serialize_str(x),
+            Json::Array(items) => {
+                let mut seq = s.serialize_seq(Some(items.len()))?;
+                for item in items {
+                    seq.serialize_element(item)?;
+                }
+                seq.end()
+            }
+            Json::Object(members) => {
+                // In the order read: an id comes back as it was given.
+                let mut map = s.serialize_map(Some(members.len()))?;
+                for (k, v) in members {
+                    map.serialize_entry(k, v)?;
+                }
+                map.end()
+            }
+        }
+    }
+}
+
+impl From<serde_json::Value> for Json {
+    fn from(v: serde_json::Value) -> Self {
+        use serde_json::Value;
+        match v {
+            Value::Null => Json::Null,
+            Value::Bool(b) => Json::Bool(b),
+            Value::Number(n) => Json::Number(n),
+            Value::String(s) => Json::String(s),
+            Value::Array(items) => Json::Array(items.into_iter().map(Json::from).collect()),
+            Value::Object(map) => {
+                Json::Object(map.into_iter().map(|(k, v)| (k, v.into())).collect())
+            }
         }
     }
 }
@@ -301,8 +407,28 @@ mod tests {
             Json::String("😀".into())
         );
         let big = parse("18446744073709551615").unwrap();
-        assert_eq!(big.to_value().to_string(), "18446744073709551615");
+        assert_eq!(serde_json::to_string(&big).unwrap(), "18446744073709551615");
         assert!(parse("[1] 2").is_err(), "trailing text");
+    }
+
+    #[test]
+    fn written_lengths_match_serde_json() {
+        let texts = [
+            r#"{"a":[1,-2,3.5,1e21,1e-7,0.000123,123456789012345678,-0.0,7.0,1e16,1.5e300,5e-324]}"#,
+            r#"["tab\there","q\"uote","back\\slash","ctl\u0001","😀","é",null,true,false,{}]"#,
+            r#"[0.1,0.25,100.0,1e15,123.456,1.7976931348623157e308,2.2250738585072014e-308,9007199254740993]"#,
+        ];
+        for text in texts {
+            let v = parse(text).unwrap();
+            assert_eq!(
+                v.written_len(),
+                serde_json::to_string(&v).unwrap().len(),
+                "{text}"
+            );
+        }
+        // Members keep their order.
+        let v = parse(r#"{"b":1,"a":2}"#).unwrap();
+        assert_eq!(serde_json::to_string(&v).unwrap(), r#"{"b":1,"a":2}"#);
     }
 
     #[test]

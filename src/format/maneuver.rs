@@ -15,7 +15,6 @@ use crate::shape::Shape;
 use crate::surface::shared_surface;
 use nalgebra::Vector2;
 use serde::Serialize;
-use serde_json::Value;
 
 /// The `format` tag of maneuvers written by this version.
 pub const MANEUVER_FORMAT: &str = "plateball-maneuver/1";
@@ -117,12 +116,12 @@ pub struct ManeuverDoc {
     pub end_error: Option<EndErrorDoc>,
     /// The request's `id`, copied.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub id: Option<Value>,
+    pub id: Option<Json>,
 }
 
 impl ManeuverDoc {
     /// The document of a plan.
-    pub fn from_plan(plan: &Plan, id: Option<Value>) -> Self {
+    pub fn from_plan(plan: &Plan, id: Option<Json>) -> Self {
         let m = &plan.maneuver;
         let n = m.segments.len();
         let first_alternating = n - plan.alternating_segments;

@@ -17,9 +17,7 @@ mod records;
 mod request;
 mod views;
 
-#[cfg(target_arch = "wasm32")]
-pub(crate) use json::Json;
-pub use json::{MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_VALUES};
+pub use json::{Json, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_VALUES};
 pub use maneuver::{
     ChartDoc, EndErrorDoc, ManeuverDoc, ManeuverInput, SegmentDoc, SegmentKind, SegmentMotion,
     MANEUVER_FORMAT, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,

@@ -9,6 +9,7 @@
 //! record however long the input is. The CLI and the wasm batch API feed
 //! it the same way, so both classify every line alike.
 
+use super::json::Json;
 use super::json::{self, MAX_RECORD_BYTES};
 use super::maneuver::{ManeuverDoc, ManeuverInput};
 use super::read::field_error;
@@ -17,7 +18,6 @@ use super::FormatError;
 use crate::check::check;
 use crate::planner::plan;
 use serde::Serialize;
-use serde_json::Value;
 
 /// One record of the input, numbered by the line where it starts (from 1).
 #[derive(Debug, Clone, PartialEq)]
@@ -198,12 +198,12 @@ fn not_utf8(e: std::str::Utf8Error) -> FormatError {
 }
 
 /// An error line: `{"error","line","id"}`, in that order.
-pub fn error_line(message: &str, line: usize, id: Value) -> String {
+pub fn error_line(message: &str, line: usize, id: Json) -> String {
     #[derive(Serialize)]
     struct ErrorLine<'a> {
         error: &'a str,
         line: usize,
-        id: Value,
+        id: Json,
     }
     serde_json::to_string(&ErrorLine {
         error: message,
@@ -220,7 +220,7 @@ pub fn error_line(message: &str, line: usize, id: Value) -> String {
 pub fn plan_record(text: &str, line: usize, clock: &dyn Fn() -> f64) -> (String, bool) {
     let tree = match json::parse(text) {
         Ok(t) => t,
-        Err(e) => return (error_line(&e.to_string(), line, Value::Null), false),
+        Err(e) => return (error_line(&e.to_string(), line, Json::Null), false),
     };
     let answer = RequestDoc::from_tree(&tree)
         .and_then(|doc| Ok((doc.to_request()?, doc)))
@@ -245,18 +245,18 @@ pub fn plan_record(text: &str, line: usize, clock: &dyn Fn() -> f64) -> (String,
 pub fn check_record(text: &str, line: usize) -> (String, bool) {
     #[derive(Serialize)]
     struct CheckLine {
-        id: Value,
+        id: Json,
         position_error: f64,
         rotation_error: f64,
     }
     let tree = match json::parse(text) {
         Ok(t) => t,
-        Err(e) => return (error_line(&e.to_string(), line, Value::Null), false),
+        Err(e) => return (error_line(&e.to_string(), line, Json::Null), false),
     };
     let id = request_id(&tree);
     let answer = (|| {
         if let Some(upstream) = tree.get("error") {
-            let message = upstream.to_value().to_string();
+            let message = serde_json::to_string(upstream).unwrap_or_default();
             return Err(field_error(
                 "error",
                 format!("the input line is an error line: {message}"),

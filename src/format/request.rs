@@ -10,7 +10,6 @@ use crate::numeric::Short;
 use crate::planner::{PlanOptions, PlanRequest, PlannerKind, Timing};
 use crate::shape::{Shape, ShapeKind};
 use serde::Serialize;
-use serde_json::Value;
 
 /// Longest accepted `id`, written as JSON.
 pub const MAX_ID_BYTES: usize = 4096;
@@ -111,7 +110,7 @@ pub struct RequestDoc {
     pub timing: Option<Timing>,
     /// Any JSON value of at most [`MAX_ID_BYTES`], copied to the output.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub id: Option<Value>,
+    pub id: Option<Json>,
 }
 
 impl RequestDoc {
@@ -209,31 +208,30 @@ impl RequestDoc {
 
 /// The `id` of a request: any JSON value of at most [`MAX_ID_BYTES`]
 /// written as JSON and [`MAX_ID_NESTING`] levels deep.
-fn id_of(value: &Json) -> Result<Value, FormatError> {
+fn id_of(value: &Json) -> Result<Json, FormatError> {
     if value.depth() > MAX_ID_NESTING {
         return Err(field_error(
             "id",
             format!("nested deeper than {MAX_ID_NESTING} levels"),
         ));
     }
-    let id = value.to_value();
-    let bytes = serde_json::to_string(&id).map_or(usize::MAX, |s| s.len());
+    let bytes = value.written_len();
     if bytes > MAX_ID_BYTES {
         return Err(field_error(
             "id",
             format!("longer than {MAX_ID_BYTES} bytes as JSON ({bytes})"),
         ));
     }
-    Ok(id)
+    Ok(value.clone())
 }
 
 /// The `id` an error line echoes: the request's, if the record is an
 /// object whose `id` keeps the rules; else `null`.
-pub fn request_id(record: &Json) -> Value {
+pub fn request_id(record: &Json) -> Json {
     record
         .get("id")
         .and_then(|v| id_of(v).ok())
-        .unwrap_or(Value::Null)
+        .unwrap_or(Json::Null)
 }
 
 /// Reads a quaternion `[w, x, y, z]` at `path` (unit within

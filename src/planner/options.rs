@@ -194,9 +194,11 @@ pub enum PlanError {
     },
 }
 
-/// `[a, b, …]` exactly (shortest round-trip digits), to reproduce a report.
+/// `[a, b, …]` exactly (shortest round-trip digits, `{:e}`), so that a
+/// report reproduces the goal.
 fn list(xs: &[f64]) -> String {
-    serde_json::to_string(xs).unwrap_or_default()
+    let parts: Vec<String> = xs.iter().map(|x| format!("{x:e}")).collect();
+    format!("[{}]", parts.join(", "))
 }
 
 /// Checks the request's numbers and options against their limits; errors

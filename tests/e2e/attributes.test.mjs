@@ -62,7 +62,7 @@ test('goal with a norm-2 quaternion: plateball-error, the previous plan kept; a 
   const bad = await setAttribute(page, 'goal', '{"position":[1,2],"orientation":[2,0,0,0]}');
   assert.equal(bad.plans.length, 0, 'nothing planned');
   assert.equal(bad.errors.length, 1, 'one error event');
-  assert.match(bad.errors[0].message, /^goal\.orientation: quaternion norm 2 is not 1 \(tolerance 0\.000001\)$/);
+  assert.match(bad.errors[0].message, /^goal\.orientation: quaternion norm 2 is not 1 \(tolerance 1e-6\)$/);
   assert.ok(bad.keptPlan, 'the previous plan is kept');
   assert.ok(bad.keptGoal, 'and its goal');
   assert.match(await statusOf(page), /^Cannot plan this goal: goal\.orientation: quaternion norm 2/);
@@ -102,7 +102,7 @@ test('segments="abc" and unknown planners: plateball-error naming the attribute;
   assert.equal(await statusOf(page), null);
 
   const fast = await setAttribute(page, 'planner', 'fast');
-  assert.match(fast.errors[0]?.message ?? '', /^planner: must be "auto" or "alternating", got "fast"/);
+  assert.match(fast.errors[0]?.message ?? '', /^planner: must be one of "auto", "alternating", got "fast"/);
   assert.ok(fast.keptPlan);
   const alternating = await setAttribute(page, 'planner', 'alternating');
   assert.equal(alternating.plans[0]?.planner, 'alternating');

@@ -274,7 +274,7 @@ test('shape attribute and embed.html hash; two bodies on one page', { timeout: 6
     el.setAttribute('shape', '{"kind":"torus"}');
     return detail?.message;
   });
-  assert.match(message, /^shape: unknown kind "torus", expected sphere, spheroid/);
+  assert.match(message, /^shape\.kind: must be one of "sphere", "spheroid", .*got "torus"/);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -63,13 +63,13 @@ test('plan transaction, bad goal: the error is returned and the state is unchang
   const before = { maneuver: state.maneuver, trace: state.trace, goal: state.goal, t: state.t, goalPose: state.goalPose };
   request(state, { goal: { position: [Number.NaN, 1], orientation: [1, 0, 0, 0] } });
   const outcome = planWanted(state, pkg);
-  assert.deepEqual(outcome, { error: { message: 'goal.position: not a finite number', kind: 'goal' } });
+  assert.deepEqual(outcome, { error: { message: 'goal.position[0]: not a finite number (NaN is not JSON)', kind: 'goal' } });
   assert.equal(state.maneuver, before.maneuver, 'the last good plan is kept');
   assert.equal(state.trace, before.trace);
   assert.equal(state.goal, before.goal);
   assert.equal(state.goalPose, before.goalPose);
   assert.equal(state.wanted.goal, before.goal, 'what is wanted is the last good request again');
-  assert.equal(state.error, 'goal.position: not a finite number');
+  assert.equal(state.error, 'goal.position[0]: not a finite number (NaN is not JSON)');
   assert.equal(state.errorKind, 'goal');
   // The next good request plans and clears the error.
   request(state, { goal: GOAL });
@@ -164,14 +164,14 @@ test('the core judges what is asked for: norms, segments, planner, shapes, unkno
     [{ goal: { position: [1, 0], orientation: [2, 0, 0, 0] } }, 'goal', /^goal\.orientation: quaternion norm 2 is not 1 /],
     [{ goal: { position: [1, 0], orientation: [1e-300, 0, 0, 0] } }, 'goal', /^goal\.orientation: quaternion norm 0 is not 1 /],
     [{ start: { position: [0, 0], orientation: [0, 0, 0, 2] } }, 'request', /^start\.orientation: quaternion norm 2/],
-    [{ goal: { position: [1, 0], orientation: [1, 0, 0, 0], spin: 1 } }, 'goal', /^goal: unknown field `spin`/],
+    [{ goal: { position: [1, 0], orientation: [1, 0, 0, 0], spin: 1 } }, 'goal', /^goal: unknown field "spin"/],
     [{ goal: { position: [1, 0], orientation: [1, 0, 0] } }, 'goal', /^goal\.orientation: expected an array of 4 numbers/],
     [{ goal: 7 }, 'goal', /^goal: expected an object/],
     [{ segments: 4 }, 'request', /^segments: must be 5, 7 or 9, got 4/],
     [{ segments: 5.5 }, 'request', /^segments: expected a whole number/],
-    [{ planner: 'fast' }, 'request', /^planner: must be "auto" or "alternating", got "fast"/],
+    [{ planner: 'fast' }, 'request', /^planner: must be one of "auto", "alternating", got "fast"/],
     [{ shape: { kind: 'sphere', radius: 1, polar: 2 } }, 'shape', /^shape: a sphere has no field `polar`/],
-    [{ shape: { kind: 'torus' } }, 'shape', /^shape: unknown kind "torus"/],
+    [{ shape: { kind: 'torus' } }, 'shape', /^shape\.kind: must be one of "sphere", .*got "torus"/],
     [{ shape: 7 }, 'shape', /^shape: expected an object/],
   ];
   for (const [changes, kind, message] of refused) {

@@ -3,7 +3,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
-import { runExample, run, nativeExe, assertClose } from './helpers.mjs';
+import { spawn } from 'node:child_process';
+import { join } from 'node:path';
+import { createInterface } from 'node:readline';
+import { runExample, run, nativeExe, assertClose, repo } from './helpers.mjs';
 
 const I = [1, 0, 0, 0];
 const req = (goal, extra = {}) => JSON.stringify({ start: { position: [0, 0], orientation: I }, goal, ...extra });
@@ -69,52 +72,38 @@ test('examples/plan.mjs: a pretty-printed request spanning lines is one request'
   assertClose(r.out[0].goal.position, [1, 1], 1e-12, 'goal');
 });
 
-// Fields that legitimately differ between the two builds: wall time, and the
-// solver's iteration count (wasm's libm rounds sin/cos differently from the
-// native one in the last bit, which can change how many Levenberg-Marquardt
-// steps a solve takes; the solution itself agrees to ~1e-10).
-const IGNORED = new Set(['solve_time_us', 'iterations']);
-
-// Compares numbers to 1e-9 (relative above 1) and everything else exactly.
-function assertSameJson(a, b, path) {
-  if (typeof a === 'number' && typeof b === 'number') {
-    const tol = 1e-9 * Math.max(1, Math.abs(a), Math.abs(b));
-    assert.ok(Math.abs(a - b) <= tol, `${path}: ${a} vs ${b}`);
-  } else if (Array.isArray(a) && Array.isArray(b)) {
-    assert.equal(a.length, b.length, `${path}: length`);
-    a.forEach((x, i) => assertSameJson(x, b[i], `${path}[${i}]`));
-  } else if (a && b && typeof a === 'object' && typeof b === 'object') {
-    const keys = (o) => Object.keys(o).filter((k) => !IGNORED.has(k)).sort();
-    assert.deepEqual(keys(a), keys(b), `${path}: keys`);
-    for (const k of keys(a)) assertSameJson(a[k], b[k], `${path}.${k}`);
-  } else {
-    assert.deepEqual(a, b, path);
-  }
-}
-
-test('examples/plan.mjs and `plateball plan` give the same outputs', (t) => {
+test('examples/plan.mjs and `plateball plan` write the same lines (but for solve_time_us)', (t) => {
   if (!existsSync(nativeExe)) {
     // test-all.sh builds it before these tests; in CI a missing binary is a failure.
     if (process.env.CI) assert.fail(`${nativeExe} missing: run cargo build --release`);
     t.skip(`${nativeExe} missing: run cargo build --release`);
     return;
   }
+  const untimed = (line) => line.replace(/"solve_time_us":[-0-9.e+]+,/, '');
   const node = runExample(INPUT);
   const cli = run(nativeExe, ['plan'], INPUT);
-  const native = cli.lines.map((l) => JSON.parse(l));
   assert.equal(cli.status, node.status, `exit status (native stderr: ${cli.stderr})`);
-  assert.equal(native.length, node.out.length, `native output:\n${cli.stdout}`);
-  node.out.forEach((o, i) => {
-    const n = native[i];
-    if ('error' in o || 'error' in n) {
-      // Messages may be worded differently (JSON.parse vs serde_json), so
-      // compare where the error was and what it was attached to.
-      assert.equal(typeof n.error, 'string', `native output ${i} should be an error: ${JSON.stringify(n)}`);
-      assert.equal(typeof o.error, 'string', `node output ${i} should be an error: ${JSON.stringify(o)}`);
-      assert.equal(n.line, o.line, `output ${i}: line`);
-      assert.deepEqual(n.id, o.id, `output ${i}: id`);
-    } else {
-      assertSameJson(o, n, `output ${i}`);
-    }
-  });
+  assert.deepEqual(node.lines.map(untimed), cli.lines.map(untimed));
 });
+
+// Both answer each line as it arrives: a caller can hold the pipe open,
+// write a request, and read its maneuver before writing the next.
+for (const [name, cmd, args] of [
+  ['plateball plan', nativeExe, ['plan']],
+  ['examples/plan.mjs', process.execPath, [join(repo, 'examples', 'plan.mjs')]],
+]) {
+  test(`${name} answers each line before the input ends`, async (t) => {
+    if (!existsSync(cmd)) return t.skip(`${cmd} missing`);
+    const child = spawn(cmd, args, { cwd: repo, stdio: ['pipe', 'pipe', 'inherit'] });
+    const reader = createInterface({ input: child.stdout });
+    const lines = reader[Symbol.asyncIterator]();
+    for (const [i, goal] of [[1, [1, 2]], [2, [-3, 0.5]]]) {
+      child.stdin.write(req({ position: goal, orientation: I }, { id: i }) + '\n');
+      const { value } = await lines.next();
+      assert.equal(JSON.parse(value).id, i, 'the answer to the line just written');
+    }
+    child.stdin.end();
+    const code = await new Promise((resolve) => child.on('close', resolve));
+    assert.equal(code, 0);
+  });
+}

@@ -69,7 +69,7 @@ test('bad shapes are errors that name the field, and nothing panics', () => {
   const bad = [
     [CYLINDER, /cannot be steered/],
     [{ kind: 'sphere', radius: 1, polar: 2 }, /^shape: .*polar/],
-    [{ kind: 'blob' }, /^shape: unknown kind/],
+    [{ kind: 'blob' }, /^shape\.kind: must be one of/],
     [{ kind: 'spheroid', equatorial: 1, polar: -2 }, /^shape\.polar/],
     [{ kind: 'profile', radii: [1, 1, 0.5, 1, 1] }, /not strictly convex/],
     [7, /^shape: expected an object/],

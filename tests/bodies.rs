@@ -3,6 +3,9 @@
 //! planned. Every plan is checked by world-frame execution and by RK4 of
 //! the rigid-body rolling equations. Runs natively and, under
 //! wasm-bindgen-test, in Node.
+// Reference values from the platform's own libm (std's f64 methods): a
+// second implementation beside the library's pure-Rust one.
+#![allow(clippy::disallowed_methods)]
 
 mod common;
 
@@ -288,4 +291,63 @@ fn upper_plate_follows_an_egg() {
     let direct = p.maneuver.state_at(p.maneuver.duration()).plate;
     assert!((traced - direct).norm() < 1e-6, "{traced} vs {direct}");
     assert!(p.maneuver.plate_travel() > 0.0);
+}
+
+/// Regression: starts 1e-11 … 2e-9 rad off the +z tip were exhausted. The
+/// executor re-chose the chart heading whenever ρ ≤ 1e-9·size, which off
+/// the exact tip is another pose (a half turn moves the contact by 2ρ), so
+/// the planner's own escape line missed. Both tips, exact and near (a few
+/// distances per decade of [1e-16, 1e-6]), several azimuths and spins, at
+/// the default and at the smallest tolerance; see `examples/tip_sweep.rs`
+/// for the dense sweep.
+#[test]
+fn starts_and_goals_just_off_the_tips() {
+    let near_tip = |tip: f64, d: f64, az: f64, spin: f64| {
+        let down = if tip > 0.0 {
+            UnitQuaternion::from_scaled_axis(Vector3::x() * std::f64::consts::PI)
+        } else {
+            UnitQuaternion::identity()
+        };
+        let axis = Vector3::new(-az.sin(), az.cos(), 0.0);
+        UnitQuaternion::from_scaled_axis(Vector3::z() * spin)
+            * down
+            * UnitQuaternion::from_scaled_axis(axis * d)
+    };
+    let mut ds = vec![0.0];
+    ds.extend((0..=20).map(|i| 10f64.powf(-16.0 + 0.5 * i as f64)));
+    for shape in [prolate(), oblate(), egg(), profile()] {
+        for tip in [1.0, -1.0] {
+            for (k, &d) in ds.iter().enumerate() {
+                let (az, spin) = (1.571 + 0.9 * k as f64, 2.3 * k as f64);
+                let at_tip = Configuration {
+                    position: Vector2::zeros(),
+                    orientation: near_tip(tip, d, az, spin),
+                };
+                let far = Configuration {
+                    position: Vector2::new(3.0 + 0.3 * k as f64, -1.0),
+                    orientation: UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.8, 0.5)),
+                };
+                for tolerance in [1e-9, 1e-13] {
+                    for (start, goal) in [(at_tip, far), (far, at_tip)] {
+                        let mut req = PlanRequest::for_shape(start, goal, shape.clone());
+                        req.options.tolerance = tolerance;
+                        let p = plan(&req).unwrap_or_else(|e| {
+                            panic!("{shape:?} tip {tip} d {d:e} tol {tolerance:e}: {e}")
+                        });
+                        assert!(p.position_error <= tolerance && p.rotation_error <= tolerance);
+                    }
+                }
+            }
+        }
+        // RK4 on the case (start 2e-9 rad off the +z tip).
+        let start = Configuration {
+            position: Vector2::zeros(),
+            orientation: near_tip(1.0, 2e-9, std::f64::consts::FRAC_PI_2, 0.0),
+        };
+        let goal = Configuration {
+            position: Vector2::new(3.0, 0.0),
+            orientation: UnitQuaternion::identity(),
+        };
+        plan_and_check(&shape, start, goal);
+    }
 }

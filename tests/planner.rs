@@ -226,3 +226,26 @@ fn no_plan_is_much_longer_than_the_distance() {
         );
     }
 }
+
+/// Regression: at `MIN_TOLERANCE` (1e-13) ~6% of random ball requests were
+/// exhausted. The LM solves asked for 1e-3 of it, 1e-16, below the rounding
+/// of the flows (a few ulps of the knot coordinates), met only by chance;
+/// they now count the rounding floor as converged and the world-frame
+/// acceptance (whose executor rounds to ~1e-14) decides.
+#[test]
+fn random_pairs_at_the_smallest_tolerance() {
+    let starts = bench_goals(150, 21);
+    let goals = bench_goals(150, 22);
+    for radius in [1.0, 1e-12, 1e12] {
+        for (s, g) in starts.iter().zip(&goals) {
+            let at = |c: &Configuration| Configuration {
+                position: c.position * radius,
+                orientation: c.orientation,
+            };
+            let mut req = PlanRequest::new(at(s), at(g), radius);
+            req.options.tolerance = plateball::MIN_TOLERANCE;
+            let p = plan(&req).unwrap_or_else(|e| panic!("radius {radius}: {e}"));
+            assert!(p.position_error <= 1e-13 && p.rotation_error <= 1e-13);
+        }
+    }
+}

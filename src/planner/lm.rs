@@ -67,6 +67,14 @@ fn converged(f: &Vector5<f64>, tolerance: f64, length: f64) -> bool {
     })
 }
 
+/// Residual, in ulps of the largest knot coordinate (at least 1 rad or one
+/// `length`), that counts as converged whatever the tolerance: the flows
+/// round each coordinate to a few ulps of its magnitude along the path, so
+/// a smaller tolerance (the planners ask for 1e-3 or 0.1 of theirs, 1e-16
+/// at the smallest tolerance accepted) would be met only by chance, after
+/// every iteration. The world-frame acceptance test still decides.
+const ROUNDING_ULPS: f64 = 8.0;
+
 impl Problem {
     /// All knot states `q₀ … q_N`.
     pub fn knots(&self, phi: &[f64]) -> Vec<State> {
@@ -90,6 +98,22 @@ impl Problem {
                     .length(Field::alternating(self.first, i), &knots[i], p)
             })
             .sum()
+    }
+
+    /// Whether `f`, the residual at `phi`, is at the rounding floor of the
+    /// flows (see [`ROUNDING_ULPS`]). Only tried when `f` is already tiny.
+    fn at_floor(&self, f: &Vector5<f64>, phi: &[f64]) -> bool {
+        let unit = |i: usize| if i >= 3 { self.length } else { 1.0 };
+        if (0..5).any(|i| f[i].abs() > 1e-10 * unit(i)) {
+            return false;
+        }
+        let knots = self.knots(phi);
+        (0..5).all(|i| {
+            let size = knots
+                .iter()
+                .fold(self.target[i].abs().max(unit(i)), |m, q| m.max(q[i].abs()));
+            f[i].abs() <= ROUNDING_ULPS * f64::EPSILON * size
+        })
     }
 
     /// Unscaled residual `q_N − target`, angles wrapped.
@@ -125,12 +149,16 @@ impl Problem {
         // Cost a few iterations back: LM converges quadratically once near a
         // root, so slow progress far from one means a local minimum.
         let mut history = [f64::INFINITY; STALL_WINDOW];
+        // Knot coordinates beyond 100 rad or lengths are rare: above this
+        // tolerance the floor cannot be reached first (the default's 1e-12
+        // never pays for the check).
+        let floor = self.tolerance < ROUNDING_ULPS * f64::EPSILON * 100.0;
         let done = |phi: &Buffer, iterations| Solution {
             phi: phi[..n].to_vec(),
             iterations,
         };
         for it in 0..max_iterations {
-            if converged(&f, self.tolerance, self.length) {
+            if converged(&f, self.tolerance, self.length) || floor && self.at_floor(&f, &phi[..n]) {
                 return Ok(done(&phi, it));
             }
             let slot = it % STALL_WINDOW;
@@ -183,7 +211,7 @@ impl Problem {
                 }
             }
         }
-        if converged(&f, self.tolerance, self.length) {
+        if converged(&f, self.tolerance, self.length) || floor && self.at_floor(&f, &phi[..n]) {
             Ok(done(&phi, max_iterations))
         } else {
             Err(max_iterations)

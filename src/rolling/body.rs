@@ -83,18 +83,24 @@ pub(super) fn advance_closed(
 ) -> Option<Configuration> {
     let r0 = *start.orientation.to_rotation_matrix().matrix();
     let ChartPoint { mut u, v, mut psi } = surface.chart_of(&r0);
+    let mut flow = classify(surface, &ChartPoint { u, v, psi }, seg);
     // At a tip only ψ ∓ u is defined: choose u so that a straight segment
     // runs along the meridian (north tip: (u + δ, ψ + δ) is the same pose).
+    // Only as a fallback: off the exact tip the re-chosen chart is another
+    // pose (the contact moves by ~ρ·|δ|), and a segment planned in this
+    // chart is already recognised (regression: starts 1e-9 rad off the +z
+    // tip rolled the wrong way and were refused).
     let tip = surface.meridian(v).rho[0].abs() <= 1e-9 * surface.size;
-    if tip && seg.turn_rate == 0.0 && seg.velocity.norm() > 0.0 {
+    if matches!(flow, Flow::Other) && tip && seg.turn_rate == 0.0 && seg.velocity.norm() > 0.0 {
         let want = atan2(-seg.velocity.x, -seg.velocity.y);
         let delta = want - psi;
         psi = want;
         u += if v > 0.0 { delta } else { -delta };
+        flow = classify(surface, &ChartPoint { u, v, psi }, seg);
     }
     let (x, y) = (start.position.x, start.position.y);
     let q = [u, v, psi, x, y];
-    let [u1, v1, psi1, x1, y1] = match classify(surface, &ChartPoint { u, v, psi }, seg) {
+    let [u1, v1, psi1, x1, y1] = match flow {
         Flow::Arc(delta) => {
             let m = surface.meridian(v);
             arc(&q, delta * t, m.rho[0], m.tau())

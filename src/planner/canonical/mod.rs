@@ -22,7 +22,7 @@
 
 use super::lm::Problem;
 use crate::flows::{Dynamics, Field};
-use crate::numeric::{atan2, cos, powf, powi, sin, sin_cos, sort_by_score, SplitMix64};
+use crate::numeric::{atan2, cos, powf, powi, sin, sort_by_score};
 use nalgebra::{Matrix5, Vector5};
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
@@ -42,9 +42,6 @@ const LAMBDA_MAX: f64 = 2.6;
 /// at every seed); a skew breaks that symmetry.
 pub(crate) const SKEWS: [f64; 2] = [0.84, 0.84 + std::f64::consts::FRAC_PI_2];
 
-/// Iteration cap of the solves that build the table.
-const BUILD_ITERATIONS: usize = 80;
-
 /// Size and direction `(λ, θ)` of the canonical goal `(β, ρ)`.
 pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
     let lambda = (beta * beta + powf(rho.abs(), 4.0 / 3.0)).sqrt().sqrt();
@@ -54,15 +51,6 @@ pub(crate) fn homogeneous(beta: f64, rho: f64) -> (f64, f64) {
     let c = beta / (lambda * lambda);
     let s = powf(rho.abs() / powi(lambda, 3), 2.0 / 3.0).copysign(rho);
     (lambda, atan2(s, c).rem_euclid(TAU))
-}
-
-/// The canonical goal `(β, ρ)` at `(λ, θ)`.
-fn goal_at(lambda: f64, theta: f64) -> (f64, f64) {
-    let (s, c) = sin_cos(theta);
-    (
-        lambda * lambda * c,
-        powi(lambda, 3) * powf(s.abs(), 1.5).copysign(s),
-    )
 }
 
 /// The canonical problem for `(β, ρ)` with privileged residual weights.
@@ -105,22 +93,17 @@ pub(crate) struct SeedTable {
 }
 
 impl SeedTable {
-    fn lambda_at(j: usize) -> f64 {
-        LAMBDA_MIN + (LAMBDA_MAX - LAMBDA_MIN) * j as f64 / (LAMBDA_STEPS - 1) as f64
-    }
-
-    fn theta_at(i: usize) -> f64 {
-        TAU * i as f64 / THETA_STEPS as f64
-    }
-
     fn get(&self, i: usize, j: usize) -> Option<[f64; N]> {
         self.cells[(i % THETA_STEPS) * LAMBDA_STEPS + j]
     }
 
-    /// The shared tables, one per skew, built on first use.
+    /// The shared tables, one per skew, decoded on first use from the file
+    /// `seed_table.bin`, which `builder` (test code) makes and a test checks:
+    /// building them costs 50 ms natively and 150 ms in wasm, decoding a
+    /// few microseconds.
     pub(crate) fn shared() -> &'static [SeedTable] {
         static TABLES: OnceLock<Vec<SeedTable>> = OnceLock::new();
-        TABLES.get_or_init(|| SKEWS.iter().map(|&s| SeedTable::build(s)).collect())
+        TABLES.get_or_init(|| decode(SEED_TABLE))
     }
 
     /// Seeds for `(β, ρ)`, best first: the interpolated one, then the four
@@ -186,69 +169,58 @@ impl SeedTable {
         );
         out
     }
-
-    fn build(skew: f64) -> SeedTable {
-        let mut cells = vec![None; THETA_STEPS * LAMBDA_STEPS];
-        let mut rng = SplitMix64(0x5EED_7AB1E);
-        let idx = |i: usize, j: usize| (i % THETA_STEPS) * LAMBDA_STEPS + j;
-        // Innermost ring: multistart, continued round the circle, shortest kept.
-        let lambda = Self::lambda_at(0);
-        let mut previous: Option<[f64; N]> = None;
-        for i in 0..THETA_STEPS {
-            let (beta, rho) = goal_at(lambda, Self::theta_at(i));
-            let p = problem(beta, rho, skew, 1e-13);
-            let mut seeds: Vec<[f64; N]> = previous.iter().map(|s| s.map(|x| x * lambda)).collect();
-            let restarts = if previous.is_some() { 6 } else { 40 };
-            seeds.extend(
-                (0..restarts)
-                    .map(|_| std::array::from_fn(|_| lambda * 1.6 * (2.0 * rng.next_f64() - 1.0))),
-            );
-            let best = shortest(&p, &seeds, lambda);
-            cells[idx(i, 0)] = best;
-            previous = best.or(previous);
-        }
-        // Then ring by ring outward. Each cell keeps the shortest solution
-        // continued from its solved neighbours (the ring inside and the cell
-        // before it on its own ring), so a shorter branch found anywhere
-        // spreads round the ring.
-        for j in 1..LAMBDA_STEPS {
-            let lambda = Self::lambda_at(j);
-            for i in 0..THETA_STEPS {
-                let (beta, rho) = goal_at(lambda, Self::theta_at(i));
-                let p = problem(beta, rho, skew, 1e-13);
-                let around = [
-                    cells[idx(i, j - 1)],
-                    cells[idx(i + 1, j - 1)],
-                    cells[idx(i + THETA_STEPS - 1, j - 1)],
-                    cells[idx(i + THETA_STEPS - 1, j)],
-                ];
-                let mut seeds: Vec<[f64; N]> = around
-                    .iter()
-                    .flatten()
-                    .map(|s| s.map(|x| x * lambda))
-                    .collect();
-                if cells[idx(i, j - 1)].is_none() {
-                    let scale = lambda.min(1.5) * 1.6;
-                    seeds
-                        .extend((0..12).map(|_| {
-                            std::array::from_fn(|_| scale * (2.0 * rng.next_f64() - 1.0))
-                        }));
-                }
-                cells[idx(i, j)] = shortest(&p, &seeds, lambda);
-            }
-        }
-        SeedTable { skew, cells }
-    }
 }
 
-/// Scaled solution `φ/λ` of the shortest converged seed.
-fn shortest(p: &Problem, seeds: &[[f64; N]], lambda: f64) -> Option<[f64; N]> {
-    seeds
+/// Seeds are stored in steps of `1/QUANTUM` of `φ/λ` (|φ/λ| ≤ 8.1 in the
+/// table): a seed within 2.5e-4·λ of the built one, which LM polishes the
+/// same way; a power of two, so that decoding is exact.
+const QUANTUM: f64 = 2048.0;
+
+/// The stored tables (see `builder::encode`).
+static SEED_TABLE: &[u8] = include_bytes!("seed_table.bin");
+
+/// Bytes per stored table.
+const TABLE_BYTES: usize = THETA_STEPS * LAMBDA_STEPS * N * 2;
+
+fn decode(bytes: &[u8]) -> Vec<SeedTable> {
+    let count = bytes.len() / 2;
+    let value = |n: usize| i16::from_le_bytes([bytes[n], bytes[count + n]]);
+    let per_table = TABLE_BYTES / 2;
+    SKEWS
         .iter()
-        .filter_map(|s| p.solve(s, BUILD_ITERATIONS).ok())
-        .map(|sol| (p.path_length(&sol.phi), sol.phi))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, phi)| std::array::from_fn(|k| phi[k] / lambda))
+        .enumerate()
+        .map(|(t, &skew)| {
+            let mut cells: Vec<Option<[f64; N]>> = vec![Some([0.0; N]); THETA_STEPS * LAMBDA_STEPS];
+            if bytes.len() != SKEWS.len() * TABLE_BYTES {
+                // Unreachable with the committed file (a test checks it);
+                // an empty table makes every plan use the direct solve.
+                return SeedTable {
+                    skew,
+                    cells: vec![None; THETA_STEPS * LAMBDA_STEPS],
+                };
+            }
+            let mut n = t * per_table;
+            for i in 0..THETA_STEPS {
+                for k in 0..N {
+                    let mut previous = 0i16;
+                    for j in 0..LAMBDA_STEPS {
+                        let v = value(n);
+                        n += 1;
+                        let cell = &mut cells[i * LAMBDA_STEPS + j];
+                        if v == i16::MIN {
+                            *cell = None;
+                            continue;
+                        }
+                        previous = previous.wrapping_add(v);
+                        if let Some(c) = cell {
+                            c[k] = f64::from(previous) / QUANTUM;
+                        }
+                    }
+                }
+            }
+            SeedTable { skew, cells }
+        })
+        .collect()
 }
 
 /// Whether `(β, ρ)` lies inside the tabulated range.
@@ -257,26 +229,11 @@ pub(crate) fn in_range(beta: f64, rho: f64) -> bool {
 }
 
 #[cfg(test)]
+mod builder;
+
+#[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn homogeneous_coordinates_invert() {
-        for (beta, rho) in [
-            (0.3, -1.2),
-            (-2.0, 0.0),
-            (0.0, 4.0),
-            (1e-6, 1e-9),
-            (PI, -TAU),
-        ] {
-            let (l, t) = homogeneous(beta, rho);
-            let (b, r) = goal_at(l, t);
-            assert!(
-                (b - beta).abs() < 1e-12 && (r - rho).abs() < 1e-12,
-                "{beta} {rho}: {b} {r}"
-            );
-        }
-    }
 
     #[test]
     fn table_covers_the_grid() {

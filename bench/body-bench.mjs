@@ -1,4 +1,4 @@
-// Benchmark of non-round bodies in the Node (wasm) build (issue 4).
+// Benchmark of non-round bodies in the Node (wasm) build.
 //
 //   node bench/body-bench.mjs [--n N] [--seed S] [--shape JSON]
 //

@@ -1,5 +1,5 @@
-//! Criterion benchmarks of the planner on the bench goal sets (issue 2 and 4
-//! targets).
+//! Criterion benchmarks of the planner on the bench goal sets (the ball's
+//! and the bodies' speed targets, README "Figures").
 //! Native only: criterion does not build for wasm32.
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -1,4 +1,5 @@
-//! Prints path length against goal size for small goals (issue 2: ≤ 8 ε^(1/3)).
+//! Prints path length against goal size for small goals (the bound the
+//! README states: ≤ 8.9 ε^(1/3) radii).
 // Reference values from the platform's own libm (std's f64 methods): a
 // second implementation beside the library's pure-Rust one.
 #![allow(clippy::disallowed_methods)]

@@ -100,7 +100,7 @@ fn main() {
         let mut shape_failed = 0;
         for tip in [1.0, -1.0] {
             for (di, &d) in ds.iter().enumerate() {
-                // Azimuth/spin: one fixed (the case: approach along body
+                // Azimuth/spin: one fixed (the case first reported: approach along body
                 // +y, no spin) and one pseudo-random per d.
                 for combo in 0..2 {
                     let (az, spin) = if combo == 0 {

@@ -7,12 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 
-# Size budget for what the page downloads (bytes). Issue 3's ball planner
-# came to 172 KB / 77 KB gzipped under 200 KB / 80 KB; issue 4 added the
-# surfaces of revolution, their planner and the exact-AD Lie analysis
-# (~85 KB raw, ~35 KB gzipped), so the budget is now 300 KB / 125 KB.
-MAX_RAW=300000
-MAX_GZIP=125000
+# Size budget for what the page downloads (bytes). The code (ball and body
+# planners, the exact-AD Lie analysis, the request reader) comes to about
+# 253 KB / 112 KB gzipped; the canonical seed tables, shipped built so that
+# the first plan is as fast as any, add 57 KB / 36 KB
+# (src/planner/canonical/seed_table.bin).
+MAX_RAW=330000
+MAX_GZIP=160000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

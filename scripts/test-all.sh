@@ -30,6 +30,11 @@ stage() {
 stage "tools" bash scripts/ensure-tools.sh --test
 stage "cargo fmt" cargo fmt --all -- --check --color never
 stage "cargo clippy" cargo clippy --all-targets -- -D warnings
+# src/wasm.rs compiles only for wasm32: lint what ships, both builds of it.
+stage "cargo clippy (wasm32, page)" cargo clippy --target wasm32-unknown-unknown --lib -- -D warnings
+stage "cargo clippy (wasm32, Node)" cargo clippy --target wasm32-unknown-unknown --lib --features wasm-text -- -D warnings
+# No module imports one above it; no file over its size (tests/architecture.rs
+# runs with the native tests, this names the stage when it fails).
 stage "cargo doc" env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 stage "cargo test (native)" cargo test
 # wasm-bindgen-test-runner runs the #[wasm_bindgen_test]s under Node.

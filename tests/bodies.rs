@@ -1,4 +1,4 @@
-//! Non-round bodies (issue 4): spheroids, eggs, user profiles, the sphere
+//! Non-round bodies: spheroids, eggs, user profiles, the sphere
 //! through the shape-agnostic planner, and the shapes that cannot be
 //! planned. Every plan is checked by world-frame execution and by RK4 of
 //! the rigid-body rolling equations. Runs natively and, under
@@ -339,7 +339,7 @@ fn starts_and_goals_just_off_the_tips() {
                 }
             }
         }
-        // RK4 on the issue's case (start 2e-9 rad off the +z tip).
+        // RK4 on the case first reported (start 2e-9 rad off the +z tip).
         let start = Configuration {
             position: Vector2::zeros(),
             orientation: near_tip(1.0, 2e-9, std::f64::consts::FRAC_PI_2, 0.0),

@@ -1,4 +1,6 @@
-//! The planner on seeded random goals and on each hard category of issue 2.
+//! The planner on seeded random goals and on each hard category of goal
+//! (chart poles, near-identity, spins in place, half turns, far goals,
+//! radii other than 1).
 //! Runs natively and, under wasm-bindgen-test, in Node.
 // Reference values from the platform's own libm (std's f64 methods): a
 // second implementation beside the library's pure-Rust one.

@@ -13,6 +13,7 @@ mod ball;
 mod body;
 mod canonical;
 mod lm;
+mod local;
 mod options;
 mod plan;
 

@@ -42,7 +42,7 @@ pub fn from_identity(goal: Configuration, radius: f64) -> PlanRequest {
     PlanRequest::new(Configuration::identity(), goal, radius)
 }
 
-/// The test bodies of issue 4, shared by `tests/bodies.rs` and `tests/lie.rs`.
+/// The test bodies shared by `tests/bodies.rs` and `tests/lie.rs`.
 pub fn prolate() -> Shape {
     Shape::Spheroid {
         equatorial: 1.0,

@@ -1,4 +1,4 @@
-// The shape API of the Node build (issue 4): plans for non-round bodies,
+// The shape API of the Node build: plans for non-round bodies,
 // samples with the body's pose, shape_info, pose and lie.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';

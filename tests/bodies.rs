@@ -143,13 +143,36 @@ fn far_goals_use_a_tumble_and_stay_short() {
 
 #[test]
 fn forced_segment_counts() {
-    let (start, goal) = body_bench_pairs(4, 5, 1.0)[1];
-    for n in [7, 9] {
-        let mut req = PlanRequest::for_shape(start, goal, prolate());
-        req.options.segments = Some(n);
-        let p = plan(&req).unwrap();
-        assert!(p.maneuver.end().position_distance(&goal) <= 1e-9);
+    // A near pair (no tumble) and a far one (tumble first): the solve has
+    // the count asked for, the stages come on top.
+    let mut staged = false;
+    let far = (
+        lying(&prolate(), 0.0, 0.0, 0.3),
+        lying(&prolate(), 12.0, -3.0, 1.1),
+    );
+    for (start, goal) in [body_bench_pairs(4, 5, 1.0)[1], far] {
+        for n in [5, 7, 9] {
+            let mut req = PlanRequest::for_shape(start, goal, prolate());
+            req.options.segments = Some(n);
+            let p = match plan(&req) {
+                Ok(p) => p,
+                // Five segments leave no freedom: a named refusal is allowed.
+                Err(e) if n == 5 => {
+                    assert!(
+                        e.to_string().starts_with("segments: no 5-segment maneuver"),
+                        "{e}"
+                    );
+                    continue;
+                }
+                Err(e) => panic!("{n}: {e}"),
+            };
+            assert_eq!(p.solved.len(), n, "the solve has the count asked for");
+            assert!(p.solved.end <= p.maneuver.segments.len());
+            staged |= p.solved.len() < p.maneuver.segments.len();
+            assert!(p.maneuver.end().position_distance(&goal) <= 1e-9);
+        }
     }
+    assert!(staged, "a far goal adds a tumble to the solve");
 }
 
 #[test]
@@ -162,11 +185,24 @@ fn sphere_through_the_general_planner_agrees_with_its_fast_path() {
         let req = PlanRequest::new(start, goal, r);
         let fast = plan(&req).unwrap();
         let general = plan_on_surface(&req, surface.clone()).unwrap();
-        for p in [&fast, &general] {
-            let end = p.maneuver.end();
+        let (a, b) = (fast.maneuver.end(), general.maneuver.end());
+        for end in [a, b] {
             assert!(end.position_distance(&goal) / r <= 1e-9);
             assert!(end.rotation_distance(&goal) <= 1e-9);
         }
+        // The two planners end in the same state, and neither plan is more
+        // than a few times the other's length (both are alternating plans
+        // of a few radii per unit of rotation).
+        assert!(a.position_distance(&b) / r <= 2e-9 && a.rotation_distance(&b) <= 2e-9);
+        let (lf, lg) = (
+            fast.maneuver.path_length() / r,
+            general.maneuver.path_length() / r,
+        );
+        assert!(lf > 0.0 && lg > 0.0);
+        assert!(
+            lg / lf < 6.0 && lf / lg < 6.0,
+            "lengths {lf} (fast) and {lg} (general)"
+        );
         // The general plan, executed as plain ball segments, ends there too.
         let ball = plateball::Maneuver {
             roller: plateball::Roller::Ball(r),

@@ -82,7 +82,7 @@ fn bad_requests_name_what_is_wrong() {
         ),
         (
             OK.replace("[1,2]", "[1]"),
-            "goal.position: expected an array of 2 numbers, got 1 elements",
+            "goal.position: expected an array of 2 numbers, got 1 element",
         ),
         (
             OK.replace("[1,2]", "[1,2,7]"),

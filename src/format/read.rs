@@ -115,8 +115,9 @@ pub(super) fn numbers<const N: usize>(value: &Json, path: &str) -> Result<[f64; 
         return Err(field_error(
             path,
             format!(
-                "expected an array of {N} numbers, got {} elements",
-                items.len()
+                "expected an array of {N} numbers, got {} element{}",
+                items.len(),
+                if items.len() == 1 { "" } else { "s" }
             ),
         ));
     }

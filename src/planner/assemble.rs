@@ -25,6 +25,8 @@ pub(super) struct Assembly<'a> {
     pub transfer: Option<Segment>,
     /// The chart pieces.
     pub pieces: &'a Pieces,
+    /// Which piece the alternating solve made (the others are stages).
+    pub solved_piece: usize,
     /// Turn from the solve's frame to the world's (the ball's canonical
     /// problem is solved with its offset along a fixed heading).
     pub frame: Option<Rotation2<f64>>,
@@ -73,7 +75,11 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         .collect();
     let mut amplitudes = vec![];
     let mut first = None;
-    for (from, piece) in a.pieces {
+    let mut solved = 0..0;
+    for (k, (from, piece)) in a.pieces.iter().enumerate() {
+        if k == a.solved_piece {
+            solved = segments.len()..segments.len() + piece.len();
+        }
         let mut q = *from;
         for &(field, phi) in piece {
             first.get_or_insert(field);
@@ -107,6 +113,7 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         planner: PlannerKind::Alternating,
         chart: a.chart,
         alternating_segments: amplitudes.len(),
+        solved,
         transfer: a.transfer.is_some(),
         amplitudes,
         first_field: first.unwrap_or(Field::G1),
@@ -133,6 +140,7 @@ pub(super) fn empty_plan(request: &PlanRequest, roller: Roller) -> Plan {
             pole: Vector3::z(),
         },
         alternating_segments: 0,
+        solved: 0..0,
         transfer: false,
         amplitudes: vec![],
         first_field: Field::G1,

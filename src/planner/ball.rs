@@ -498,6 +498,7 @@ fn finish(
             dynamics: &Dynamics::UnitSphere,
             transfer,
             pieces: &[(c.problem.q0, piece)],
+            solved_piece: 0,
             frame: Some(Rotation2::new(c.heading)),
             chart: c.kind,
             iterations: effort.iterations,

@@ -555,6 +555,7 @@ fn finish(
             dynamics: &Dynamics::Body(surface.clone()),
             transfer: None,
             pieces,
+            solved_piece: 1,
             frame: None,
             chart: ChartKind {
                 name: ChartName::Body,

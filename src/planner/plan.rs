@@ -48,6 +48,11 @@ pub struct Plan {
     pub chart: ChartKind,
     /// Number of alternating segments (0 for an empty maneuver).
     pub alternating_segments: usize,
+    /// Indices of the segments the alternating solve made: the count the
+    /// `segments` option asks for. The others are stages the planner adds
+    /// around it (a transfer roll; for a body a tip escape, a tumble or a
+    /// tip approach).
+    pub solved: std::ops::Range<usize>,
     /// Whether a straight transfer segment comes first.
     pub transfer: bool,
     /// Flow amplitudes `φᵢ` of the alternating segments (rad).

@@ -128,7 +128,7 @@ pub fn contact_of(r: &Matrix3<f64>) -> Vector3<f64> {
     -Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)])
 }
 
-/// The three axis charts of MATH.md §3: poles at body `e_z`, `e_x`, `e_y`.
+/// The three axis charts of docs/MATH.md §3: poles at body `e_z`, `e_x`, `e_y`.
 pub fn axis_charts() -> [Chart; 3] {
     [
         Chart::standard(),

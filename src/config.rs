@@ -1,6 +1,6 @@
 //! Configurations of the ball on R² × SO(3) and distances between them.
 //!
-//! Conventions (MATH.md §1): the lower plate is `z = 0`, `e_z` points up, the
+//! Conventions (docs/MATH.md §1): the lower plate is `z = 0`, `e_z` points up, the
 //! ball's centre is at `(x, y, r)`, and the orientation maps body coordinates
 //! to world coordinates (a body point `p_b` sits at `c + R p_b`).
 

@@ -1,5 +1,5 @@
 //! Controllability analysis (`plateball::analyse`): growth vectors of the
-//! rolling fields and the closed forms of MATH.md §6 for their brackets.
+//! rolling fields and the closed forms of docs/MATH.md §6 for their brackets.
 //! Runs natively and, under wasm-bindgen-test, in Node.
 // Reference values from the platform's own libm (std's f64 methods): a
 // second implementation beside the library's pure-Rust one.
@@ -217,7 +217,7 @@ fn brackets(s: &Surface, v: f64, psi: f64) -> [JetField; 5] {
 
 #[test]
 fn brackets_match_the_closed_forms_of_math_md() {
-    // General h (MATH.md §6): g₃ = k∂_ψ, g₄ = (0,0,0,kρS,kρC),
+    // General h (docs/MATH.md §6): g₃ = k∂_ψ, g₄ = (0,0,0,kρS,kρC),
     // g₅ = (0,0,k′,kLC,−kLS), det[g₁…g₅] = −k³ρL.
     let states = [(-1.1, 0.3), (-0.2, -2.2), (0.45, 1.0), (1.3, -0.6)];
     for shape in convex_shapes().into_iter().chain([dented_profile()]) {
@@ -297,7 +297,7 @@ fn brackets_match_the_sphere_and_spheroid_special_cases() {
 
 #[test]
 fn montana_fields_are_the_triangular_ones_times_an_invertible_matrix() {
-    // X = [g₁ g₂] A, A = diag(L/h′, 1/(Lκ)) R_ψ (MATH.md §6, Proposition 1).
+    // X = [g₁ g₂] A, A = diag(L/h′, 1/(Lκ)) R_ψ (docs/MATH.md §6, Proposition 1).
     for shape in convex_shapes() {
         let s = Surface::analysable(&shape).unwrap();
         for (v, psi) in [(-0.9, 0.3), (0.2, -1.7), (1.1, 2.9)] {

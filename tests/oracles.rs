@@ -1,4 +1,4 @@
-//! The test oracles of MATH.md §7, checked on the world-frame executor.
+//! The test oracles of docs/MATH.md §7, checked on the world-frame executor.
 // Reference values from the platform's own libm (std's f64 methods): a
 // second implementation beside the library's pure-Rust one.
 #![allow(clippy::disallowed_methods)]
@@ -97,7 +97,7 @@ fn circle_of_radius_sqrt3_returns_the_identity() {
 
 #[test]
 fn chart_point_equivalence_survives_execution() {
-    // Rolling g₂ past the pole is physically exact (C10).
+    // Rolling g₂ past the pole is physically exact.
     let chart = Chart::standard();
     let p = ChartPoint {
         u: 0.3,

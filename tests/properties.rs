@@ -35,7 +35,7 @@ proptest! {
         prop_assert!(a.rotation_distance(&b) < 1e-10);
     }
 
-    /// Chart flows, mapped to world segments, reproduce the chart state (C09).
+    /// Chart flows, mapped to world segments, reproduce the chart state.
     #[test]
     fn chart_flows_match_world_execution(u in -3.0..3.0f64, v in -1.4..1.4f64, psi in -3.0..3.0f64,
                                          phi in -4.0..4.0f64, line in any::<bool>(), px in -1.0..1.0f64, pz in -1.0..1.0f64) {

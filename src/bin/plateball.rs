@@ -146,22 +146,16 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     if let Some(shape) = shape {
         return bench_body(n, seed, shape);
     }
-    // The seed tables are built once per process on the first plan; time
-    // that apart, so that the per-plan figures are what a long-lived
-    // process (a page, a server) sees.
+    // The first plan of a process decodes the seed tables; it is timed
+    // apart (`first_plan_us`), on a goal outside the set.
     let started = Instant::now();
-    let _ = plan(&PlanRequest::new(
-        Configuration::identity(),
-        Configuration::identity(),
-        1.0,
-    ));
-    let warm = plan(&PlanRequest::new(
+    let first = plan(&PlanRequest::new(
         Configuration::identity(),
         bench_goals(1, seed ^ 0x5EED)[0],
         1.0,
     ));
-    let table_build_us = started.elapsed().as_secs_f64() * 1e6;
-    drop(warm);
+    let first_plan_us = started.elapsed().as_secs_f64() * 1e6;
+    drop(first);
     let mut times = Vec::with_capacity(n);
     let mut lengths = Vec::with_capacity(n);
     let mut successes = 0usize;
@@ -179,7 +173,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     lengths.sort_by(f64::total_cmp);
     let mut report = timing_report(n, successes, &times);
     report["median_path_radii"] = json!(percentile(&lengths, 0.5));
-    report["table_build_us"] = json!(table_build_us);
+    report["first_plan_us"] = json!(first_plan_us);
     println!("{report}");
     Ok(successes == n)
 }

@@ -116,7 +116,7 @@ impl Findings<'_> {
 pub(super) fn ball_pole_reason() -> String {
     "the contact is at a tip of the ball (rho = 0), where the chart (u, v, psi) is \
      singular: a singularity of the chart, not of the system. In the world form \
-     (MATH.md §2) the brackets span all five directions at every orientation; the \
+     (docs/MATH.md §2) the brackets span all five directions at every orientation; the \
      state was analysed in the rotated chart with its poles on body ±x, which has \
      the same equations (§3)"
         .into()

@@ -313,7 +313,7 @@ mod tests {
 
     #[test]
     fn montana_fields_match_math_md_for_the_sphere() {
-        // Sphere r: M⁻¹K⁻¹ = diag(1/cos v, 1), τ = sin v (MATH.md §4, §6).
+        // Sphere r: M⁻¹K⁻¹ = diag(1/cos v, 1), τ = sin v (docs/MATH.md §4, §6).
         let (r, v, psi) = (1.5f64, 0.4f64, 0.7f64);
         let s = Surface::sphere(r).unwrap();
         let [x1, _] = montana_fields(&s, v, psi, 2);

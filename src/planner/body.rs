@@ -91,7 +91,7 @@ struct Stages {
 }
 
 /// The standard representative of a chart state: `v ∈ [−π/2, π/2]`, using
-/// `(u, v, ψ) ≡ (u + π, π − v, ψ + π)` and `2π` periods (MATH.md §3; the
+/// `(u, v, ψ) ≡ (u + π, π − v, ψ + π)` and `2π` periods (docs/MATH.md §3; the
 /// meridian is extended through the tips by the same reflection).
 fn standard(q: &State) -> State {
     let mut out = *q;

@@ -191,7 +191,7 @@ pub(super) fn grid_seeds5(p: &Problem) -> Vec<Vec<f64>> {
 }
 
 /// Whether an arc runs, or the plan ends, within `margin` (rad) of a chart
-/// pole. There the `g₁` field degenerates (it only relabels `u`, MATH.md §3)
+/// pole. There the `g₁` field degenerates (it only relabels `u`, docs/MATH.md §3)
 /// and `(u, ψ)` of the end are ill-defined. Latitudes past ±π/2 are fine
 /// (the equivalent point `(u+π, π−v, ψ+π)` lies off the pole), and lines
 /// may cross a pole: only the distance to the pole, `|cos v| ≥ sin margin`,

@@ -111,7 +111,7 @@ pub struct RollingState {
     pub contact: Vector3<f64>,
     /// Upper plate's reference point: it starts above the upper contact
     /// and moves with the upper contact's material point; for the ball (and
-    /// any centrally symmetric body) twice as far as the centre (MATH.md §1).
+    /// any centrally symmetric body) twice as far as the centre (docs/MATH.md §1).
     pub plate: Vector2<f64>,
     /// World position of the body origin (the ball's centre `(x, y, r)`).
     pub centre: Vector3<f64>,
@@ -182,7 +182,7 @@ impl Maneuver {
         self.segments.iter().fold(0.0, |acc, s| acc + s.length())
     }
 
-    /// Upper-plate travel: twice the centre's path for the ball (MATH.md
+    /// Upper-plate travel: twice the centre's path for the ball (docs/MATH.md
     /// §1); for a body, the integral of the upper contact's speed.
     pub fn plate_travel(&self) -> f64 {
         match &self.roller {

@@ -243,7 +243,7 @@ impl Surface {
     pub fn latitude_of_elevation(&self, el: f64) -> f64 {
         let el = el.clamp(-FRAC_PI_2, FRAC_PI_2);
         if let Profile::Spheroid { a, c } = self.profile {
-            // tan el = (a/c) tan β (MATH.md §6).
+            // tan el = (a/c) tan β (docs/MATH.md §6).
             let (s, co) = sin_cos(el);
             return atan2(c * s, a * co);
         }
@@ -284,7 +284,7 @@ impl Surface {
 
     /// Contact coordinates `(u, v, ψ)` of orientation `r` (body → world):
     /// the contact is the body point whose normal is `−Rᵀe_z`, and `ψ` is
-    /// the clockwise heading of `R x_o` (MATH.md §3, §6). At a tip `u = 0`.
+    /// the clockwise heading of `R x_o` (docs/MATH.md §3, §6). At a tip `u = 0`.
     pub fn chart_of(&self, r: &Matrix3<f64>) -> ChartPoint {
         let n = -r.row(2).transpose();
         let horizontal = hypot(n.x, n.y);
@@ -492,7 +492,7 @@ mod tests {
 
     #[test]
     fn sphere_forms_match_math_md() {
-        // MATH.md §6, sphere: L = r, τ = sin v, κ = 1/r, k = −cos v.
+        // docs/MATH.md §6, sphere: L = r, τ = sin v, κ = 1/r, k = −cos v.
         let s = Surface::sphere(2.0).unwrap();
         let m = s.meridian(0.3);
         assert_relative_eq!(m.speed(), 2.0, epsilon = 1e-15);
@@ -503,7 +503,7 @@ mod tests {
 
     #[test]
     fn spheroid_forms_match_math_md() {
-        // MATH.md §6, parametric latitude: L = √(a²S² + c²C²), κ = ac/L³,
+        // docs/MATH.md §6, parametric latitude: L = √(a²S² + c²C²), κ = ac/L³,
         // τ = aS/L, k = −ac²C/L³.
         let (a, c, b) = (1.0, 2.0, 0.4f64);
         let s = Surface::new(&Shape::Spheroid {

@@ -32,8 +32,8 @@ impl SeedTable {
     /// The cells quantised: each `φ/λ` component in steps of `1/QUANTUM`,
     /// `i16::MIN` in the first component for a missing cell.
     fn quantised(&self) -> Vec<[i16; N]> {
-        self.cells
-            .iter()
+        (0..THETA_STEPS * LAMBDA_STEPS)
+            .map(|c| self.get(c / LAMBDA_STEPS, c % LAMBDA_STEPS))
             .map(|cell| match cell {
                 Some(c) => c.map(|x| (x * QUANTUM).round().clamp(-32767.0, 32767.0) as i16),
                 None => [i16::MIN; N],
@@ -91,7 +91,10 @@ impl SeedTable {
                 cells[idx(i, j)] = shortest(&p, &seeds, lambda);
             }
         }
-        SeedTable { skew, cells }
+        SeedTable {
+            skew,
+            cells: Cells::Built(cells),
+        }
     }
 }
 
@@ -178,6 +181,6 @@ fn seed_table_is_what_the_builder_makes() {
         "src/planner/canonical/seed_table.bin is stale: rebuild it with \
          PLATEBALL_WRITE_SEED_TABLE=1 cargo test --release seed_table"
     );
-    // Decoding is exact: re-encoding gives the same bytes.
-    assert_eq!(encode(&decode(SEED_TABLE)), SEED_TABLE);
+    // Reading is exact: re-encoding the stored tables gives the same bytes.
+    assert_eq!(encode(SeedTable::shared()), SEED_TABLE);
 }

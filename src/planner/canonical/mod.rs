@@ -25,7 +25,6 @@ use crate::flows::{Dynamics, Field};
 use crate::numeric::{atan2, cos, powf, powi, sin, sort_by_score};
 use nalgebra::{Matrix5, Vector5};
 use std::f64::consts::{PI, TAU};
-use std::sync::OnceLock;
 
 /// Unknowns of the canonical solve: seven alternating segments.
 pub(crate) const N: usize = 7;
@@ -89,21 +88,44 @@ pub(crate) fn problem(beta: f64, rho: f64, skew: f64, tolerance: f64) -> Problem
 pub(crate) struct SeedTable {
     /// Angle of the canonical offset from the `g₁` heading.
     pub skew: f64,
-    cells: Vec<Option<[f64; N]>>,
+    cells: Cells,
+}
+
+/// Where a table's cells are.
+enum Cells {
+    /// Table `index` of `seed_table.bin`, read cell by cell on use.
+    Stored { index: usize },
+    /// Freshly built (the builder, test code).
+    #[cfg(test)]
+    Built(Vec<Option<[f64; N]>>),
 }
 
 impl SeedTable {
     fn get(&self, i: usize, j: usize) -> Option<[f64; N]> {
-        self.cells[(i % THETA_STEPS) * LAMBDA_STEPS + j]
+        let i = i % THETA_STEPS;
+        match &self.cells {
+            Cells::Stored { index } => stored_cell(SEED_TABLE, *index, i, j),
+            #[cfg(test)]
+            Cells::Built(cells) => cells[i * LAMBDA_STEPS + j],
+        }
     }
 
-    /// The shared tables, one per skew, decoded on first use from the file
-    /// `seed_table.bin`, which `builder` (test code) makes and a test checks:
-    /// building them costs 50 ms natively and 150 ms in wasm, decoding a
-    /// few microseconds.
+    /// The shared tables, one per skew, read from `seed_table.bin`, which
+    /// `builder` (test code) makes and a test checks. Building them costs
+    /// 50 ms natively and 150 ms in wasm; a cell is read when a seed needs it
+    /// (at most 224 additions), so the first plan costs what any plan costs.
     pub(crate) fn shared() -> &'static [SeedTable] {
-        static TABLES: OnceLock<Vec<SeedTable>> = OnceLock::new();
-        TABLES.get_or_init(|| decode(SEED_TABLE))
+        static TABLES: [SeedTable; 2] = [
+            SeedTable {
+                skew: SKEWS[0],
+                cells: Cells::Stored { index: 0 },
+            },
+            SeedTable {
+                skew: SKEWS[1],
+                cells: Cells::Stored { index: 1 },
+            },
+        ];
+        &TABLES
     }
 
     /// Seeds for `(β, ρ)`, best first: the interpolated one, then the four
@@ -182,45 +204,29 @@ static SEED_TABLE: &[u8] = include_bytes!("seed_table.bin");
 /// Bytes per stored table.
 const TABLE_BYTES: usize = THETA_STEPS * LAMBDA_STEPS * N * 2;
 
-fn decode(bytes: &[u8]) -> Vec<SeedTable> {
+/// Cell `(i, j)` of stored table `t` (see `builder::encode` for the
+/// layout: per θ column and component, differences along λ, low bytes of
+/// every value, then high bytes).
+fn stored_cell(bytes: &[u8], t: usize, i: usize, j: usize) -> Option<[f64; N]> {
+    if bytes.len() != SKEWS.len() * TABLE_BYTES || t >= SKEWS.len() || j >= LAMBDA_STEPS {
+        // Unreachable with the committed file (a test checks it): a missing
+        // table only sends every plan to the direct solve.
+        return None;
+    }
     let count = bytes.len() / 2;
     let value = |n: usize| i16::from_le_bytes([bytes[n], bytes[count + n]]);
-    let per_table = TABLE_BYTES / 2;
-    SKEWS
-        .iter()
-        .enumerate()
-        .map(|(t, &skew)| {
-            let mut cells: Vec<Option<[f64; N]>> = vec![Some([0.0; N]); THETA_STEPS * LAMBDA_STEPS];
-            if bytes.len() != SKEWS.len() * TABLE_BYTES {
-                // Unreachable with the committed file (a test checks it);
-                // an empty table makes every plan use the direct solve.
-                return SeedTable {
-                    skew,
-                    cells: vec![None; THETA_STEPS * LAMBDA_STEPS],
-                };
-            }
-            let mut n = t * per_table;
-            for i in 0..THETA_STEPS {
-                for k in 0..N {
-                    let mut previous = 0i16;
-                    for j in 0..LAMBDA_STEPS {
-                        let v = value(n);
-                        n += 1;
-                        let cell = &mut cells[i * LAMBDA_STEPS + j];
-                        if v == i16::MIN {
-                            *cell = None;
-                            continue;
-                        }
-                        previous = previous.wrapping_add(v);
-                        if let Some(c) = cell {
-                            c[k] = f64::from(previous) / QUANTUM;
-                        }
-                    }
-                }
-            }
-            SeedTable { skew, cells }
-        })
-        .collect()
+    let column = |k: usize| ((t * THETA_STEPS + i) * N + k) * LAMBDA_STEPS;
+    if value(column(0) + j) == i16::MIN {
+        return None;
+    }
+    Some(std::array::from_fn(|k| {
+        let start = column(k);
+        let sum = (0..=j)
+            .map(|jj| value(start + jj))
+            .filter(|&v| v != i16::MIN)
+            .fold(0i16, i16::wrapping_add);
+        f64::from(sum) / QUANTUM
+    }))
 }
 
 /// Whether `(β, ρ)` lies inside the tabulated range.
@@ -238,11 +244,11 @@ mod tests {
     #[test]
     fn table_covers_the_grid() {
         let t = &SeedTable::shared()[0];
-        let missing = t.cells.iter().filter(|c| c.is_none()).count();
-        assert!(
-            missing * 50 < t.cells.len(),
-            "{missing} of {} cells unsolved",
-            t.cells.len()
-        );
+        let cells = THETA_STEPS * LAMBDA_STEPS;
+        let missing = (0..THETA_STEPS)
+            .flat_map(|i| (0..LAMBDA_STEPS).map(move |j| (i, j)))
+            .filter(|&(i, j)| t.get(i, j).is_none())
+            .count();
+        assert!(missing * 50 < cells, "{missing} of {cells} cells unsolved");
     }
 }

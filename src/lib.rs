@@ -65,7 +65,7 @@ pub use format::{
     ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc, SegmentDoc,
     SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES,
     MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH,
-    MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES,
+    MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
@@ -78,7 +78,8 @@ pub use lie::{
 pub use planner::{
     plan, plan_on_surface, ChartKind, ChartName, Plan, PlanError, PlanOptions, PlanRequest,
     PlannerKind, Timing, DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE,
-    MAX_POSITION_RADII, MIN_ITERATIONS, MIN_TOLERANCE,
+    MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE,
+    RELATIVE_POSITION_FLOOR,
 };
 pub use rolling::{Maneuver, Roller, RollingState, Segment};
 pub use shape::{

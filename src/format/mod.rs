@@ -26,7 +26,7 @@ pub use read::MAX_SAFE_INTEGER;
 pub use records::{check_record, error_line, plan_record, Record, Records};
 #[cfg(target_arch = "wasm32")]
 pub(crate) use request::{quaternion_from_tree, shape_from_tree};
-pub use request::{ConfigDoc, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING};
+pub use request::{ConfigDoc, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING, REQUEST_FIELDS};
 pub use views::{PoseDoc, SampleDoc, ShapeInfo, MERIDIAN_SAMPLES};
 
 use crate::config::InputError;

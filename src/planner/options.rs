@@ -122,7 +122,7 @@ pub struct PlanRequest {
     /// Goal configuration.
     pub goal: Configuration,
     /// Ball radius, world units (for a non-round body: ignored, its
-    /// length unit is [`Surface::size`]).
+    /// length unit is [`crate::Surface::size`]).
     pub radius: f64,
     /// The rolling body; `None` is the ball of `radius`.
     pub shape: Option<Shape>,

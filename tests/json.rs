@@ -124,7 +124,7 @@ fn bad_requests_name_what_is_wrong() {
         (with("\"max_iterations\":0"), "max_iterations: must be in"),
         (
             with("\"planner\":3"),
-            "planner: must be one of \"auto\", \"alternating\", got 3",
+            "planner: must be one of \"auto\", \"alternating\", \"shortest\", \"straight\", \"li-canny\", got 3",
         ),
         (
             with("\"planner\":\"x\",\"planner\":\"y\""),

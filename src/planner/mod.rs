@@ -49,6 +49,15 @@ use std::sync::Arc;
 /// assert!(end.rotation_distance(&goal) < 1e-9);
 /// ```
 pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
+    if !matches!(
+        request.options.planner,
+        PlannerKind::Auto | PlannerKind::Alternating
+    ) {
+        return Err(PlanError::BadOption {
+            option: "planner",
+            message: format!("{:?} is not available yet", request.options.planner.name()),
+        });
+    }
     match &request.shape {
         None | Some(Shape::Sphere { .. }) => {
             options::validate(request)?;

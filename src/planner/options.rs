@@ -39,17 +39,34 @@ pub enum PlannerKind {
     Auto,
     /// The alternating g₁/g₂ planner of the paper (eq. 15).
     Alternating,
+    /// The shortest plan within a family of G1 arcs (no corner: the plate
+    /// never stops).
+    Shortest,
+    /// Straight rolls only (Hammersley: three rolls reach any goal).
+    Straight,
+    /// Li and Canny's three-step method.
+    #[serde(rename = "li-canny")]
+    LiCanny,
 }
 
 impl PlannerKind {
     /// Every planner, in the order the documentation lists them.
-    pub const ALL: [PlannerKind; 2] = [PlannerKind::Auto, PlannerKind::Alternating];
+    pub const ALL: [PlannerKind; 5] = [
+        PlannerKind::Auto,
+        PlannerKind::Alternating,
+        PlannerKind::Shortest,
+        PlannerKind::Straight,
+        PlannerKind::LiCanny,
+    ];
 
     /// The JSON name.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Auto => "auto",
             PlannerKind::Alternating => "alternating",
+            PlannerKind::Shortest => "shortest",
+            PlannerKind::Straight => "straight",
+            PlannerKind::LiCanny => "li-canny",
         }
     }
 }

@@ -102,7 +102,7 @@ test('segments="abc" and unknown planners: plateball-error naming the attribute;
   assert.equal(await statusOf(page), null);
 
   const fast = await setAttribute(page, 'planner', 'fast');
-  assert.match(fast.errors[0]?.message ?? '', /^planner: must be one of "auto", "alternating", got "fast"/);
+  assert.match(fast.errors[0]?.message ?? '', /^planner: must be one of "auto", "alternating", .*got "fast"/);
   assert.ok(fast.keptPlan);
   const alternating = await setAttribute(page, 'planner', 'alternating');
   assert.equal(alternating.plans[0]?.planner, 'alternating');

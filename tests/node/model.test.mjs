@@ -169,7 +169,7 @@ test('the core judges what is asked for: norms, segments, planner, shapes, unkno
     [{ goal: 7 }, 'goal', /^goal: expected an object/],
     [{ segments: 4 }, 'request', /^segments: must be 5, 7 or 9, got 4/],
     [{ segments: 5.5 }, 'request', /^segments: expected a whole number/],
-    [{ planner: 'fast' }, 'request', /^planner: must be one of "auto", "alternating", got "fast"/],
+    [{ planner: 'fast' }, 'request', /^planner: must be one of "auto", "alternating", .*got "fast"/],
     [{ shape: { kind: 'sphere', radius: 1, polar: 2 } }, 'shape', /^shape: a sphere has no field `polar`/],
     [{ shape: { kind: 'torus' } }, 'shape', /^shape\.kind: must be one of "sphere", .*got "torus"/],
     [{ shape: 7 }, 'shape', /^shape: expected an object/],

@@ -46,6 +46,7 @@ mod numeric; // 0: shared numerics
 mod planner;
 mod rolling; // 4: the world-frame executor
 mod shape;
+mod so3;
 mod surface; // 2: surfaces of revolution
 #[cfg(target_arch = "wasm32")]
 mod wasm; // 7: the WebAssembly boundary (the CLI is src/bin)
@@ -63,9 +64,9 @@ pub use flows::{Field, State};
 pub use format::{
     check_record, error_line, plan_record, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, Json,
     ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc, SegmentDoc,
-    SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES,
-    MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH,
-    MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
+    SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES, MAX_ID_NESTING,
+    MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,
+    MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
@@ -76,10 +77,10 @@ pub use lie::{
     TIP_OFFSET,
 };
 pub use planner::{
-    plan, plan_on_surface, ChartKind, ChartName, Plan, PlanError, PlanOptions, PlanRequest,
-    PlannerKind, Timing, DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE,
-    MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE,
-    RELATIVE_POSITION_FLOOR,
+    plan, plan_on_surface, plan_shortest, ChartKind, ChartName, Optimality, Plan, PlanError,
+    PlanOptions, PlanRequest, PlannerKind, SegmentKind, Timing, DEFAULT_MAX_ITERATIONS,
+    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE,
+    MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR, SHORTEST_PIECES,
 };
 pub use rolling::{Maneuver, Roller, RollingState, Segment};
 pub use shape::{

@@ -39,6 +39,12 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 
+/// `eˣ`.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    libm::exp(x)
+}
+
 /// `xʸ`.
 #[inline]
 pub fn powf(x: f64, y: f64) -> f64 {

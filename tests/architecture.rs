@@ -14,6 +14,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("numeric", 0),
     ("jet", 1),
     ("config", 1),
+    ("so3", 1),
     ("chart", 2),
     ("shape", 2),
     ("goals", 2),

@@ -297,7 +297,7 @@ fn json_requests_and_maneuvers_carry_the_shape() {
 fn length_timing_gives_unit_contact_speed() {
     let (start, goal) = body_bench_pairs(3, 9, 1.0)[2];
     let mut req = PlanRequest::for_shape(start, goal, egg());
-    req.options.timing = plateball::Timing::Length;
+    req.options.timing = Some(plateball::Timing::Length);
     let p = plan(&req).unwrap();
     for s in &p.maneuver.segments {
         // One body size per time unit.

@@ -6,7 +6,7 @@ mod common;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{
     integrate_rk4, plan, Chart, ChartPoint, Configuration, Field, Maneuver, PlanRequest,
-    RequestDoc, Roller, Segment,
+    PlannerKind, RequestDoc, Roller, Segment,
 };
 use proptest::prelude::*;
 
@@ -78,6 +78,25 @@ proptest! {
         prop_assert!(p.maneuver.path_length() / r <= (goal.position - start.position).norm() / r + 30.0 + 1e-9);
     }
 
+    /// The shortest planner on random goals (near, far, tiny) with a random
+    /// start and radius: an exact, smooth plan no longer than `auto`'s.
+    #[test]
+    fn shortest_planner_reaches_random_goals(x in -40.0..40.0f64, y in -40.0..40.0f64, u1 in 0.0..1.0f64, u2 in 0.0..1.0f64,
+                                             u3 in 0.0..1.0f64, r in 0.05..4.0f64, shrink in -9.0..0.0f64, ang in -3.2..3.2f64) {
+        // Position and turn shrunk together by 10^shrink: tiny goals too.
+        let scale = pow10(shrink);
+        let turn = plateball::random_orientation(u1, u2, u3);
+        let turn = UnitQuaternion::from_scaled_axis(turn.scaled_axis() * scale);
+        let start = Configuration { position: Vector2::new(1.0, -2.0) * r, orientation: UnitQuaternion::from_scaled_axis(Vector3::new(0.3, 1.0, 0.2).normalize() * ang) };
+        let goal = Configuration { position: start.position + Vector2::new(x, y) * (r * scale), orientation: turn * start.orientation };
+        let mut request = PlanRequest::new(start, goal, r);
+        request.options.planner = PlannerKind::Shortest;
+        let p = common::plan_and_verify(&request);
+        prop_assert!(p.smooth);
+        let o = p.optimality.expect("evidence");
+        prop_assert!(p.maneuver.path_length() <= o.reference_length * (1.0 + 1e-12));
+    }
+
     /// Fuzz the request parser and planner with arbitrary numbers: errors, never panics.
     #[test]
     fn parser_and_planner_never_panic(nums in proptest::collection::vec(prop_oneof![
@@ -132,4 +151,10 @@ proptest! {
             prop_assert!(rk.rotation_distance(&goal) <= 1e-8);
         }
     }
+}
+
+/// `10^x` (std's powf is for reference values only, clippy.toml).
+fn pow10(x: f64) -> f64 {
+    #[allow(clippy::disallowed_methods)]
+    10f64.powf(x)
 }

@@ -3,8 +3,8 @@
 
 use plateball::{
     analyse, bench_goals, body_bench_pairs, check_record, error_line, plan, plan_record,
-    shared_surface, unit_quaternion, ConfigDoc, Configuration, Json, LieOptions, PlanRequest,
-    Record, Records, Shape, DEFAULT_TOLERANCE,
+    plan_shortest, shared_surface, unit_quaternion, ConfigDoc, Configuration, Json, LieOptions,
+    PlanRequest, PlannerKind, Record, Records, Shape, DEFAULT_TOLERANCE, SHORTEST_PIECES,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
@@ -14,7 +14,7 @@ use std::time::Instant;
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] [--shape JSON]
+  plateball bench [--n N] [--seed S] [--shape JSON] [--planner P [--pieces N]]
                                      plan a seeded goal set and print timing figures
   plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
                                      controllability (Lie bracket growth vector) of a body:
@@ -118,6 +118,8 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut seed = 1u64;
     let mut shape = None;
     let mut emit = false;
+    let mut planner = PlannerKind::Auto;
+    let mut pieces = None;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         if flag == "--emit-requests" {
@@ -132,8 +134,13 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
             "--n" => n = value.parse().map_err(bad)?,
             "--seed" => seed = value.parse().map_err(bad)?,
             "--shape" => shape = Some(shape_arg(value)?),
+            "--planner" => planner = planner_arg(value)?,
+            "--pieces" => pieces = Some(value.parse().map_err(bad)?),
             _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
         }
+    }
+    if pieces.is_some() && planner != PlannerKind::Shortest {
+        return Err(io::Error::other("--pieces: only with --planner shortest"));
     }
     if !(1..=MAX_BENCH_GOALS).contains(&n) {
         return Err(io::Error::other(format!(
@@ -145,6 +152,9 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     }
     if let Some(shape) = shape {
         return bench_body(n, seed, shape);
+    }
+    if planner != PlannerKind::Auto {
+        return bench_planner(n, seed, planner, pieces);
     }
     // The first plan of a process decodes the seed tables; it is timed
     // apart (`first_plan_us`), on a goal outside the set.
@@ -176,6 +186,87 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     report["first_plan_us"] = json!(first_plan_us);
     println!("{report}");
     Ok(successes == n)
+}
+
+/// `bench --planner P`: the bench goals planned by `P`, with each plan's
+/// length against the `auto` plan of the same goal (planned untimed), and
+/// for the shortest planner its optimality evidence.
+fn bench_planner(
+    n: usize,
+    seed: u64,
+    planner: PlannerKind,
+    pieces: Option<usize>,
+) -> io::Result<bool> {
+    let mut times = Vec::with_capacity(n);
+    let mut lengths = Vec::with_capacity(n);
+    let mut ratios = Vec::with_capacity(n);
+    let (mut successes, mut longer, mut smooth) = (0usize, 0usize, 0usize);
+    let (mut worst_kkt, mut smallest_eigenvalue) = (0.0f64, f64::INFINITY);
+    let mut worst_end = 0.0f64;
+    for goal in bench_goals(n, seed) {
+        let mut request = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        request.options.planner = planner;
+        let started = Instant::now();
+        let result = match pieces {
+            Some(p) => plan_shortest(&request, p),
+            None => plan(&request),
+        };
+        times.push(started.elapsed().as_secs_f64() * 1e6);
+        let Ok(p) = result else { continue };
+        successes += 1;
+        let length = p.maneuver.path_length();
+        lengths.push(length);
+        worst_end = worst_end.max(p.position_error).max(p.rotation_error);
+        smooth += usize::from(p.smooth);
+        let reference = match &p.optimality {
+            Some(o) => {
+                worst_kkt = worst_kkt.max(o.kkt_residual);
+                smallest_eigenvalue = smallest_eigenvalue.min(o.reduced_hessian_min_eigenvalue);
+                o.reference_length
+            }
+            None => {
+                request.options.planner = PlannerKind::Auto;
+                plan(&request).map_or(f64::NAN, |a| a.maneuver.path_length())
+            }
+        };
+        if length > reference {
+            longer += 1;
+        }
+        ratios.push(length / reference);
+    }
+    times.sort_by(f64::total_cmp);
+    lengths.sort_by(f64::total_cmp);
+    ratios.sort_by(f64::total_cmp);
+    let mut report = timing_report(n, successes, &times);
+    report["planner"] = json!(planner.name());
+    report["median_path_radii"] = json!(percentile(&lengths, 0.5));
+    report["worst_end_error"] = json!(worst_end);
+    report["median_ratio_to_alternating"] = json!(percentile(&ratios, 0.5));
+    report["p90_ratio_to_alternating"] = json!(percentile(&ratios, 0.9));
+    report["max_ratio_to_alternating"] = json!(percentile(&ratios, 1.0));
+    report["longer_than_alternating"] = json!(longer);
+    report["smooth"] = json!(smooth);
+    if planner == PlannerKind::Shortest {
+        report["pieces"] = json!(pieces.unwrap_or(SHORTEST_PIECES));
+        report["worst_kkt_residual"] = json!(worst_kkt);
+        report["smallest_reduced_hessian_eigenvalue"] = json!(smallest_eigenvalue);
+    }
+    println!("{report}");
+    Ok(successes == n)
+}
+
+/// `--planner NAME`, one of the request's planner names.
+fn planner_arg(text: &str) -> io::Result<PlannerKind> {
+    PlannerKind::ALL
+        .into_iter()
+        .find(|k| k.name() == text)
+        .ok_or_else(|| {
+            let names: Vec<&str> = PlannerKind::ALL.iter().map(|k| k.name()).collect();
+            io::Error::other(format!(
+                "--planner: one of {}, got {text:?}",
+                names.join(", ")
+            ))
+        })
 }
 
 /// `--shape JSON`, read by the request reader's rules.

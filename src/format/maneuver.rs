@@ -7,9 +7,8 @@ use super::read::{field_error, number, numbers, string, Object};
 use super::request::{shape_from_tree, ConfigDoc};
 use super::FormatError;
 use crate::config::validate_radius;
-use crate::flows::Field;
 use crate::numeric::Short;
-use crate::planner::{ChartName, Plan, PlannerKind};
+use crate::planner::{ChartName, Optimality, Plan, PlannerKind, SegmentKind};
 use crate::rolling::{Maneuver, Roller, Segment};
 use crate::shape::Shape;
 use crate::surface::shared_surface;
@@ -23,19 +22,6 @@ pub const MANEUVER_FORMAT: &str = "plateball-maneuver/1";
 pub const MAX_SEGMENT_LENGTH: f64 = 1e7;
 /// Largest turn of a segment's velocity, rad.
 pub const MAX_SEGMENT_TURN: f64 = 1e7;
-
-/// What a segment of a planned maneuver is (informative; readers need only
-/// the motion).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SegmentKind {
-    /// A `g₁` flow: a circular arc (straight when its latitude is 0).
-    Arc,
-    /// A `g₂` flow: a straight line along a meridian of the body.
-    Line,
-    /// A straight transfer roll before the alternating part.
-    Transfer,
-}
 
 /// A segment as JSON. `kind` and `amplitude` are informative extras.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -96,6 +82,13 @@ pub struct ManeuverDoc {
     /// Chart of the alternating solve.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub chart: Option<ChartDoc>,
+    /// `true` when no segment meets the next at a corner (the plate never
+    /// stops); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<bool>,
+    /// A shortest plan's evidence of optimality.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub optimality: Option<Optimality>,
     /// Levenberg–Marquardt iterations spent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub iterations: Option<u64>,
@@ -130,22 +123,20 @@ impl ManeuverDoc {
             .iter()
             .enumerate()
             .map(|(i, s)| {
-                let (kind, amplitude) = if i < first_alternating {
-                    (SegmentKind::Transfer, s.length() / m.radius() / s.duration)
-                } else {
-                    let j = i - first_alternating;
-                    let kind = match Field::alternating(plan.first_field, j) {
-                        Field::G1 => SegmentKind::Arc,
-                        Field::G2 => SegmentKind::Line,
-                    };
-                    (kind, plan.amplitudes[j] / s.duration)
+                let kind = plan.kinds[i];
+                let amplitude = match kind {
+                    SegmentKind::Transfer => Some(s.length() / m.radius() / s.duration),
+                    _ if i >= first_alternating => {
+                        Some(plan.amplitudes[i - first_alternating] / s.duration)
+                    }
+                    _ => None,
                 };
                 SegmentDoc {
                     duration: s.duration,
                     velocity: [s.velocity.x, s.velocity.y],
                     turn_rate: s.turn_rate,
                     kind: Some(kind),
-                    amplitude: Some(amplitude),
+                    amplitude,
                 }
             })
             .collect();
@@ -161,6 +152,8 @@ impl ManeuverDoc {
                 name: plan.chart.name,
                 pole: plan.chart.pole.into(),
             }),
+            smooth: plan.smooth.then_some(true),
+            optimality: plan.optimality,
             iterations: Some(plan.iterations as u64),
             solve_time_us: None,
             path_length: Some(m.path_length()),

@@ -19,8 +19,8 @@ mod views;
 
 pub use json::{Json, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_VALUES};
 pub use maneuver::{
-    ChartDoc, EndErrorDoc, ManeuverDoc, ManeuverInput, SegmentDoc, SegmentKind, SegmentMotion,
-    MANEUVER_FORMAT, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,
+    ChartDoc, EndErrorDoc, ManeuverDoc, ManeuverInput, SegmentDoc, SegmentMotion, MANEUVER_FORMAT,
+    MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,
 };
 pub use read::MAX_SAFE_INTEGER;
 pub use records::{check_record, error_line, plan_record, Record, Records};

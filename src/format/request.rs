@@ -188,7 +188,7 @@ impl RequestDoc {
             // Whole numbers up to 2^53 fit a usize on every supported target.
             segments: self.segments.map(|n| n as usize),
             planner: self.planner.unwrap_or_default(),
-            timing: self.timing.unwrap_or_default(),
+            timing: self.timing,
             seed: self.seed.unwrap_or(defaults.seed),
             tolerance: self.tolerance.unwrap_or(defaults.tolerance),
             max_iterations: self.max_iterations.map_or(defaults.max_iterations, |m| {

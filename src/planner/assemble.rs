@@ -4,7 +4,7 @@
 //! test that every returned plan has passed.
 
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Plan};
+use super::plan::{ChartKind, ChartName, Plan, SegmentKind};
 use crate::config::Configuration;
 use crate::flows::{Dynamics, Field, State};
 use crate::rolling::{Maneuver, Roller, Segment};
@@ -60,7 +60,7 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         Dynamics::UnitSphere => 1.0,
         Dynamics::Body(s) => s.size,
     };
-    let timing = request.options.timing;
+    let timing = request.options.timing.unwrap_or(Timing::Equal);
     let mut segments: Vec<Segment> = a
         .transfer
         .map(|mut t| {
@@ -73,6 +73,7 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         })
         .into_iter()
         .collect();
+    let mut kinds: Vec<SegmentKind> = segments.iter().map(|_| SegmentKind::Transfer).collect();
     let mut amplitudes = vec![];
     let mut first = None;
     let mut solved = 0..0;
@@ -84,6 +85,10 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         for &(field, phi) in piece {
             first.get_or_insert(field);
             amplitudes.push(phi);
+            kinds.push(match field {
+                Field::G1 => SegmentKind::Arc,
+                Field::G2 => SegmentKind::Line,
+            });
             let duration = match timing {
                 Timing::Equal => 1.0,
                 Timing::Length => (a.dynamics.length(field, &q, phi) / chart_unit).max(1e-12),
@@ -117,6 +122,9 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         transfer: a.transfer.is_some(),
         amplitudes,
         first_field: first.unwrap_or(Field::G1),
+        kinds,
+        smooth: false,
+        optimality: None,
         iterations: a.iterations,
         attempts: a.attempts,
         position_error,
@@ -144,6 +152,9 @@ pub(super) fn empty_plan(request: &PlanRequest, roller: Roller) -> Plan {
         transfer: false,
         amplitudes: vec![],
         first_field: Field::G1,
+        kinds: vec![],
+        smooth: true,
+        optimality: None,
         iterations: 0,
         attempts: 0,
         position_error: request.start.position_distance(&request.goal) / unit,

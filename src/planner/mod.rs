@@ -16,13 +16,15 @@ mod lm;
 mod local;
 mod options;
 mod plan;
+mod shortest;
 
 pub use options::{
     PlanError, PlanOptions, PlanRequest, PlannerKind, Timing, DEFAULT_MAX_ITERATIONS,
     DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE,
     MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
 };
-pub use plan::{ChartKind, ChartName, Plan};
+pub use plan::{ChartKind, ChartName, Optimality, Plan, SegmentKind};
+pub use shortest::SHORTEST_PIECES;
 
 use crate::shape::Shape;
 use crate::surface::{shared_surface, Surface};
@@ -49,6 +51,9 @@ use std::sync::Arc;
 /// assert!(end.rotation_distance(&goal) < 1e-9);
 /// ```
 pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
+    if request.options.planner == PlannerKind::Shortest {
+        return plan_shortest(request, SHORTEST_PIECES);
+    }
     if !matches!(
         request.options.planner,
         PlannerKind::Auto | PlannerKind::Alternating
@@ -67,6 +72,23 @@ pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
             let surface = shared_surface(shape)?;
             plan_on_surface(request, surface)
         }
+    }
+}
+
+/// The shortest planner with a chosen family size: `pieces` G1 arcs (8,
+/// 16, 32 or 64; [`plan`] uses [`SHORTEST_PIECES`]). For convergence
+/// studies: the length found for N, 2N and 4N arcs shows how far the
+/// family is from the continuous optimum.
+pub fn plan_shortest(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanError> {
+    match &request.shape {
+        None | Some(Shape::Sphere { .. }) => {
+            options::validate(request)?;
+            shortest::plan(request, pieces)
+        }
+        Some(_) => Err(PlanError::BadOption {
+            option: "planner",
+            message: "\"shortest\" plans the ball only, so far".into(),
+        }),
     }
 }
 

@@ -111,8 +111,10 @@ pub struct PlanOptions {
     pub tolerance: f64,
     /// Cap on iterations of one Levenberg–Marquardt solve.
     pub max_iterations: usize,
-    /// Segment timing.
-    pub timing: Timing,
+    /// Segment timing; `None` is the planner's default (`Equal` for the
+    /// alternating planner, whose segments meet at corners; `Length`, unit
+    /// speed, for the shortest, whose plate never stops).
+    pub timing: Option<Timing>,
     /// Margin (rad) that knot latitudes keep from the chart poles.
     pub pole_margin: f64,
 }
@@ -125,7 +127,7 @@ impl Default for PlanOptions {
             seed: 0,
             tolerance: DEFAULT_TOLERANCE,
             max_iterations: DEFAULT_MAX_ITERATIONS,
-            timing: Timing::Equal,
+            timing: None,
             pole_margin: DEFAULT_POLE_MARGIN,
         }
     }

@@ -7,6 +7,37 @@ use crate::rolling::Maneuver;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+/// What a segment of a planned maneuver is (informative; readers need only
+/// the motion).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SegmentKind {
+    /// A `g₁` flow: a circular arc (straight when its latitude is 0).
+    Arc,
+    /// A `g₂` flow: a straight line along a meridian of the body.
+    Line,
+    /// A straight transfer roll before the alternating part.
+    Transfer,
+}
+
+/// Evidence that a shortest plan is a strict local minimum of its family.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Optimality {
+    /// The family the plan is optimal in: `"g1-arcs"`, paths of equal-length
+    /// arcs with a continuous heading.
+    pub family: &'static str,
+    /// Arcs in the family.
+    pub pieces: usize,
+    /// `‖∇L + Jᵀλ‖∞` at the plan (L the length, J the Jacobian of the five
+    /// boundary equations, λ their multipliers): 0 at a stationary point.
+    pub kkt_residual: f64,
+    /// Smallest eigenvalue of the Hessian of the Lagrangian on the tangent
+    /// space of the constraints: > 0 at a strict local minimum.
+    pub reduced_hessian_min_eigenvalue: f64,
+    /// Length of the `auto` plan for the same request (world units).
+    pub reference_length: f64,
+}
+
 /// How the chart of an alternating solve was chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -59,6 +90,13 @@ pub struct Plan {
     pub amplitudes: Vec<f64>,
     /// Field of the first alternating segment; the others alternate.
     pub first_field: Field,
+    /// What each segment of the maneuver is.
+    pub kinds: Vec<SegmentKind>,
+    /// No corner: the heading is continuous from segment to segment, so the
+    /// plate never has to stop.
+    pub smooth: bool,
+    /// For a shortest plan, the evidence of its optimality.
+    pub optimality: Option<Optimality>,
     /// Levenberg–Marquardt iterations spent, over every attempt.
     pub iterations: usize,
     /// Solves attempted.

@@ -1,0 +1,406 @@
+//! The smallest length on the set of paths that reach the goal: feasible
+//! points by Gauss–Newton (minimum-norm steps), then Newton's method on the
+//! constraint manifold (the null space of the constraints' Jacobian) with
+//! the Hessian of the Lagrangian from central differences of its exact
+//! gradient, each step followed by a return to the manifold.
+
+use super::arcs::{end, Target, FIRST, LENGTH};
+use nalgebra::{DMatrix, DVector, Matrix5, SymmetricEigen, Vector5};
+
+/// How well a point must meet the five boundary equations (radii, rad)
+/// before it counts as feasible: far below the acceptance test, so that
+/// world-frame execution, not the solve, sets the end error.
+pub(super) const FEASIBLE: f64 = 1e-12;
+
+/// The feasibility bound for a path of length `length` (radii): [`FEASIBLE`]
+/// for paths of a radius or more, and `FEASIBLE · L²` below, because a
+/// short path's end moves by ~L³ in its weakest directions (continuation),
+/// and a slack of 1e-12 there would let the solve shorten the path by
+/// leaving the goal; but not below 1e-14, a hundred times the rounding of
+/// a product of sixteen rotations.
+fn feasible(length: f64) -> f64 {
+    let short = length.min(1.0);
+    (FEASIBLE * short * short).max(1e-14)
+}
+
+/// A point of the family that meets the boundary equations.
+#[derive(Debug, Clone)]
+pub(super) struct Optimum {
+    /// `(θ₀, L, κ₁ … κ_N)`.
+    pub z: Vec<f64>,
+    /// Newton steps taken.
+    pub iterations: usize,
+}
+
+/// How much longer (relative) a full Newton step may make the path when it
+/// halves the KKT residual: rounding, and the flattest valleys' slope.
+const FLAT: f64 = 1e-12;
+
+/// Largest step of the feasibility iteration, in the scaled unknowns.
+const MAX_RESTORE_STEP: f64 = 1.0;
+
+/// The Jacobian in the scaled unknowns `ζ = (θ₀, ln L, κ₁L … κ_N L)`: the
+/// path's shape apart from its size. A path scaled by `c` has the same
+/// `ζ` but for `ln L`, so in `ζ` the problem near the start is the same at
+/// every size (its nilpotent approximation, `continuation`), where in `z`
+/// the step's norm weighs size against shape by `L⁴` and the steps of
+/// small goals go wrong.
+fn scaled(jac: &DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
+    let length = z[LENGTH];
+    let mut out = jac.clone();
+    for r in 0..5 {
+        let mut d_log = length * jac[(r, LENGTH)];
+        for (i, k) in z[FIRST..].iter().enumerate() {
+            d_log -= k * jac[(r, FIRST + i)];
+            out[(r, FIRST + i)] = jac[(r, FIRST + i)] / length;
+        }
+        out[(r, LENGTH)] = d_log;
+    }
+    out
+}
+
+/// `z` moved by the scaled step `δζ`.
+fn step_scaled(z: &[f64], d: &[f64]) -> Vec<f64> {
+    let length = z[LENGTH];
+    let next = length * crate::numeric::exp(d[LENGTH]);
+    let mut out = vec![z[0] + d[0], next];
+    out.extend(
+        z[FIRST..]
+            .iter()
+            .zip(&d[FIRST..])
+            .map(|(k, dk)| (k * length + dk) / next),
+    );
+    out
+}
+
+/// Moves `z` onto the feasible set by Levenberg–Marquardt with minimum-norm
+/// steps `δζ = −J̃ᵀ(J̃J̃ᵀ + μD)⁻¹ c` in the scaled unknowns (five equations,
+/// more unknowns: the step changes the path's shape and size as little as
+/// it can; `D` the diagonal of `J̃J̃ᵀ`, so that rows of different sizes are
+/// damped alike). Returns whether it got there.
+pub(super) fn restore(z: &mut [f64], target: &Target, max_iterations: usize) -> bool {
+    if z[LENGTH].is_nan() || z[LENGTH] <= 0.0 {
+        return false;
+    }
+    let mut mu = 1e-6;
+    let (mut c, jac) = end(z, target, true);
+    let mut jac = scaled(&jac, z);
+    let mut cost = c.norm_squared();
+    for _ in 0..max_iterations {
+        if c.amax() <= feasible(z[LENGTH]) {
+            return true;
+        }
+        let a: Matrix5<f64> =
+            Matrix5::from_fn(|r, s| (0..z.len()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+        let mut damped = a;
+        for d in 0..5 {
+            damped[(d, d)] += mu * a[(d, d)].max(1e-300);
+        }
+        let Some(chol) = damped.cholesky() else {
+            mu *= 10.0;
+            continue;
+        };
+        let y = chol.solve(&c);
+        let mut step: Vec<f64> = (0..z.len())
+            .map(|k| -(0..5).map(|r| jac[(r, k)] * y[r]).sum::<f64>())
+            .collect();
+        let norm = step.iter().map(|s| s * s).sum::<f64>().sqrt();
+        if !norm.is_finite() {
+            return false;
+        }
+        if norm > MAX_RESTORE_STEP {
+            step.iter_mut().for_each(|s| *s *= MAX_RESTORE_STEP / norm);
+        }
+        let trial = step_scaled(z, &step);
+        let (tc, tj) = end(&trial, target, true);
+        let tcost = tc.norm_squared();
+        if tcost < cost {
+            z.copy_from_slice(&trial);
+            (c, jac, cost) = (tc, scaled(&tj, &trial), tcost);
+            mu = (mu / 10.0).max(1e-15);
+        } else {
+            mu *= 10.0;
+            if mu > 1e6 {
+                return false;
+            }
+        }
+    }
+    c.amax() <= feasible(z[LENGTH])
+}
+
+/// An orthonormal basis of the null space of the 5 × n matrix `jac` (its
+/// rows independent): the last n − 5 columns of the full Householder QR of
+/// `jacᵀ`.
+fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = jac.ncols();
+    let mut a = jac.transpose();
+    let mut q = DMatrix::<f64>::identity(n, n);
+    for k in 0..5 {
+        let x = a.view((k, k), (n - k, 1)).clone_owned();
+        let alpha = -x[0].signum() * x.norm();
+        let mut v = x;
+        v[0] -= alpha;
+        let vn = v.norm();
+        if vn == 0.0 {
+            continue;
+        }
+        v /= vn;
+        // A ← (I − 2vvᵀ) A on rows k.., Q ← Q (I − 2vvᵀ) on columns k...
+        for col in k..5 {
+            let mut d = 0.0;
+            for i in 0..n - k {
+                d += v[i] * a[(k + i, col)];
+            }
+            for i in 0..n - k {
+                a[(k + i, col)] -= 2.0 * v[i] * d;
+            }
+        }
+        for row in 0..n {
+            let mut d = 0.0;
+            for i in 0..n - k {
+                d += q[(row, k + i)] * v[i];
+            }
+            for i in 0..n - k {
+                q[(row, k + i)] -= 2.0 * d * v[i];
+            }
+        }
+    }
+    q.columns(5, n - 5).clone_owned()
+}
+
+/// The multipliers `λ = −(JJᵀ)⁺J g` for an objective gradient `g` (least
+/// squares, so that they exist where the constraints' rows are dependent,
+/// as on a straight roll) and the KKT residual `‖g + Jᵀλ‖∞`.
+fn multipliers(jac: &DMatrix<f64>, g: &DVector<f64>) -> (Vector5<f64>, f64) {
+    let a: Matrix5<f64> =
+        Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+    let b = Vector5::from_fn(|r, _| (0..jac.ncols()).map(|k| jac[(r, k)] * g[k]).sum());
+    let lambda = match a.cholesky() {
+        Some(c) if rank(&a) == 5 => -c.solve(&b),
+        _ => {
+            let e = a.symmetric_eigen();
+            let floor = RANK * e.eigenvalues.amax();
+            let mut l = Vector5::zeros();
+            for i in 0..5 {
+                if e.eigenvalues[i] > floor {
+                    let v = e.eigenvectors.column(i);
+                    l -= v * (v.dot(&b) / e.eigenvalues[i]);
+                }
+            }
+            l
+        }
+    };
+    let kkt = (0..jac.ncols())
+        .map(|k| (g[k] + (0..5).map(|r| jac[(r, k)] * lambda[r]).sum::<f64>()).abs())
+        .fold(0.0, f64::max);
+    (lambda, kkt)
+}
+
+/// The gradient of the objective `ζ₁ = ln L` in `ζ`: its unit vector.
+/// Minimising `ln L` is minimising `L`; in `ζ` the objective is linear and
+/// the KKT residual and the Hessian are dimensionless, the same at every
+/// scale of goal.
+fn objective(n: usize) -> DVector<f64> {
+    DVector::from_fn(n, |k, _| if k == LENGTH { 1.0 } else { 0.0 })
+}
+
+/// Relative size below which an eigenvalue of `JJᵀ` counts as zero.
+const RANK: f64 = 1e-12;
+
+/// The rank of the symmetric positive semi-definite `JJᵀ`.
+fn rank(a: &Matrix5<f64>) -> usize {
+    let e = a.symmetric_eigenvalues();
+    let floor = RANK * e.amax();
+    e.iter().filter(|&&v| v > floor).count()
+}
+
+/// An orthonormal basis of the tangent space `{δ : J δ = 0}` whatever the
+/// rank of `J` (the eigenvectors of `JᵀJ` with zero eigenvalue): for the
+/// evidence, which may be asked at a point where the rows are dependent.
+fn tangent(jac: &DMatrix<f64>) -> DMatrix<f64> {
+    let a: Matrix5<f64> =
+        Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+    if rank(&a) == 5 {
+        return null_space(jac);
+    }
+    let e = SymmetricEigen::new(jac.transpose() * jac);
+    let floor = RANK * e.eigenvalues.amax();
+    let keep: Vec<usize> = (0..e.eigenvalues.len())
+        .filter(|&i| e.eigenvalues[i] <= floor)
+        .collect();
+    DMatrix::from_fn(jac.ncols(), keep.len(), |r, c| e.eigenvectors[(r, keep[c])])
+}
+
+/// How the reduced Hessian's columns are differenced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Differences {
+    /// One extra gradient per column (error ∝ √ε): enough to steer Newton.
+    Forward,
+    /// Two per column (error ∝ ε^⅔): for the eigenvalue that is reported.
+    Central,
+}
+
+/// The gradient in `ζ` of the Lagrangian `L + λ·c` at `p`.
+fn lagrangian_gradient(p: &[f64], target: &Target, lambda: &DVector<f64>) -> DVector<f64> {
+    let (_, jac) = end(p, target, true);
+    scaled(&jac, p).transpose() * lambda + objective(p.len())
+}
+
+/// The reduced Hessian `Zᵀ H Z` of the Lagrangian in the scaled unknowns
+/// `ζ` at a feasible `z` (`Z` an orthonormal basis of the tangent space of
+/// the constraints, `jac` their Jacobian in `ζ`), column by column from
+/// differences of the Lagrangian's exact gradient along each basis vector,
+/// and its eigen-decomposition. (At a KKT point the signs of its
+/// eigenvalues do not depend on the coordinates: a congruence.)
+fn reduced(
+    z: &[f64],
+    target: &Target,
+    jac: &DMatrix<f64>,
+    lambda: &Vector5<f64>,
+    differences: Differences,
+) -> (DMatrix<f64>, SymmetricEigen<f64, nalgebra::Dyn>) {
+    let basis = match differences {
+        Differences::Forward => null_space(jac),
+        Differences::Central => tangent(jac),
+    };
+    let m = basis.ncols();
+    if m == 0 {
+        // An isolated feasible point (only with fewer arcs than the levels
+        // allow): nothing to curve.
+        let none = DMatrix::<f64>::zeros(0, 0);
+        return (
+            basis,
+            SymmetricEigen {
+                eigenvectors: none,
+                eigenvalues: DVector::zeros(0),
+            },
+        );
+    }
+    let lambda = DVector::from_column_slice(lambda.as_slice());
+    // ζ's entries are O(1) to O(N·max turn); the steps follow their size.
+    let size = 1.0
+        + z[FIRST..]
+            .iter()
+            .fold(0.0f64, |a, k| a.max((k * z[LENGTH]).abs()));
+    let here = lagrangian_gradient(z, target, &lambda);
+    let along = |j: usize, eps: f64| -> Vec<f64> {
+        let d: Vec<f64> = basis.column(j).iter().map(|v| v * eps).collect();
+        step_scaled(z, &d)
+    };
+    let mut w = DMatrix::zeros(m, m);
+    for j in 0..m {
+        let column = match differences {
+            Differences::Forward => {
+                let eps = 1e-7 * size;
+                basis.transpose() * (lagrangian_gradient(&along(j, eps), target, &lambda) - &here)
+                    / eps
+            }
+            Differences::Central => {
+                let eps = 1e-5 * size;
+                let a = lagrangian_gradient(&along(j, eps), target, &lambda);
+                let b = lagrangian_gradient(&along(j, -eps), target, &lambda);
+                basis.transpose() * (a - b) / (2.0 * eps)
+            }
+        };
+        w.set_column(j, &column);
+    }
+    let w = (&w + w.transpose()) * 0.5;
+    (basis, SymmetricEigen::new(w))
+}
+
+fn smallest(eigen: &SymmetricEigen<f64, nalgebra::Dyn>) -> f64 {
+    eigen
+        .eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Minimises `L` from a feasible `z` by Newton steps on the constraint
+/// manifold, in the scaled unknowns `ζ` (where small goals are as well
+/// conditioned as large ones; in `z` their `JJᵀ` is singular to rounding),
+/// until the KKT residual is below `kkt_tolerance`; an indefinite reduced Hessian is made positive by
+/// taking its eigenvalues' absolute values (bounded below), so every step
+/// descends.
+pub(super) fn minimise(
+    z: &[f64],
+    target: &Target,
+    max_iterations: usize,
+    kkt_tolerance: f64,
+) -> Option<Optimum> {
+    let mut z = z.to_vec();
+    let mut iterations = 0;
+    loop {
+        let (c, jac) = end(&z, target, true);
+        if c.amax() > feasible(z[LENGTH]) * 10.0 {
+            return None;
+        }
+        let js = scaled(&jac, &z);
+        let g = objective(z.len());
+        let (lambda, kkt) = multipliers(&js, &g);
+        if kkt <= kkt_tolerance || iterations >= max_iterations {
+            return Some(Optimum { z, iterations });
+        }
+        let (basis, eigen) = reduced(&z, target, &js, &lambda, Differences::Forward);
+        iterations += 1;
+        // Reduced gradient and the modified Newton step in the null space.
+        let g_red = basis.transpose() * &g;
+        let largest = eigen.eigenvalues.amax().max(1e-300);
+        let vt_g = eigen.eigenvectors.transpose() * &g_red;
+        // Directions of no curvature at all (a symmetry: a spin in place
+        // may start at any heading) get no step; the rest a Newton step on
+        // |λ|, so that every step descends.
+        let scaled_step = DVector::from_fn(vt_g.len(), |i, _| {
+            let l = eigen.eigenvalues[i].abs();
+            if l <= 1e-9 * largest {
+                0.0
+            } else {
+                vt_g[i] / l
+            }
+        });
+        let d_red = -(&eigen.eigenvectors * scaled_step);
+        let descent = g_red.dot(&d_red);
+        let dz = &basis * d_red;
+        let mut alpha = 1.0;
+        let mut moved = false;
+        for _ in 0..12 {
+            let d: Vec<f64> = dz.iter().map(|v| v * alpha).collect();
+            let mut trial = step_scaled(&z, &d);
+            if !restore(&mut trial, target, 30) {
+                alpha *= 0.5;
+                continue;
+            }
+            // Armijo on ln L; or, for the full step, a KKT residual halved
+            // at a length within rounding of the last: in a valley as flat
+            // as a small goal's (nearly a cyclic shift of the curvature, the
+            // goal being nearly central in the nilpotent group) the third-
+            // order terms of the return to the manifold outweigh the
+            // predicted decrease, and Armijo alone would stall.
+            let armijo = trial[LENGTH] <= z[LENGTH] * crate::numeric::exp(1e-4 * alpha * descent);
+            let polish = alpha == 1.0 && trial[LENGTH] <= z[LENGTH] * (1.0 + FLAT) && {
+                let (_, tj) = end(&trial, target, true);
+                multipliers(&scaled(&tj, &trial), &g).1 <= 0.5 * kkt
+            };
+            if armijo || polish {
+                z = trial;
+                moved = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if !moved {
+            return Some(Optimum { z, iterations });
+        }
+    }
+}
+
+/// The evidence at a final point, in the scaled unknowns `ζ` with the
+/// objective `ln L`: the KKT residual and the smallest eigenvalue of the
+/// reduced Hessian (central differences).
+pub(super) fn evidence(z: &[f64], target: &Target) -> (f64, f64) {
+    let (_, jac) = end(z, target, true);
+    let js = scaled(&jac, z);
+    let (lambda, kkt) = multipliers(&js, &objective(z.len()));
+    let (_, eigen) = reduced(z, target, &js, &lambda, Differences::Central);
+    (kkt, smallest(&eigen))
+}

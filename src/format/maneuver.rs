@@ -10,7 +10,7 @@ use crate::config::validate_radius;
 use crate::flows::Field;
 use crate::numeric::Short;
 use crate::planner::{ChartName, Plan, PlannerKind};
-use crate::rolling::{Maneuver, Roller, Segment};
+use crate::rolling::{execution_time, plate_stops, Limits, Maneuver, Roller, Segment};
 use crate::shape::Shape;
 use crate::surface::shared_surface;
 use nalgebra::Vector2;
@@ -52,6 +52,27 @@ pub struct SegmentDoc {
     /// Flow amplitude `φᵢ / Tᵢ` (rad per time unit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<f64>,
+    /// The step of a multi-step method (Li–Canny: 1, 2 or 3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step: Option<u8>,
+}
+
+/// The upper plate's limits a maneuver's execution time assumes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitsDoc {
+    /// Plate speed, world units per second.
+    pub speed: f64,
+    /// Plate acceleration along its path, world units per second².
+    pub acceleration: f64,
+}
+
+impl From<&Limits> for LimitsDoc {
+    fn from(l: &Limits) -> Self {
+        Self {
+            speed: l.speed,
+            acceleration: l.acceleration,
+        }
+    }
 }
 
 /// Accuracy of a maneuver's end, measured by executing it.
@@ -111,6 +132,20 @@ pub struct ManeuverDoc {
     /// Total duration.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
+    /// Number of segments.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub segment_count: Option<u64>,
+    /// Corners where the heading jumps by more than 1e-6 rad: the plate
+    /// stops there (the start and the end not counted).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plate_stops: Option<u64>,
+    /// Seconds the upper plate needs under `limits` (a trapezoidal speed
+    /// profile along each corner-free run; reported, not applied).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub execution_time: Option<f64>,
+    /// The limits `execution_time` assumes (the request's, or the defaults).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsDoc>,
     /// End error measured by world-frame execution.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub end_error: Option<EndErrorDoc>,
@@ -124,13 +159,20 @@ impl ManeuverDoc {
     pub fn from_plan(plan: &Plan, id: Option<Json>) -> Self {
         let m = &plan.maneuver;
         let n = m.segments.len();
-        let first_alternating = n - plan.alternating_segments;
+        let first_alternating = n.saturating_sub(plan.alternating_segments);
         let segments = m
             .segments
             .iter()
             .enumerate()
             .map(|(i, s)| {
-                let (kind, amplitude) = if i < first_alternating {
+                let piece = plan.pieces.get(i);
+                let (kind, amplitude) = if let Some(p) = piece {
+                    let kind = match p.field {
+                        Field::G1 => SegmentKind::Arc,
+                        Field::G2 => SegmentKind::Line,
+                    };
+                    (kind, p.phi / s.duration)
+                } else if i < first_alternating {
                     (SegmentKind::Transfer, s.length() / m.radius() / s.duration)
                 } else {
                     let j = i - first_alternating;
@@ -146,6 +188,7 @@ impl ManeuverDoc {
                     turn_rate: s.turn_rate,
                     kind: Some(kind),
                     amplitude: Some(amplitude),
+                    step: piece.and_then(|p| p.step),
                 }
             })
             .collect();
@@ -166,6 +209,10 @@ impl ManeuverDoc {
             path_length: Some(m.path_length()),
             plate_travel: Some(m.plate_travel()),
             duration: Some(m.duration()),
+            segment_count: Some(n as u64),
+            plate_stops: Some(plate_stops(m) as u64),
+            execution_time: Some(execution_time(m, &plan.limits)),
+            limits: Some((&plan.limits).into()),
             end_error: Some(EndErrorDoc {
                 position: plan.position_error,
                 rotation: plan.rotation_error,

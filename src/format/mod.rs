@@ -19,14 +19,16 @@ mod views;
 
 pub use json::{Json, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_VALUES};
 pub use maneuver::{
-    ChartDoc, EndErrorDoc, ManeuverDoc, ManeuverInput, SegmentDoc, SegmentKind, SegmentMotion,
-    MANEUVER_FORMAT, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,
+    ChartDoc, EndErrorDoc, LimitsDoc, ManeuverDoc, ManeuverInput, SegmentDoc, SegmentKind,
+    SegmentMotion, MANEUVER_FORMAT, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,
 };
 pub use read::MAX_SAFE_INTEGER;
 pub use records::{check_record, error_line, plan_record, Record, Records};
 #[cfg(target_arch = "wasm32")]
 pub(crate) use request::{quaternion_from_tree, shape_from_tree};
-pub use request::{ConfigDoc, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING, REQUEST_FIELDS};
+pub use request::{
+    ConfigDoc, LimitsRequest, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING, REQUEST_FIELDS,
+};
 pub use views::{PoseDoc, SampleDoc, ShapeInfo, MERIDIAN_SAMPLES};
 
 use crate::config::InputError;

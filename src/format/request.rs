@@ -8,6 +8,7 @@ use super::FormatError;
 use crate::config::{validate_radius, Configuration, InputError};
 use crate::numeric::Short;
 use crate::planner::{PlanOptions, PlanRequest, PlannerKind, Timing};
+use crate::rolling::Limits;
 use crate::shape::{Shape, ShapeKind};
 use serde::Serialize;
 
@@ -17,7 +18,7 @@ pub const MAX_ID_BYTES: usize = 4096;
 pub const MAX_ID_NESTING: usize = 16;
 
 /// The fields of a request, in the order they are checked.
-pub const REQUEST_FIELDS: [&str; 11] = [
+pub const REQUEST_FIELDS: [&str; 12] = [
     "start",
     "goal",
     "radius",
@@ -28,6 +29,7 @@ pub const REQUEST_FIELDS: [&str; 11] = [
     "tolerance",
     "max_iterations",
     "timing",
+    "limits",
     "id",
 ];
 
@@ -108,6 +110,11 @@ pub struct RequestDoc {
     /// Segment timing (default `equal`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub timing: Option<Timing>,
+    /// Upper-plate limits for the reported execution time: `speed` (world
+    /// units/s) and `acceleration` (world units/s²), each optional
+    /// (default 1 and 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsRequest>,
     /// Any JSON value of at most [`MAX_ID_BYTES`], copied to the output.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub id: Option<Json>,
@@ -156,6 +163,7 @@ impl RequestDoc {
                 .get("timing")
                 .map(|v| choice(v, "timing", &timings))
                 .transpose()?,
+            limits: o.get("limits").map(limits_of).transpose()?,
             id: o.get("id").map(id_of).transpose()?,
         })
     }
@@ -194,6 +202,10 @@ impl RequestDoc {
             max_iterations: self.max_iterations.map_or(defaults.max_iterations, |m| {
                 usize::try_from(m).unwrap_or(usize::MAX)
             }),
+            limits: self.limits.map_or(defaults.limits, |l| Limits {
+                speed: l.speed.unwrap_or(defaults.limits.speed),
+                acceleration: l.acceleration.unwrap_or(defaults.limits.acceleration),
+            }),
             ..defaults
         };
         Ok(PlanRequest {
@@ -204,6 +216,29 @@ impl RequestDoc {
             options,
         })
     }
+}
+
+/// A request's `limits`, as given (each member optional).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitsRequest {
+    /// Plate speed, world units per second.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// Plate acceleration, world units per second².
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration: Option<f64>,
+}
+
+/// Reads `limits`: an object with at most `speed` and `acceleration`,
+/// numbers (their range is checked with the other options).
+fn limits_of(value: &Json) -> Result<LimitsRequest, FormatError> {
+    let o = Object::of(value, "limits")?;
+    o.only(&["speed", "acceleration"])?;
+    let num = |key: &str| o.get(key).map(|v| number(v, &o.path(key))).transpose();
+    Ok(LimitsRequest {
+        speed: num("speed")?,
+        acceleration: num("acceleration")?,
+    })
 }
 
 /// The `id` of a request: any JSON value of at most [`MAX_ID_BYTES`]

@@ -121,6 +121,8 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         attempts: a.attempts,
         position_error,
         rotation_error,
+        pieces: vec![],
+        limits: request.options.limits,
     })
 }
 
@@ -148,6 +150,8 @@ pub(super) fn empty_plan(request: &PlanRequest, roller: Roller) -> Plan {
         attempts: 0,
         position_error: request.start.position_distance(&request.goal) / unit,
         rotation_error: request.start.rotation_distance(&request.goal),
+        pieces: vec![],
+        limits: request.options.limits,
     }
 }
 

@@ -3,6 +3,7 @@
 
 use crate::config::{validate_radius, Configuration, InputError};
 use crate::numeric::Short;
+use crate::rolling::Limits;
 use crate::shape::{Shape, ShapeError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -28,6 +29,9 @@ pub const MAX_ITERATIONS: usize = 10_000;
 pub const MIN_ITERATIONS: usize = 10;
 /// Default margin (rad) that knot latitudes keep from the chart poles.
 pub const DEFAULT_POLE_MARGIN: f64 = 0.1;
+/// Largest plate speed (world units/s) or acceleration (world units/s²)
+/// a request may give in `limits`.
+pub const MAX_LIMIT: f64 = 1e12;
 
 /// Which planner to use, and which one made a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -115,6 +119,9 @@ pub struct PlanOptions {
     pub timing: Timing,
     /// Margin (rad) that knot latitudes keep from the chart poles.
     pub pole_margin: f64,
+    /// Speed and acceleration limits of the upper plate, for the reported
+    /// execution time (not applied to the segments' durations).
+    pub limits: Limits,
 }
 
 impl Default for PlanOptions {
@@ -127,6 +134,7 @@ impl Default for PlanOptions {
             max_iterations: DEFAULT_MAX_ITERATIONS,
             timing: Timing::Equal,
             pole_margin: DEFAULT_POLE_MARGIN,
+            limits: Limits::default(),
         }
     }
 }
@@ -299,6 +307,21 @@ pub(super) fn validate(request: &PlanRequest) -> Result<(), PlanError> {
                 o.max_iterations
             ),
         });
+    }
+    for (value, option) in [
+        (o.limits.speed, "limits.speed"),
+        (o.limits.acceleration, "limits.acceleration"),
+    ] {
+        if !(value.is_finite() && value > 0.0 && value <= MAX_LIMIT) {
+            return Err(PlanError::BadOption {
+                option,
+                message: format!(
+                    "must be a number in (0, {}], got {}",
+                    Short(MAX_LIMIT),
+                    Short(value)
+                ),
+            });
+        }
     }
     if !(o.pole_margin.is_finite() && (0.0..=0.5).contains(&o.pole_margin)) {
         return Err(PlanError::BadOption {

@@ -3,7 +3,7 @@
 use super::options::PlannerKind;
 use crate::config::Configuration;
 use crate::flows::Field;
-use crate::rolling::Maneuver;
+use crate::rolling::{Limits, Maneuver};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -67,4 +67,23 @@ pub struct Plan {
     pub position_error: f64,
     /// End rotation error measured by world-frame execution, in rad.
     pub rotation_error: f64,
+    /// What each segment is, for planners other than the alternating one
+    /// (empty: the layout above, a transfer and then alternating flows).
+    pub pieces: Vec<Piece>,
+    /// The request's plate limits, for the execution time reported with it.
+    pub limits: Limits,
+}
+
+/// One segment of a plan, described by the flow it executes: a straight
+/// roll is a `g₂` flow of the chart whose meridian it follows, an arc along
+/// which the contact follows a latitude circle is a `g₁` flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// `g₁` (an arc) or `g₂` (a straight line).
+    pub field: Field,
+    /// Flow amplitude `φ` (rad).
+    pub phi: f64,
+    /// The step of a multi-step method the segment belongs to (Li–Canny's
+    /// 1, 2, 3), if any.
+    pub step: Option<u8>,
 }

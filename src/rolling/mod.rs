@@ -7,10 +7,17 @@
 //! constant in magnitude and turning at a constant rate: `v(t) = Rot(k t) v₀`.
 //! The ball's segments have closed forms (`ball`); a body's segment is in
 //! closed form when it is a `g₁` arc or a `g₂` line of its chart, and is
-//! integrated otherwise (`body`).
+//! integrated otherwise (`body`). `profile` is the time model: how long the
+//! upper plate takes under speed and acceleration limits.
 
 mod ball;
 mod body;
+mod profile;
+
+pub use profile::{
+    execution_time, plate_stops, trapezoid_time, Limits, CORNER_ANGLE, DEFAULT_ACCELERATION,
+    DEFAULT_SPEED,
+};
 
 use crate::config::Configuration;
 use crate::surface::Surface;

@@ -62,10 +62,10 @@ pub use config::{
 pub use flows::{Field, State};
 pub use format::{
     check_record, error_line, plan_record, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, Json,
-    ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc, SampleDoc, SegmentDoc,
-    SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES,
-    MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH,
-    MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
+    LimitsDoc, LimitsRequest, ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc,
+    SampleDoc, SegmentDoc, SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES,
+    MAX_ID_BYTES, MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER,
+    MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
@@ -76,12 +76,15 @@ pub use lie::{
     TIP_OFFSET,
 };
 pub use planner::{
-    plan, plan_on_surface, ChartKind, ChartName, Plan, PlanError, PlanOptions, PlanRequest,
-    PlannerKind, Timing, DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE,
-    MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE,
-    RELATIVE_POSITION_FLOOR,
+    plan, plan_on_surface, straight_search, ChartKind, ChartName, Piece, Plan, PlanError,
+    PlanOptions, PlanRequest, PlannerKind, StraightSearch, Timing, DEFAULT_MAX_ITERATIONS,
+    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
+    MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
 };
-pub use rolling::{Maneuver, Roller, RollingState, Segment};
+pub use rolling::{
+    execution_time, plate_stops, trapezoid_time, Limits, Maneuver, Roller, RollingState, Segment,
+    CORNER_ANGLE, DEFAULT_ACCELERATION, DEFAULT_SPEED,
+};
 pub use shape::{
     Shape, ShapeError, ShapeKind, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
     MIN_RELATIVE_CURVATURE,

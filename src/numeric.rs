@@ -39,6 +39,12 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 
+/// Arccosine, in `[0, π]` (NaN outside `[−1, 1]`).
+#[inline]
+pub fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
 /// `xʸ`.
 #[inline]
 pub fn powf(x: f64, y: f64) -> f64 {

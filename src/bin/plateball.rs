@@ -2,9 +2,10 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    analyse, bench_goals, body_bench_pairs, check_record, error_line, plan, plan_record,
-    shared_surface, unit_quaternion, ConfigDoc, Configuration, Json, LieOptions, PlanRequest,
-    Record, Records, Shape, DEFAULT_TOLERANCE,
+    analyse, bench_goals, body_bench_pairs, check_record, error_line, execution_time, plan,
+    plan_record, plate_stops, shared_surface, straight_search, unit_quaternion, ConfigDoc,
+    Configuration, Json, LieOptions, Limits, PlanRequest, PlannerKind, Record, Records, Shape,
+    DEFAULT_TOLERANCE,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
@@ -14,8 +15,9 @@ use std::time::Instant;
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] [--shape JSON]
+  plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME] [--sweep-check]
                                      plan a seeded goal set and print timing figures
+                                     (--sweep-check: straight's three-roll sweep against one 16x finer)
   plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
                                      controllability (Lie bracket growth vector) of a body:
                                      one line per --state ([w,x,y,z] or {\"orientation\":[w,x,y,z]},
@@ -118,10 +120,16 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut seed = 1u64;
     let mut shape = None;
     let mut emit = false;
+    let mut planner = PlannerKind::Auto;
+    let mut sweep_check = false;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         if flag == "--emit-requests" {
             emit = true;
+            continue;
+        }
+        if flag == "--sweep-check" {
+            sweep_check = true;
             continue;
         }
         let value = it
@@ -132,6 +140,18 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
             "--n" => n = value.parse().map_err(bad)?,
             "--seed" => seed = value.parse().map_err(bad)?,
             "--shape" => shape = Some(shape_arg(value)?),
+            "--planner" => {
+                planner = PlannerKind::ALL
+                    .into_iter()
+                    .find(|k| k.name() == value)
+                    .ok_or_else(|| {
+                        let names: Vec<&str> = PlannerKind::ALL.iter().map(|k| k.name()).collect();
+                        io::Error::other(format!(
+                            "--planner: must be one of {}, got {value}",
+                            names.join(", ")
+                        ))
+                    })?
+            }
             _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
         }
     }
@@ -146,36 +166,113 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     if let Some(shape) = shape {
         return bench_body(n, seed, shape);
     }
+    if sweep_check {
+        return bench_sweep(n, seed);
+    }
+    let request_for = |goal| {
+        let mut r = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        r.options.planner = planner;
+        r
+    };
     // The first plan of a process decodes the seed tables; it is timed
     // apart (`first_plan_us`), on a goal outside the set.
     let started = Instant::now();
-    let first = plan(&PlanRequest::new(
-        Configuration::identity(),
-        bench_goals(1, seed ^ 0x5EED)[0],
-        1.0,
-    ));
+    let first = plan(&request_for(bench_goals(1, seed ^ 0x5EED)[0]));
     let first_plan_us = started.elapsed().as_secs_f64() * 1e6;
     drop(first);
+    let limits = Limits::default();
     let mut times = Vec::with_capacity(n);
-    let mut lengths = Vec::with_capacity(n);
+    let (mut lengths, mut stops, mut exec, mut counts) = (vec![], vec![], vec![], vec![]);
     let mut successes = 0usize;
+    let mut worst_error = 0.0f64;
     for goal in bench_goals(n, seed) {
-        let request = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        let request = request_for(goal);
         let started = Instant::now();
         let result = plan(&request);
         times.push(started.elapsed().as_secs_f64() * 1e6);
         if let Ok(p) = result {
             successes += 1;
+            worst_error = worst_error.max(p.position_error).max(p.rotation_error);
             lengths.push(p.maneuver.path_length());
+            stops.push(plate_stops(&p.maneuver) as f64);
+            exec.push(execution_time(&p.maneuver, &limits));
+            counts.push(p.maneuver.segments.len() as f64);
         }
     }
     times.sort_by(f64::total_cmp);
-    lengths.sort_by(f64::total_cmp);
     let mut report = timing_report(n, successes, &times);
-    report["median_path_radii"] = json!(percentile(&lengths, 0.5));
+    report["planner"] = json!(planner.name());
+    report["max_end_error"] = json!(worst_error);
+    for (name, values) in [
+        ("path_radii", &mut lengths),
+        ("plate_stops", &mut stops),
+        ("execution_time_s", &mut exec),
+        ("segments", &mut counts),
+    ] {
+        values.sort_by(f64::total_cmp);
+        report[format!("median_{name}")] = json!(percentile(values, 0.5));
+        report[format!("p95_{name}")] = json!(percentile(values, 0.95));
+    }
+    if planner == PlannerKind::Straight {
+        report["rolls"] = roll_counts(n, seed);
+    }
     report["first_plan_us"] = json!(first_plan_us);
     println!("{report}");
     Ok(successes == n)
+}
+
+/// `bench --planner straight`: how many goals get three rolls and how many
+/// four, and the three-roll alternative's length where four won.
+fn roll_counts(n: usize, seed: u64) -> Value {
+    let (mut three, mut four, mut none) = (0usize, 0usize, 0usize);
+    let mut alternatives = vec![];
+    for goal in bench_goals(n, seed) {
+        let s = straight_search(&PlanRequest::new(Configuration::identity(), goal, 1.0), 1);
+        match (s.three, s.four) {
+            (Some(t), Some(f)) if t <= f => three += 1,
+            (Some(t), Some(f)) => {
+                four += 1;
+                alternatives.push(json!({"three": t, "four": f}));
+            }
+            (Some(_), None) => three += 1,
+            (None, _) => {
+                four += 1;
+                none += 1;
+            }
+        }
+    }
+    json!({"three": three, "four": four, "no_three_roll_found": none,
+           "three_roll_alternative_where_four_won": alternatives})
+}
+
+/// `bench --sweep-check`: the straight planner's three-roll sweep at its
+/// resolution and 16× finer, on the bench goals; reports how often the
+/// finer sweep finds a plan shorter by more than 1e-6 relative.
+fn bench_sweep(n: usize, seed: u64) -> io::Result<bool> {
+    let mut shorter = vec![];
+    let mut found = (0usize, 0usize);
+    for (i, goal) in bench_goals(n, seed).into_iter().enumerate() {
+        let request = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        let coarse = straight_search(&request, 1).three;
+        let fine = straight_search(&request, 16).three;
+        found.0 += coarse.is_some() as usize;
+        found.1 += fine.is_some() as usize;
+        if let Some(f) = fine {
+            if coarse.is_none_or(|c| f < c * (1.0 - 1e-6)) {
+                shorter.push(json!({"goal": i, "sweep": coarse, "finer": f}));
+            }
+        }
+    }
+    let report = json!({
+        "n": n,
+        "three_roll_found": found.0,
+        "three_roll_found_finer": found.1,
+        "finer_is_shorter": shorter.len(),
+        "finer_is_shorter_fraction": shorter.len() as f64 / n as f64,
+        "cases": shorter,
+    });
+    println!("{report}");
+    Ok(true)
 }
 
 /// `--shape JSON`, read by the request reader's rules.

@@ -6,23 +6,30 @@
 //! * `ball`: the paper's alternating planner for the ball (eqs. 12–15),
 //!   globalised by a reduced canonical problem and its seed table
 //!   (`canonical`), rotated charts and transfer rolls;
-//! * `body`: the same alternating scheme for any body of revolution.
+//! * `body`: the same alternating scheme for any body of revolution;
+//! * `straight`: straight rolls only, three or four (Hammersley, Becker),
+//!   over the roll algebra of `rolls`;
+//! * `li_canny`: Li and Canny's three-step method for the ball.
 
 mod assemble;
 mod ball;
 mod body;
 mod canonical;
+mod li_canny;
 mod lm;
 mod local;
 mod options;
 mod plan;
+mod rolls;
+mod straight;
 
 pub use options::{
     PlanError, PlanOptions, PlanRequest, PlannerKind, Timing, DEFAULT_MAX_ITERATIONS,
-    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE,
-    MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
+    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
+    MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
 };
-pub use plan::{ChartKind, ChartName, Plan};
+pub use plan::{ChartKind, ChartName, Piece, Plan};
+pub use straight::{straight_search, StraightSearch};
 
 use crate::shape::Shape;
 use crate::surface::{shared_surface, Surface};
@@ -49,14 +56,22 @@ use std::sync::Arc;
 /// assert!(end.rotation_distance(&goal) < 1e-9);
 /// ```
 pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
-    if !matches!(
-        request.options.planner,
-        PlannerKind::Auto | PlannerKind::Alternating
-    ) {
-        return Err(PlanError::BadOption {
-            option: "planner",
-            message: format!("{:?} is not available yet", request.options.planner.name()),
-        });
+    match request.options.planner {
+        PlannerKind::Auto | PlannerKind::Alternating => {}
+        PlannerKind::Straight => {
+            options::validate(request)?;
+            return straight::plan(request);
+        }
+        PlannerKind::LiCanny => {
+            options::validate(request)?;
+            return li_canny::plan(request);
+        }
+        other => {
+            return Err(PlanError::BadOption {
+                option: "planner",
+                message: format!("{:?} is not available yet", other.name()),
+            })
+        }
     }
     match &request.shape {
         None | Some(Shape::Sphere { .. }) => {

@@ -61,11 +61,12 @@ pub use config::{
 };
 pub use flows::{Field, State};
 pub use format::{
-    check_record, error_line, plan_record, ChartDoc, ConfigDoc, EndErrorDoc, FormatError, Json,
-    LimitsDoc, LimitsRequest, ManeuverDoc, ManeuverInput, PoseDoc, Record, Records, RequestDoc,
-    SampleDoc, SegmentDoc, SegmentKind, SegmentMotion, ShapeInfo, MANEUVER_FORMAT, MAX_ENTRIES,
-    MAX_ID_BYTES, MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER,
-    MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
+    check_record, error_line, plan_record, CellDoc, ChartDoc, ConfigDoc, EndErrorDoc, FormatError,
+    Fractions, Json, LimitsDoc, LimitsRequest, ManeuverDoc, ManeuverInput, PoseDoc, Record,
+    Records, RequestDoc, SampleDoc, SegmentDoc, SegmentKind, SegmentMotion, ShapeInfo, StudyDoc,
+    MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES, MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES,
+    MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES,
+    REQUEST_FIELDS, STUDY_FORMAT,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
@@ -76,10 +77,11 @@ pub use lie::{
     TIP_OFFSET,
 };
 pub use planner::{
-    plan, plan_on_surface, straight_search, ChartKind, ChartName, Piece, Plan, PlanError,
-    PlanOptions, PlanRequest, PlannerKind, StraightSearch, Timing, DEFAULT_MAX_ITERATIONS,
+    plan, plan_on_surface, straight_search, study_segments, Axis, ChartKind, ChartName,
+    Continuation, GoalResult, Piece, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind,
+    SegmentStudy, StraightSearch, StudyGrid, Tally, Timing, DEFAULT_MAX_ITERATIONS,
     DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
-    MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
+    MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR, STUDY_TOLERANCE,
 };
 pub use rolling::{
     execution_time, plate_stops, trapezoid_time, Limits, Maneuver, Roller, RollingState, Segment,

@@ -5,7 +5,7 @@ use plateball::{
     analyse, bench_goals, body_bench_pairs, check_record, error_line, execution_time, plan,
     plan_record, plate_stops, shared_surface, straight_search, unit_quaternion, ConfigDoc,
     Configuration, Json, LieOptions, Limits, PlanRequest, PlannerKind, Record, Records, Shape,
-    DEFAULT_TOLERANCE,
+    StudyDoc, StudyGrid, DEFAULT_TOLERANCE,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
@@ -18,6 +18,9 @@ const USAGE: &str = "usage:
   plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME] [--sweep-check]
                                      plan a seeded goal set and print timing figures
                                      (--sweep-check: straight's three-roll sweep against one 16x finer)
+  plateball study segments [--threads T] [--out DIR]
+                                     the segment-count study (N = 5, 6, 7, 9) on the full grid:
+                                     DIR/segments.json and DIR/segments.svg (DIR: docs)
   plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
                                      controllability (Lie bracket growth vector) of a body:
                                      one line per --state ([w,x,y,z] or {\"orientation\":[w,x,y,z]},
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
         Some("check") => cmd_check(args.get(1).map(String::as_str)),
         Some("bench") => cmd_bench(&args[1..]),
         Some("lie") => cmd_lie(&args[1..]),
+        Some("study") => cmd_study(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(true)
@@ -363,6 +367,50 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     } else {
         sorted[((sorted.len() - 1) as f64 * q).round() as usize]
     }
+}
+
+/// `study segments`: runs the study on every core (or `--threads`),
+/// writes the document and the plot, and prints a summary line.
+fn cmd_study(args: &[String]) -> io::Result<bool> {
+    if args.first().map(String::as_str) != Some("segments") {
+        return Err(io::Error::other(format!(
+            "study: expected `segments`\n{USAGE}"
+        )));
+    }
+    let mut threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut out = std::path::PathBuf::from("docs");
+    let mut it = args[1..].iter();
+    while let Some(flag) = it.next() {
+        let value = it
+            .next()
+            .ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
+        match flag.as_str() {
+            "--threads" => {
+                threads = value.parse().map_err(|_| {
+                    io::Error::other(format!("--threads: not a whole number: {value}"))
+                })?
+            }
+            "--out" => out = value.into(),
+            _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
+        }
+    }
+    let started = Instant::now();
+    let study = plateball::study_segments(&StudyGrid::full(), threads);
+    let doc = StudyDoc::from_study(&study);
+    std::fs::create_dir_all(&out)?;
+    let text = serde_json::to_string(&doc).map_err(io::Error::other)?;
+    std::fs::write(out.join("segments.json"), text + "\n")?;
+    std::fs::write(out.join("segments.svg"), doc.svg())?;
+    let summary = json!({
+        "seconds": started.elapsed().as_secs_f64(),
+        "threads": threads,
+        "goals": doc.goals.len(),
+        "by_count": doc.by_count,
+        "unsolved_at_5": doc.unsolved_at_5.len(),
+        "continuations": doc.continuations.len(),
+    });
+    println!("{summary}");
+    Ok(true)
 }
 
 /// The orientation of a `lie --state`: `[w,x,y,z]` or `{"orientation":[w,x,y,z]}`.

@@ -8,13 +8,15 @@
 //! * `request`, `maneuver`: the documents;
 //! * `records`: splitting a byte stream into records and answering each
 //!   with one output line (the CLI's `plan` and `check`, and the wasm
-//!   batch API, share it).
+//!   batch API, share it);
+//! * `study`: the segment-count study as JSON and as an SVG plot.
 
 mod json;
 mod maneuver;
 mod read;
 mod records;
 mod request;
+mod study;
 mod views;
 
 pub use json::{Json, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_VALUES};
@@ -29,6 +31,7 @@ pub(crate) use request::{quaternion_from_tree, shape_from_tree};
 pub use request::{
     ConfigDoc, LimitsRequest, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING, REQUEST_FIELDS,
 };
+pub use study::{CellDoc, Fractions, StudyDoc, STUDY_FORMAT};
 pub use views::{PoseDoc, SampleDoc, ShapeInfo, MERIDIAN_SAMPLES};
 
 use crate::config::InputError;

@@ -52,7 +52,7 @@ pub(crate) struct Solution {
 /// Amplitudes in a fixed-size buffer: one code path serves 5, 7 and 9
 /// unknowns (separate instantiations would cost wasm size, not speed).
 type Buffer = [f64; MAX_UNKNOWNS];
-type Jacobian = [[f64; MAX_UNKNOWNS]; 5];
+pub(crate) type Jacobian = [[f64; MAX_UNKNOWNS]; 5];
 
 /// Every residual within `tolerance` (positions within `tolerance · length`);
 /// false for NaN (where `amax`, built on `f64::max`, would ignore it).
@@ -114,6 +114,15 @@ impl Problem {
                 .fold(self.target[i].abs().max(unit(i)), |m, q| m.max(q[i].abs()));
             f[i].abs() <= ROUNDING_ULPS * f64::EPSILON * size
         })
+    }
+
+    /// The unscaled Jacobian `∂q_N/∂φ` (5 × n, n = `phi.len()` ≤
+    /// [`MAX_UNKNOWNS`]), exact (docs/MATH.md §5).
+    pub fn jacobian(&self, phi: &[f64]) -> Jacobian {
+        let n = phi.len().min(MAX_UNKNOWNS);
+        let mut buffer = [0.0; MAX_UNKNOWNS];
+        buffer[..n].copy_from_slice(&phi[..n]);
+        self.evaluate(&buffer, n).1
     }
 
     /// Unscaled residual `q_N − target`, angles wrapped.

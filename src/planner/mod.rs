@@ -9,7 +9,9 @@
 //! * `body`: the same alternating scheme for any body of revolution;
 //! * `straight`: straight rolls only, three or four (Hammersley, Becker),
 //!   over the roll algebra of `rolls`;
-//! * `li_canny`: Li and Canny's three-step method for the ball.
+//! * `li_canny`: Li and Canny's three-step method for the ball;
+//! * `study`: the paper's open question (how many segments suffice),
+//!   measured on a grid of goals.
 
 mod assemble;
 mod ball;
@@ -22,6 +24,7 @@ mod options;
 mod plan;
 mod rolls;
 mod straight;
+mod study;
 
 pub use options::{
     PlanError, PlanOptions, PlanRequest, PlannerKind, Timing, DEFAULT_MAX_ITERATIONS,
@@ -30,6 +33,9 @@ pub use options::{
 };
 pub use plan::{ChartKind, ChartName, Piece, Plan};
 pub use straight::{straight_search, StraightSearch};
+pub use study::{
+    study_segments, Axis, Continuation, GoalResult, SegmentStudy, StudyGrid, Tally, STUDY_TOLERANCE,
+};
 
 use crate::shape::Shape;
 use crate::surface::{shared_surface, Surface};

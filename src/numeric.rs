@@ -45,6 +45,12 @@ pub fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 
+/// Arccosine, in `[0, π]` (NaN outside `[−1, 1]`).
+#[inline]
+pub fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
 /// `xʸ`.
 #[inline]
 pub fn powf(x: f64, y: f64) -> f64 {

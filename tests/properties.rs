@@ -92,7 +92,7 @@ proptest! {
         let mut request = PlanRequest::new(start, goal, r);
         request.options.planner = PlannerKind::Shortest;
         let p = common::plan_and_verify(&request);
-        prop_assert!(p.smooth);
+        prop_assert_eq!(plateball::plate_stops(&p.maneuver), 0);
         let o = p.optimality.expect("evidence");
         prop_assert!(p.maneuver.path_length() <= o.reference_length * (1.0 + 1e-12));
     }

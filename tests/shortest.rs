@@ -50,7 +50,7 @@ fn verify(request: PlanRequest, kkt_bound: Option<f64>) -> Plan {
     let request = shortest(request);
     let p = plan_and_verify(&request);
     assert_eq!(p.planner, PlannerKind::Shortest);
-    assert!(p.smooth);
+    assert_eq!(plateball::plate_stops(&p.maneuver), 0);
     for pair in p.maneuver.segments.windows(2) {
         let corner = wrap(headings(&pair[1]).0 - headings(&pair[0]).1);
         assert!(corner.abs() <= 1e-6, "corner of {corner:e} rad");

@@ -2,9 +2,10 @@
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
 use plateball::{
-    analyse, bench_goals, body_bench_pairs, check_record, error_line, plan, plan_record,
-    plan_shortest, shared_surface, unit_quaternion, ConfigDoc, Configuration, Json, LieOptions,
-    PlanRequest, PlannerKind, Record, Records, Shape, DEFAULT_TOLERANCE, SHORTEST_PIECES,
+    analyse, bench_goals, body_bench_pairs, check_record, error_line, execution_time, plan,
+    plan_record, plan_shortest, plate_stops, shared_surface, straight_search, unit_quaternion,
+    ConfigDoc, Configuration, Json, LieOptions, Limits, PlanRequest, PlannerKind, Record, Records,
+    Shape, StudyDoc, StudyGrid, DEFAULT_TOLERANCE, SHORTEST_PIECES,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
@@ -14,8 +15,13 @@ use std::time::Instant;
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] [--shape JSON] [--planner P [--pieces N]]
+  plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME [--pieces P]] [--sweep-check]
                                      plan a seeded goal set and print timing figures
+                                     (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
+                                     --sweep-check: straight's three-roll sweep against one 16x finer)
+  plateball study segments [--threads T] [--out DIR]
+                                     the segment-count study (N = 5, 6, 7, 9) on the full grid:
+                                     DIR/segments.json and DIR/segments.svg (DIR: docs)
   plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
                                      controllability (Lie bracket growth vector) of a body:
                                      one line per --state ([w,x,y,z] or {\"orientation\":[w,x,y,z]},
@@ -28,6 +34,7 @@ fn main() -> ExitCode {
         Some("check") => cmd_check(args.get(1).map(String::as_str)),
         Some("bench") => cmd_bench(&args[1..]),
         Some("lie") => cmd_lie(&args[1..]),
+        Some("study") => cmd_study(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(true)
@@ -119,11 +126,16 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut shape = None;
     let mut emit = false;
     let mut planner = PlannerKind::Auto;
+    let mut sweep_check = false;
     let mut pieces = None;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         if flag == "--emit-requests" {
             emit = true;
+            continue;
+        }
+        if flag == "--sweep-check" {
+            sweep_check = true;
             continue;
         }
         let value = it
@@ -134,7 +146,18 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
             "--n" => n = value.parse().map_err(bad)?,
             "--seed" => seed = value.parse().map_err(bad)?,
             "--shape" => shape = Some(shape_arg(value)?),
-            "--planner" => planner = planner_arg(value)?,
+            "--planner" => {
+                planner = PlannerKind::ALL
+                    .into_iter()
+                    .find(|k| k.name() == value)
+                    .ok_or_else(|| {
+                        let names: Vec<&str> = PlannerKind::ALL.iter().map(|k| k.name()).collect();
+                        io::Error::other(format!(
+                            "--planner: must be one of {}, got {value}",
+                            names.join(", ")
+                        ))
+                    })?
+            }
             "--pieces" => pieces = Some(value.parse().map_err(bad)?),
             _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
         }
@@ -142,6 +165,10 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     if pieces.is_some() && planner != PlannerKind::Shortest {
         return Err(io::Error::other("--pieces: only with --planner shortest"));
     }
+    let run = |request: &PlanRequest| match pieces {
+        Some(p) => plan_shortest(request, p),
+        None => plan(request),
+    };
     if !(1..=MAX_BENCH_GOALS).contains(&n) {
         return Err(io::Error::other(format!(
             "--n: must be in [1, {MAX_BENCH_GOALS}], got {n}"
@@ -153,120 +180,147 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     if let Some(shape) = shape {
         return bench_body(n, seed, shape);
     }
-    if planner != PlannerKind::Auto {
-        return bench_planner(n, seed, planner, pieces);
+    if sweep_check {
+        return bench_sweep(n, seed);
     }
+    let request_for = |goal| {
+        let mut r = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        r.options.planner = planner;
+        r
+    };
     // The first plan of a process decodes the seed tables; it is timed
     // apart (`first_plan_us`), on a goal outside the set.
     let started = Instant::now();
-    let first = plan(&PlanRequest::new(
-        Configuration::identity(),
-        bench_goals(1, seed ^ 0x5EED)[0],
-        1.0,
-    ));
+    let first = run(&request_for(bench_goals(1, seed ^ 0x5EED)[0]));
     let first_plan_us = started.elapsed().as_secs_f64() * 1e6;
     drop(first);
+    let limits = Limits::default();
     let mut times = Vec::with_capacity(n);
-    let mut lengths = Vec::with_capacity(n);
+    let (mut lengths, mut stops, mut exec, mut counts) = (vec![], vec![], vec![], vec![]);
     let mut successes = 0usize;
+    let mut worst_error = 0.0f64;
+    // Against the alternating plan of the same goal (planned untimed; a
+    // shortest plan carries its length): the ratio of lengths.
+    let mut ratios = vec![];
+    let mut longer = 0usize;
+    let (mut worst_kkt, mut smallest_eigenvalue) = (0.0f64, f64::INFINITY);
     for goal in bench_goals(n, seed) {
-        let request = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        let request = request_for(goal);
         let started = Instant::now();
-        let result = plan(&request);
+        let result = run(&request);
         times.push(started.elapsed().as_secs_f64() * 1e6);
         if let Ok(p) = result {
             successes += 1;
-            lengths.push(p.maneuver.path_length());
+            worst_error = worst_error.max(p.position_error).max(p.rotation_error);
+            let length = p.maneuver.path_length();
+            lengths.push(length);
+            stops.push(plate_stops(&p.maneuver) as f64);
+            exec.push(execution_time(&p.maneuver, &limits));
+            counts.push(p.maneuver.segments.len() as f64);
+            if planner == PlannerKind::Auto {
+                continue;
+            }
+            let reference = match &p.optimality {
+                Some(o) => {
+                    worst_kkt = worst_kkt.max(o.kkt_residual);
+                    smallest_eigenvalue = smallest_eigenvalue.min(o.reduced_hessian_min_eigenvalue);
+                    o.reference_length
+                }
+                None => {
+                    let auto = PlanRequest::new(Configuration::identity(), goal, 1.0);
+                    plan(&auto).map_or(f64::NAN, |a| a.maneuver.path_length())
+                }
+            };
+            longer += usize::from(length > reference);
+            ratios.push(length / reference);
         }
     }
     times.sort_by(f64::total_cmp);
-    lengths.sort_by(f64::total_cmp);
-    let mut report = timing_report(n, successes, &times);
-    report["median_path_radii"] = json!(percentile(&lengths, 0.5));
-    report["first_plan_us"] = json!(first_plan_us);
-    println!("{report}");
-    Ok(successes == n)
-}
-
-/// `bench --planner P`: the bench goals planned by `P`, with each plan's
-/// length against the `auto` plan of the same goal (planned untimed), and
-/// for the shortest planner its optimality evidence.
-fn bench_planner(
-    n: usize,
-    seed: u64,
-    planner: PlannerKind,
-    pieces: Option<usize>,
-) -> io::Result<bool> {
-    let mut times = Vec::with_capacity(n);
-    let mut lengths = Vec::with_capacity(n);
-    let mut ratios = Vec::with_capacity(n);
-    let (mut successes, mut longer, mut smooth) = (0usize, 0usize, 0usize);
-    let (mut worst_kkt, mut smallest_eigenvalue) = (0.0f64, f64::INFINITY);
-    let mut worst_end = 0.0f64;
-    for goal in bench_goals(n, seed) {
-        let mut request = PlanRequest::new(Configuration::identity(), goal, 1.0);
-        request.options.planner = planner;
-        let started = Instant::now();
-        let result = match pieces {
-            Some(p) => plan_shortest(&request, p),
-            None => plan(&request),
-        };
-        times.push(started.elapsed().as_secs_f64() * 1e6);
-        let Ok(p) = result else { continue };
-        successes += 1;
-        let length = p.maneuver.path_length();
-        lengths.push(length);
-        worst_end = worst_end.max(p.position_error).max(p.rotation_error);
-        smooth += usize::from(p.smooth);
-        let reference = match &p.optimality {
-            Some(o) => {
-                worst_kkt = worst_kkt.max(o.kkt_residual);
-                smallest_eigenvalue = smallest_eigenvalue.min(o.reduced_hessian_min_eigenvalue);
-                o.reference_length
-            }
-            None => {
-                request.options.planner = PlannerKind::Auto;
-                plan(&request).map_or(f64::NAN, |a| a.maneuver.path_length())
-            }
-        };
-        if length > reference {
-            longer += 1;
-        }
-        ratios.push(length / reference);
-    }
-    times.sort_by(f64::total_cmp);
-    lengths.sort_by(f64::total_cmp);
-    ratios.sort_by(f64::total_cmp);
     let mut report = timing_report(n, successes, &times);
     report["planner"] = json!(planner.name());
-    report["median_path_radii"] = json!(percentile(&lengths, 0.5));
-    report["worst_end_error"] = json!(worst_end);
-    report["median_ratio_to_alternating"] = json!(percentile(&ratios, 0.5));
-    report["p90_ratio_to_alternating"] = json!(percentile(&ratios, 0.9));
-    report["max_ratio_to_alternating"] = json!(percentile(&ratios, 1.0));
-    report["longer_than_alternating"] = json!(longer);
-    report["smooth"] = json!(smooth);
+    report["max_end_error"] = json!(worst_error);
+    for (name, values) in [
+        ("path_radii", &mut lengths),
+        ("plate_stops", &mut stops),
+        ("execution_time_s", &mut exec),
+        ("segments", &mut counts),
+    ] {
+        values.sort_by(f64::total_cmp);
+        report[format!("median_{name}")] = json!(percentile(values, 0.5));
+        report[format!("p95_{name}")] = json!(percentile(values, 0.95));
+    }
+    if planner != PlannerKind::Auto {
+        ratios.sort_by(f64::total_cmp);
+        report["median_ratio_to_alternating"] = json!(percentile(&ratios, 0.5));
+        report["p90_ratio_to_alternating"] = json!(percentile(&ratios, 0.9));
+        report["max_ratio_to_alternating"] = json!(percentile(&ratios, 1.0));
+        report["longer_than_alternating"] = json!(longer);
+    }
     if planner == PlannerKind::Shortest {
         report["pieces"] = json!(pieces.unwrap_or(SHORTEST_PIECES));
         report["worst_kkt_residual"] = json!(worst_kkt);
         report["smallest_reduced_hessian_eigenvalue"] = json!(smallest_eigenvalue);
     }
+    if planner == PlannerKind::Straight {
+        report["rolls"] = roll_counts(n, seed);
+    }
+    report["first_plan_us"] = json!(first_plan_us);
     println!("{report}");
     Ok(successes == n)
 }
 
-/// `--planner NAME`, one of the request's planner names.
-fn planner_arg(text: &str) -> io::Result<PlannerKind> {
-    PlannerKind::ALL
-        .into_iter()
-        .find(|k| k.name() == text)
-        .ok_or_else(|| {
-            let names: Vec<&str> = PlannerKind::ALL.iter().map(|k| k.name()).collect();
-            io::Error::other(format!(
-                "--planner: one of {}, got {text:?}",
-                names.join(", ")
-            ))
-        })
+/// `bench --planner straight`: how many goals get three rolls and how many
+/// four, and the three-roll alternative's length where four won.
+fn roll_counts(n: usize, seed: u64) -> Value {
+    let (mut three, mut four, mut none) = (0usize, 0usize, 0usize);
+    let mut alternatives = vec![];
+    for goal in bench_goals(n, seed) {
+        let s = straight_search(&PlanRequest::new(Configuration::identity(), goal, 1.0), 1);
+        match (s.three, s.four) {
+            (Some(t), Some(f)) if t <= f => three += 1,
+            (Some(t), Some(f)) => {
+                four += 1;
+                alternatives.push(json!({"three": t, "four": f}));
+            }
+            (Some(_), None) => three += 1,
+            (None, _) => {
+                four += 1;
+                none += 1;
+            }
+        }
+    }
+    json!({"three": three, "four": four, "no_three_roll_found": none,
+           "three_roll_alternative_where_four_won": alternatives})
+}
+
+/// `bench --sweep-check`: the straight planner's three-roll sweep at its
+/// resolution and 16× finer, on the bench goals; reports how often the
+/// finer sweep finds a plan shorter by more than 1e-6 relative.
+fn bench_sweep(n: usize, seed: u64) -> io::Result<bool> {
+    let mut shorter = vec![];
+    let mut found = (0usize, 0usize);
+    for (i, goal) in bench_goals(n, seed).into_iter().enumerate() {
+        let request = PlanRequest::new(Configuration::identity(), goal, 1.0);
+        let coarse = straight_search(&request, 1).three;
+        let fine = straight_search(&request, 16).three;
+        found.0 += coarse.is_some() as usize;
+        found.1 += fine.is_some() as usize;
+        if let Some(f) = fine {
+            if coarse.is_none_or(|c| f < c * (1.0 - 1e-6)) {
+                shorter.push(json!({"goal": i, "sweep": coarse, "finer": f}));
+            }
+        }
+    }
+    let report = json!({
+        "n": n,
+        "three_roll_found": found.0,
+        "three_roll_found_finer": found.1,
+        "finer_is_shorter": shorter.len(),
+        "finer_is_shorter_fraction": shorter.len() as f64 / n as f64,
+        "cases": shorter,
+    });
+    println!("{report}");
+    Ok(true)
 }
 
 /// `--shape JSON`, read by the request reader's rules.
@@ -357,6 +411,50 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     } else {
         sorted[((sorted.len() - 1) as f64 * q).round() as usize]
     }
+}
+
+/// `study segments`: runs the study on every core (or `--threads`),
+/// writes the document and the plot, and prints a summary line.
+fn cmd_study(args: &[String]) -> io::Result<bool> {
+    if args.first().map(String::as_str) != Some("segments") {
+        return Err(io::Error::other(format!(
+            "study: expected `segments`\n{USAGE}"
+        )));
+    }
+    let mut threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut out = std::path::PathBuf::from("docs");
+    let mut it = args[1..].iter();
+    while let Some(flag) = it.next() {
+        let value = it
+            .next()
+            .ok_or_else(|| io::Error::other(format!("{flag} needs a value")))?;
+        match flag.as_str() {
+            "--threads" => {
+                threads = value.parse().map_err(|_| {
+                    io::Error::other(format!("--threads: not a whole number: {value}"))
+                })?
+            }
+            "--out" => out = value.into(),
+            _ => return Err(io::Error::other(format!("unknown option {flag}\n{USAGE}"))),
+        }
+    }
+    let started = Instant::now();
+    let study = plateball::study_segments(&StudyGrid::full(), threads);
+    let doc = StudyDoc::from_study(&study);
+    std::fs::create_dir_all(&out)?;
+    let text = serde_json::to_string(&doc).map_err(io::Error::other)?;
+    std::fs::write(out.join("segments.json"), text + "\n")?;
+    std::fs::write(out.join("segments.svg"), doc.svg())?;
+    let summary = json!({
+        "seconds": started.elapsed().as_secs_f64(),
+        "threads": threads,
+        "goals": doc.goals.len(),
+        "by_count": doc.by_count,
+        "unsolved_at_5": doc.unsolved_at_5.len(),
+        "continuations": doc.continuations.len(),
+    });
+    println!("{summary}");
+    Ok(true)
 }
 
 /// The orientation of a `lie --state`: `[w,x,y,z]` or `{"orientation":[w,x,y,z]}`.

@@ -7,9 +7,10 @@ use super::read::{field_error, number, numbers, string, Object};
 use super::request::{shape_from_tree, ConfigDoc};
 use super::FormatError;
 use crate::config::validate_radius;
+use crate::flows::Field;
 use crate::numeric::Short;
-use crate::planner::{ChartName, Optimality, Plan, PlannerKind, SegmentKind};
-use crate::rolling::{Maneuver, Roller, Segment};
+use crate::planner::{ChartName, Optimality, Plan, PlannerKind};
+use crate::rolling::{execution_time, plate_stops, Limits, Maneuver, Roller, Segment};
 use crate::shape::Shape;
 use crate::surface::shared_surface;
 use nalgebra::Vector2;
@@ -22,6 +23,19 @@ pub const MANEUVER_FORMAT: &str = "plateball-maneuver/1";
 pub const MAX_SEGMENT_LENGTH: f64 = 1e7;
 /// Largest turn of a segment's velocity, rad.
 pub const MAX_SEGMENT_TURN: f64 = 1e7;
+
+/// What a segment of a planned maneuver is (informative; readers need only
+/// the motion).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SegmentKind {
+    /// A `g₁` flow: a circular arc (straight when its latitude is 0).
+    Arc,
+    /// A `g₂` flow: a straight line along a meridian of the body.
+    Line,
+    /// A straight transfer roll before the alternating part.
+    Transfer,
+}
 
 /// A segment as JSON. `kind` and `amplitude` are informative extras.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -38,6 +52,27 @@ pub struct SegmentDoc {
     /// Flow amplitude `φᵢ / Tᵢ` (rad per time unit).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub amplitude: Option<f64>,
+    /// The step of a multi-step method (Li–Canny: 1, 2 or 3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step: Option<u8>,
+}
+
+/// The upper plate's limits a maneuver's execution time assumes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitsDoc {
+    /// Plate speed, world units per second.
+    pub speed: f64,
+    /// Plate acceleration along its path, world units per second².
+    pub acceleration: f64,
+}
+
+impl From<&Limits> for LimitsDoc {
+    fn from(l: &Limits) -> Self {
+        Self {
+            speed: l.speed,
+            acceleration: l.acceleration,
+        }
+    }
 }
 
 /// Accuracy of a maneuver's end, measured by executing it.
@@ -82,8 +117,8 @@ pub struct ManeuverDoc {
     /// Chart of the alternating solve.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub chart: Option<ChartDoc>,
-    /// `true` when no segment meets the next at a corner (the plate never
-    /// stops); absent otherwise.
+    /// `true` when no segment meets the next at a corner (no plate stop);
+    /// absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub smooth: Option<bool>,
     /// A shortest plan's evidence of optimality.
@@ -104,6 +139,20 @@ pub struct ManeuverDoc {
     /// Total duration.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
+    /// Number of segments.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub segment_count: Option<u64>,
+    /// Corners where the heading jumps by more than 1e-6 rad: the plate
+    /// stops there (the start and the end not counted).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plate_stops: Option<u64>,
+    /// Seconds the upper plate needs under `limits` (a trapezoidal speed
+    /// profile along each corner-free run; reported, not applied).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub execution_time: Option<f64>,
+    /// The limits `execution_time` assumes (the request's, or the defaults).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsDoc>,
     /// End error measured by world-frame execution.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub end_error: Option<EndErrorDoc>,
@@ -117,26 +166,36 @@ impl ManeuverDoc {
     pub fn from_plan(plan: &Plan, id: Option<Json>) -> Self {
         let m = &plan.maneuver;
         let n = m.segments.len();
-        let first_alternating = n - plan.alternating_segments;
+        let first_alternating = n.saturating_sub(plan.alternating_segments);
         let segments = m
             .segments
             .iter()
             .enumerate()
             .map(|(i, s)| {
-                let kind = plan.kinds[i];
-                let amplitude = match kind {
-                    SegmentKind::Transfer => Some(s.length() / m.radius() / s.duration),
-                    _ if i >= first_alternating => {
-                        Some(plan.amplitudes[i - first_alternating] / s.duration)
-                    }
-                    _ => None,
+                let piece = plan.pieces.get(i);
+                let (kind, amplitude) = if let Some(p) = piece {
+                    let kind = match p.field {
+                        Field::G1 => SegmentKind::Arc,
+                        Field::G2 => SegmentKind::Line,
+                    };
+                    (kind, p.phi / s.duration)
+                } else if i < first_alternating {
+                    (SegmentKind::Transfer, s.length() / m.radius() / s.duration)
+                } else {
+                    let j = i - first_alternating;
+                    let kind = match Field::alternating(plan.first_field, j) {
+                        Field::G1 => SegmentKind::Arc,
+                        Field::G2 => SegmentKind::Line,
+                    };
+                    (kind, plan.amplitudes[j] / s.duration)
                 };
                 SegmentDoc {
                     duration: s.duration,
                     velocity: [s.velocity.x, s.velocity.y],
                     turn_rate: s.turn_rate,
                     kind: Some(kind),
-                    amplitude,
+                    amplitude: Some(amplitude),
+                    step: piece.and_then(|p| p.step),
                 }
             })
             .collect();
@@ -152,13 +211,17 @@ impl ManeuverDoc {
                 name: plan.chart.name,
                 pole: plan.chart.pole.into(),
             }),
-            smooth: plan.smooth.then_some(true),
+            smooth: (plate_stops(m) == 0).then_some(true),
             optimality: plan.optimality,
             iterations: Some(plan.iterations as u64),
             solve_time_us: None,
             path_length: Some(m.path_length()),
             plate_travel: Some(m.plate_travel()),
             duration: Some(m.duration()),
+            segment_count: Some(n as u64),
+            plate_stops: Some(plate_stops(m) as u64),
+            execution_time: Some(execution_time(m, &plan.limits)),
+            limits: Some((&plan.limits).into()),
             end_error: Some(EndErrorDoc {
                 position: plan.position_error,
                 rotation: plan.rotation_error,

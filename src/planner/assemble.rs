@@ -4,7 +4,7 @@
 //! test that every returned plan has passed.
 
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Plan, SegmentKind};
+use super::plan::{ChartKind, ChartName, Plan};
 use crate::config::Configuration;
 use crate::flows::{Dynamics, Field, State};
 use crate::rolling::{Maneuver, Roller, Segment};
@@ -73,7 +73,6 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         })
         .into_iter()
         .collect();
-    let mut kinds: Vec<SegmentKind> = segments.iter().map(|_| SegmentKind::Transfer).collect();
     let mut amplitudes = vec![];
     let mut first = None;
     let mut solved = 0..0;
@@ -85,10 +84,6 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         for &(field, phi) in piece {
             first.get_or_insert(field);
             amplitudes.push(phi);
-            kinds.push(match field {
-                Field::G1 => SegmentKind::Arc,
-                Field::G2 => SegmentKind::Line,
-            });
             let duration = match timing {
                 Timing::Equal => 1.0,
                 Timing::Length => (a.dynamics.length(field, &q, phi) / chart_unit).max(1e-12),
@@ -122,13 +117,13 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         transfer: a.transfer.is_some(),
         amplitudes,
         first_field: first.unwrap_or(Field::G1),
-        kinds,
-        smooth: false,
         optimality: None,
         iterations: a.iterations,
         attempts: a.attempts,
         position_error,
         rotation_error,
+        pieces: vec![],
+        limits: request.options.limits,
     })
 }
 
@@ -152,13 +147,13 @@ pub(super) fn empty_plan(request: &PlanRequest, roller: Roller) -> Plan {
         transfer: false,
         amplitudes: vec![],
         first_field: Field::G1,
-        kinds: vec![],
-        smooth: true,
         optimality: None,
         iterations: 0,
         attempts: 0,
         position_error: request.start.position_distance(&request.goal) / unit,
         rotation_error: request.start.rotation_distance(&request.goal),
+        pieces: vec![],
+        limits: request.options.limits,
     }
 }
 

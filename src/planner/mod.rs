@@ -6,25 +6,38 @@
 //! * `ball`: the paper's alternating planner for the ball (eqs. 12–15),
 //!   globalised by a reduced canonical problem and its seed table
 //!   (`canonical`), rotated charts and transfer rolls;
-//! * `body`: the same alternating scheme for any body of revolution.
+//! * `body`: the same alternating scheme for any body of revolution;
+//! * `straight`: straight rolls only, three or four (Hammersley, Becker),
+//!   over the roll algebra of `rolls`;
+//! * `li_canny`: Li and Canny's three-step method for the ball;
+//! * `study`: the paper's open question (how many segments suffice),
+//!   measured on a grid of goals.
 
 mod assemble;
 mod ball;
 mod body;
 mod canonical;
+mod li_canny;
 mod lm;
 mod local;
 mod options;
 mod plan;
+mod rolls;
 mod shortest;
+mod straight;
+mod study;
 
 pub use options::{
     PlanError, PlanOptions, PlanRequest, PlannerKind, Timing, DEFAULT_MAX_ITERATIONS,
-    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_POSITION_RADII, MAX_TOLERANCE,
-    MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
+    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
+    MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
 };
-pub use plan::{ChartKind, ChartName, Optimality, Plan, SegmentKind};
+pub use plan::{ChartKind, ChartName, Optimality, Piece, Plan};
 pub use shortest::SHORTEST_PIECES;
+pub use straight::{straight_search, StraightSearch};
+pub use study::{
+    study_segments, Axis, Continuation, GoalResult, SegmentStudy, StudyGrid, Tally, STUDY_TOLERANCE,
+};
 
 use crate::shape::Shape;
 use crate::surface::{shared_surface, Surface};
@@ -51,17 +64,17 @@ use std::sync::Arc;
 /// assert!(end.rotation_distance(&goal) < 1e-9);
 /// ```
 pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
-    if request.options.planner == PlannerKind::Shortest {
-        return plan_shortest(request, SHORTEST_PIECES);
-    }
-    if !matches!(
-        request.options.planner,
-        PlannerKind::Auto | PlannerKind::Alternating
-    ) {
-        return Err(PlanError::BadOption {
-            option: "planner",
-            message: format!("{:?} is not available yet", request.options.planner.name()),
-        });
+    match request.options.planner {
+        PlannerKind::Auto | PlannerKind::Alternating => {}
+        PlannerKind::Shortest => return plan_shortest(request, SHORTEST_PIECES),
+        PlannerKind::Straight => {
+            options::validate(request)?;
+            return straight::plan(request);
+        }
+        PlannerKind::LiCanny => {
+            options::validate(request)?;
+            return li_canny::plan(request);
+        }
     }
     match &request.shape {
         None | Some(Shape::Sphere { .. }) => {

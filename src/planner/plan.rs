@@ -3,22 +3,9 @@
 use super::options::PlannerKind;
 use crate::config::Configuration;
 use crate::flows::Field;
-use crate::rolling::Maneuver;
+use crate::rolling::{Limits, Maneuver};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-
-/// What a segment of a planned maneuver is (informative; readers need only
-/// the motion).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SegmentKind {
-    /// A `g₁` flow: a circular arc (straight when its latitude is 0).
-    Arc,
-    /// A `g₂` flow: a straight line along a meridian of the body.
-    Line,
-    /// A straight transfer roll before the alternating part.
-    Transfer,
-}
 
 /// Evidence that a shortest plan is a strict local minimum of its family.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -90,11 +77,6 @@ pub struct Plan {
     pub amplitudes: Vec<f64>,
     /// Field of the first alternating segment; the others alternate.
     pub first_field: Field,
-    /// What each segment of the maneuver is.
-    pub kinds: Vec<SegmentKind>,
-    /// No corner: the heading is continuous from segment to segment, so the
-    /// plate never has to stop.
-    pub smooth: bool,
     /// For a shortest plan, the evidence of its optimality.
     pub optimality: Option<Optimality>,
     /// Levenberg–Marquardt iterations spent, over every attempt.
@@ -105,4 +87,23 @@ pub struct Plan {
     pub position_error: f64,
     /// End rotation error measured by world-frame execution, in rad.
     pub rotation_error: f64,
+    /// What each segment is, for planners other than the alternating one
+    /// (empty: the layout above, a transfer and then alternating flows).
+    pub pieces: Vec<Piece>,
+    /// The request's plate limits, for the execution time reported with it.
+    pub limits: Limits,
+}
+
+/// One segment of a plan, described by the flow it executes: a straight
+/// roll is a `g₂` flow of the chart whose meridian it follows, an arc along
+/// which the contact follows a latitude circle is a `g₁` flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    /// `g₁` (an arc) or `g₂` (a straight line).
+    pub field: Field,
+    /// Flow amplitude `φ` (rad).
+    pub phi: f64,
+    /// The step of a multi-step method the segment belongs to (Li–Canny's
+    /// 1, 2, 3), if any.
+    pub step: Option<u8>,
 }

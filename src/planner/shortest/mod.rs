@@ -14,8 +14,9 @@ mod seeds;
 use super::assemble::{accept, exhausted};
 use super::ball;
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Optimality, Plan, SegmentKind};
+use super::plan::{ChartKind, ChartName, Optimality, Piece, Plan};
 use crate::config::Configuration;
+use crate::flows::Field;
 use crate::numeric::{sin_cos, wrap};
 use crate::rolling::{Maneuver, Segment};
 use arcs::{Target, FIRST, LENGTH};
@@ -57,7 +58,7 @@ pub(super) fn plan(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanErr
     );
     if target.offset.amax() <= FEASIBLE && crate::so3::log(&target.turn).amax() <= FEASIBLE {
         // Already there (to far below any tolerance): no path at all.
-        return assemble(request, vec![], None, 0).ok_or_else(|| exhausted(request));
+        return assemble(request, vec![], vec![], None, 0).ok_or_else(|| exhausted(request));
     }
     // A straight roll that reaches the goal is the shortest path there is
     // (no path is shorter than the distance).
@@ -255,6 +256,26 @@ fn finish(
             _ => merged.push((heading, h, k)),
         }
     }
+    let pieces: Vec<Piece> = merged
+        .iter()
+        .map(|&(_, h, k)| {
+            // An arc is a g₁ flow about the axis (0, 1, −κ) of the heading's
+            // frame, through h·√(1 + κ²) rad; a straight roll a g₂ flow.
+            if k == 0.0 {
+                Piece {
+                    field: Field::G2,
+                    phi: h,
+                    step: None,
+                }
+            } else {
+                Piece {
+                    field: Field::G1,
+                    phi: h * (1.0 + k * k).sqrt(),
+                    step: None,
+                }
+            }
+        })
+        .collect();
     let segments: Vec<Segment> = merged
         .into_iter()
         .map(|(heading, h, k)| {
@@ -279,13 +300,20 @@ fn finish(
         reduced_hessian_min_eigenvalue: min_eigenvalue,
         reference_length,
     };
-    assemble(request, segments, Some(optimality), optimum.iterations)
+    assemble(
+        request,
+        segments,
+        pieces,
+        Some(optimality),
+        optimum.iterations,
+    )
 }
 
 /// The plan of `segments`, if executing them reaches the goal.
 fn assemble(
     request: &PlanRequest,
     segments: Vec<Segment>,
+    pieces: Vec<Piece>,
     optimality: Option<Optimality>,
     iterations: usize,
 ) -> Option<Plan> {
@@ -306,9 +334,9 @@ fn assemble(
         solved: 0..n,
         transfer: false,
         amplitudes: vec![],
-        first_field: crate::flows::Field::G1,
-        kinds: vec![SegmentKind::Arc; n],
-        smooth: true,
+        first_field: Field::G1,
+        pieces,
+        limits: request.options.limits,
         optimality,
         iterations,
         attempts: 1,

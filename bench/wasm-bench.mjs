@@ -1,6 +1,6 @@
 // Benchmark of the Node (wasm) build against the native binary.
 //
-//   node bench/wasm-bench.mjs [--n N] [--seed S]
+//   node bench/wasm-bench.mjs [--n N] [--seed S] [--planner NAME]
 //
 // Plans N seeded goals (start: identity at the origin, radius 1; goal:
 // orientation uniform on SO(3) by Shoemake's method, position uniform in
@@ -20,7 +20,11 @@ import { plan } from '../pkg/node/plateball.js';
 
 const repo = join(dirname(fileURLToPath(import.meta.url)), '..');
 const { values: args } = parseArgs({
-  options: { n: { type: 'string', default: '1000' }, seed: { type: 'string', default: '1' } },
+  options: {
+    n: { type: 'string', default: '1000' },
+    seed: { type: 'string', default: '1' },
+    planner: { type: 'string', default: 'auto' },
+  },
 });
 const n = Number(args.n);
 const seed = BigInt(args.seed);
@@ -38,6 +42,7 @@ const requests = Array.from({ length: n }, () => {
     start: { position: [0, 0], orientation: [1, 0, 0, 0] },
     goal: { position, orientation },
     radius: 1,
+    ...(args.planner === 'auto' ? {} : { planner: args.planner }),
   };
 });
 
@@ -63,6 +68,7 @@ const wasm = {
   p95_us: round(percentile(times, 0.95)),
   p99_us: round(percentile(times, 0.99)),
   success_rate: (n - failures) / n,
+  planner: args.planner,
 };
 console.log(JSON.stringify({ build: 'wasm', ...wasm }));
 
@@ -76,7 +82,10 @@ if (!existsSync(exe)) {
 // `plateball bench` exits 1 when a goal failed but still prints its report.
 let report;
 try {
-  report = execFileSync(exe, ['bench', '--n', String(n), '--seed', String(seed)], { encoding: 'utf8' });
+  const planner = args.planner === 'auto' ? [] : ['--planner', args.planner];
+  report = execFileSync(exe, ['bench', '--n', String(n), '--seed', String(seed), ...planner], {
+    encoding: 'utf8',
+  });
 } catch (e) {
   if (!e.stdout) throw e;
   report = e.stdout;

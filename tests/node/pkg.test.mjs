@@ -48,6 +48,33 @@ for (const { name, goal, radius } of GOALS) {
   });
 }
 
+for (const { name, goal, radius } of GOALS) {
+  test(`the shortest planner reaches the goal without a corner: ${name}`, () => {
+    const request = { start: IDENTITY, goal, planner: 'shortest', ...(radius ? { radius } : {}) };
+    const m = plan(request);
+    assert.equal(m.planner, 'shortest');
+    assert.equal(m.smooth, true);
+    assert.equal(m.plate_stops, 0);
+    const o = m.optimality;
+    assert.equal(o.family, 'g1-arcs');
+    assert.equal(o.pieces, 16);
+    assert.ok(o.kkt_residual <= 1e-6, `kkt ${o.kkt_residual}`);
+    assert.ok(m.path_length <= o.reference_length * (1 + 1e-12), 'no longer than auto');
+    const auto = plan({ start: IDENTITY, goal, ...(radius ? { radius } : {}) });
+    assert.ok(Math.abs(o.reference_length - auto.path_length) <= 1e-12 * auto.path_length);
+    const end = sample(m, m.duration);
+    assertClose(end.position, goal.position, TOL, 'end position');
+    assertSameRotation(end.orientation, goal.orientation, TOL, 'end orientation');
+  });
+}
+
+test('the shortest planner refuses segments, naming it', () => {
+  assert.throws(
+    () => plan({ start: IDENTITY, goal: GOALS[2].goal, planner: 'shortest', segments: 7 }),
+    /segments/,
+  );
+});
+
 test('sample clamps t to [0, duration]', () => {
   const m = plan({ start: IDENTITY, goal: GOALS[2].goal });
   assert.equal(sample(m, -5).t, 0);

@@ -1,5 +1,5 @@
 //! The shortest planner: the shortest maneuver within a family of G1 arcs
-//! (equal lengths, continuous heading: docs/MATH.md §9), found by a direct
+//! (equal lengths, continuous heading: docs/MATH.md §10), found by a direct
 //! method over the family (`arcs`: exact flows and Jacobian; `optimize`:
 //! feasibility and Newton on the constraint manifold), seeded by the
 //! alternating plan and a few deterministic alternatives (`seeds`), refined

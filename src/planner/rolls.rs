@@ -283,6 +283,12 @@ fn damped(jac: &[[f64; MAX_UNKNOWNS]; 5], m: usize) -> Matrix5<f64> {
     a
 }
 
+/// `|z|` by the crate's own `hypot` (num-complex's `norm` calls the
+/// platform's, which differs between native and wasm builds in the last bit).
+fn modulus(z: nalgebra::Complex<f64>) -> f64 {
+    crate::numeric::hypot(z.re, z.im)
+}
+
 /// The rotation of three rolls of lengths `l` is `goal` for the headings
 /// returned, one set per branch (`root` 0 or 1, `goal` taken with either
 /// sign): the closed form of docs/MATH.md §9. `None` where the lengths
@@ -312,7 +318,7 @@ pub(super) fn three_roll_headings(
     let y = (1.0 - x * x).max(0.0).sqrt();
     let e1 = C::new(p / m, q / m) * C::new(x, if root == 0 { y } else { -y });
     let den = C::new(c, 0.0) + e1 * d;
-    if den.norm() < 1e-14 {
+    if modulus(den) < 1e-14 {
         return None;
     }
     let e2 = (gg + e1 * b) / den;
@@ -321,12 +327,12 @@ pub(super) fn three_roll_headings(
     let w = beta.conj() * c3 + e2 * alpha.conj() * s3;
     // z₂ = x + i y = e^{iθ₂} w; where z₂ = 0 any θ₂ will do (the descent fixes it).
     let z = g2 * w.conj();
-    let h2 = if z.norm() > 1e-300 {
-        z / z.norm()
+    let h2 = if modulus(z) > 1e-300 {
+        z / modulus(z)
     } else {
         C::new(1.0, 0.0)
     };
-    let (h1, h3) = (h2 * e1.conj(), h2 * e2 / e2.norm());
+    let (h1, h3) = (h2 * e1.conj(), h2 * e2 / modulus(e2));
     let end = h1 * l[0] + h2 * l[1] + h3 * l[2];
     Some((
         [
@@ -366,12 +372,12 @@ pub(super) fn two_roll(goal: &Quat, psi: f64) -> Option<[(f64, f64); 2]> {
     }
     // z₁ = c_a c_b − s_a s_b E, z₂ = e^{iθ_a}(c_b s_a + s_b c_a E).
     let e = (C::new(ca * cb, 0.0) - g1) / (sa * sb);
-    let e = e / e.norm();
+    let e = e / modulus(e);
     let w = C::new(cb * sa, 0.0) + e * (sb * ca);
     // z₂ = 0 (a spin about the vertical): every heading θ_a will do.
     let z = g2 * w.conj();
-    let ha = if z.norm() > 1e-300 {
-        z / z.norm()
+    let ha = if modulus(z) > 1e-300 {
+        z / modulus(z)
     } else {
         C::new(1.0, 0.0)
     };

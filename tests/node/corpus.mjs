@@ -44,6 +44,15 @@ export function corpus() {
   ]) {
     good.push(enc({ ...base, ...extra }));
   }
+  // Every planner on random goals: the same bits native and in wasm.
+  for (const planner of ['shortest', 'straight', 'li-canny']) {
+    for (let i = 0; i < 12; i++) {
+      const goal = { position: [10 * rand() - 5, 10 * rand() - 5], orientation: quaternion(rand) };
+      good.push(enc({ ...base, goal, planner, id: `${planner}-${i}` }));
+    }
+  }
+  good.push(enc({ ...base, goal: { position: [120, -40], orientation: Q }, planner: 'shortest' }));
+  good.push(enc({ ...base, goal: { position: [3e-7, 1e-7], orientation: I }, planner: 'shortest' }));
   good.push(enc(raw(base, `"id":${nest(15)}`)));
   for (const r of [1e-6, 1e6, 1e-12, 1e12]) {
     good.push(enc({ start: { position: [0, 0], orientation: I }, goal: { position: [2 * r, -r], orientation: Q }, radius: r }));

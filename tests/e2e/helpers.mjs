@@ -16,8 +16,42 @@ import { startServer } from '../../scripts/serve.mjs';
 const here = path.dirname(fileURLToPath(import.meta.url));
 export const WWW = path.resolve(here, '../../www');
 export const OUT = path.join(here, 'out');
+export const PAGES = path.join(here, 'pages');
 
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+
+/** Chromium's command line for the tests and benches (headless, software rendering). */
+export const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+  '--disable-quic',
+];
+
+/**
+ * Debian's Chromium with a fresh profile (runs stay independent of each
+ * other). Resolves to {context, close()}; `args` are added to CHROMIUM_ARGS.
+ */
+export async function launchChromium({ args = [], viewport = { width: 1280, height: 900 } } = {}) {
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'plateball-e2e-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport,
+    args: [...CHROMIUM_ARGS, ...args],
+  });
+  return {
+    context,
+    async close() {
+      await context.close();
+      fs.rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
 
 /**
  * Start the server and the browser. Returns {baseUrl, context, close()}.
@@ -30,29 +64,14 @@ export async function startBrowser() {
   fs.mkdirSync(OUT, { recursive: true });
   const server = await startServer({ root: WWW, port: 0, quiet: true });
   const baseUrl = `http://127.0.0.1:${server.address().port}/`;
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'plateball-e2e-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    viewport: { width: 1280, height: 900 },
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--no-first-run',
-      '--disable-quic',
-    ],
-  });
+  const browser = await launchChromium();
   return {
     baseUrl,
-    context,
+    context: browser.context,
     async close() {
-      await context.close();
+      await browser.close();
+      server.closeAllConnections?.();
       await new Promise((resolve) => server.close(resolve));
-      fs.rmSync(profile, { recursive: true, force: true });
     },
   };
 }
@@ -133,7 +152,15 @@ export async function goalOnScreen(page, selector) {
     const el = document.querySelector(sel);
     const canvas = el.shadowRoot.querySelector('canvas.view');
     const box = canvas.getBoundingClientRect();
-    const view = makeView(el.camera, canvas.clientWidth, canvas.clientHeight);
+    // The element's camera is in degrees and body sizes (an older element's,
+    // which has no getState, in radians and world units); views.js works in radians.
+    const c = el.camera;
+    const unit = el.maneuver.radius;
+    const camera =
+      typeof el.getState === 'function'
+        ? { yaw: (c.yaw * Math.PI) / 180, pitch: (c.pitch * Math.PI) / 180, distance: c.distance * unit, target: c.target }
+        : c;
+    const view = makeView(camera, canvas.clientWidth, canvas.clientHeight);
     const [x, y] = view.project([el.goal.position[0], el.goal.position[1], el.maneuver.radius]);
     return { x: box.left + x, y: box.top + y };
   }, selector);

@@ -5,7 +5,14 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { assertClose, axisAngle, loadPkg } from './helpers.mjs';
 import {
+  adoptManeuver,
   advance,
+  glideCamera,
+  msToEnd,
+  pausePlayback,
+  seekPlayback,
+  setPlaybackSpeed,
+  startPlayback,
   analyseShown,
   attributeChanges,
   BODY_TRACE_SAMPLES,
@@ -21,7 +28,7 @@ import {
   sampleShown,
   shapeParamChange,
 } from '../../www/js/model.js';
-import { createState, TRACE_SAMPLES } from '../../www/js/state.js';
+import { createState, PLAYBACK_RATE, TRACE_SAMPLES } from '../../www/js/state.js';
 
 const pkg = await loadPkg();
 
@@ -273,19 +280,59 @@ test('controllability: no lie() in the planner is said, not thrown', () => {
 
 // ---- each frame, and the controls' changes -------------------------------
 
-test('playback advances to the end once; the camera glides to its aim', () => {
+test('playback runs on the wall clock, reaches the end once; the camera glides to its aim', () => {
   const state = plannedState();
-  state.playing = true;
-  const d = state.maneuver.duration;
+  const d = state.duration;
+  assert.ok(startPlayback(state, 1000));
+  assert.equal(advance(state, 1500), false);
+  assert.equal(state.t, 0.5 * PLAYBACK_RATE, 'half a second of playback');
+  // Frames skipped (off screen) or stopped (hidden tab): the clock goes on.
+  setPlaybackSpeed(state, 2, 2000);
+  assert.equal(state.t, 1 * PLAYBACK_RATE);
+  assert.ok(Math.abs(msToEnd(state, 2000) - (1000 * (d - state.t)) / (2 * PLAYBACK_RATE)) < 1e-9);
   let ends = 0;
-  for (let i = 0; i < 1000 && state.playing; i++) ends += advance(state, 0.05) ? 1 : 0;
+  for (let now = 2000; now < 2000 + 1000 * d && state.playing; now += 50) ends += advance(state, now) ? 1 : 0;
   assert.equal(ends, 1);
   assert.equal(state.t, d);
-  assert.equal(advance(state, 0.05), false, 'stopped at the end');
+  assert.equal(state.playing, false);
+  assert.equal(advance(state, 1e9), false, 'stopped at the end');
+  // Playing again from the end starts over; a seek while playing goes on from there.
+  startPlayback(state, 0);
+  assert.equal(state.t, 0);
+  seekPlayback(state, 1, 100);
+  advance(state, 600);
+  assert.equal(state.t, 1 + 0.5 * 2 * PLAYBACK_RATE);
+  pausePlayback(state, 1100);
+  assert.equal(state.t, 1 + 1 * 2 * PLAYBACK_RATE);
+  assert.equal(state.playing, false);
   state.aim = { target: [3, 2, 1], distance: 20 };
-  for (let i = 0; i < 200 && state.aim; i++) advance(state, 1 / 60);
+  for (let i = 0; i < 200 && state.aim; i++) glideCamera(state, 1 / 60);
   assert.equal(state.aim, null, 'arrived');
-  assertClose(state.camera.target, [3, 2, 1], 1e-3, 'camera target');
+  assertClose(state.camera.target, [3, 2, 1], 1e-12, 'camera target');
+});
+
+test('a maneuver from the CLI is adopted with its start, body and goal; a bad one is refused naming the field', () => {
+  const state = plannedState();
+  const m = pkg.plan({ start: { position: [1, 1], orientation: [1, 0, 0, 0] }, goal: GOAL, shape: PROLATE });
+  const doc = JSON.parse(JSON.stringify(m)); // as a line of `plateball plan` reads
+  const outcome = adoptManeuver(state, pkg, doc);
+  assert.ok(outcome.maneuver && !outcome.error);
+  assert.deepEqual(state.start.position, [1, 1]);
+  assert.deepEqual(state.goal, doc.goal, "the document's goal");
+  assert.deepEqual(state.shape, PROLATE);
+  assert.equal(state.solveMs, null, 'not planned here');
+  assert.ok(Math.abs(state.duration - m.duration) < 1e-12);
+  const before = state.maneuver;
+  for (const [bad, message] of [
+    [{ ...doc, segments: 'abc' }, /^maneuver\.segments: expected an array/],
+    [{ ...doc, format: 'x' }, /^maneuver\.format: expected "plateball-maneuver\/1"/],
+    [{ ...doc, goal: { position: [9, 9], orientation: [1, 0, 0, 0] } }, /^maneuver\.goal: the segments end/],
+    [[1, 2], /^maneuver: expected a plateball-maneuver\/1 object, got an array/],
+  ]) {
+    const refused = adoptManeuver(state, pkg, bad);
+    assert.match(refused.error?.message ?? '', message);
+    assert.equal(state.maneuver, before, 'the last good maneuver is kept');
+  }
 });
 
 test('control changes: goal moves keep the orientation, turns keep the position', () => {

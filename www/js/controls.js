@@ -12,6 +12,7 @@ import { PRESETS } from './presets.js';
 import { fromAxisAngle, toAxisAngle } from './quat.js';
 import { presetIdOf, SHAPE_PARAMS, SHAPE_PRESETS } from './shapes.js';
 import { PLANNERS, SEGMENT_COUNTS, segmentAt } from './state.js';
+import { countNote, fixed, prettyCoreText, roundNumbers, verdictWords } from './words.js';
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4];
 
@@ -39,26 +40,35 @@ function builder(doc) {
 }
 
 /**
- * Build the controls into `container` (an element of the shadow root).
+ * Build the controls into `container` (an element of the shadow root);
+ * `headingLevel` is the level of the panel's headings (the host page's
+ * outline decides it), its sub-headings one deeper.
  * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoalPosition(x, y, {frame}),
  *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), presetGoal(id), randomGoal(),
  *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r)}.
  * Returns {goalBall, profileEditor, meridian: canvases or null, wantsLie: whether
  * the controllability analysis is shown, update(state)}.
  */
-export function createControls(container, mode, actions) {
-  const h = builder(container.ownerDocument);
+export function createControls(container, mode, actions, { headingLevel = 3 } = {}) {
+  const base = builder(container.ownerDocument);
+  const level = Math.min(6, Math.max(1, headingLevel));
+  // h('h3') and h('h4') stand for the panel's heading and sub-heading levels.
+  const h = (tag, ...rest) => base(tag === 'h3' ? `h${level}` : tag === 'h4' ? `h${Math.min(6, level + 1)}` : tag, ...rest);
   const refs = {};
   container.replaceChildren();
 
   if (mode === 'full' || mode === 'minimal') container.append(playbackSection(h, refs, actions, mode));
   if (mode === 'full') {
     container.append(
-      shapeSection(h, refs, actions),
-      controllabilitySection(h, refs),
-      goalSection(h, refs, actions),
-      plannerSection(h, refs, actions),
-      readoutSection(h, refs),
+      h(
+        'div',
+        { class: 'panel', part: 'panel' },
+        shapeSection(h, refs, actions),
+        controllabilitySection(h, refs),
+        goalSection(h, refs, actions),
+        plannerSection(h, refs, actions),
+        readoutSection(h, refs),
+      ),
     );
   } else if (mode === 'minimal') {
     refs.summary = h('p', { class: 'summary' });
@@ -100,7 +110,7 @@ export function createControls(container, mode, actions) {
         if (input !== focused && Number.isFinite(value)) write(input, 'value', String(+value.toFixed(3)));
       }
       write(refs.profileRow, 'hidden', shape.kind !== 'profile');
-      write(refs.shapeError, 'textContent', error ? `Not planned: ${shapeMessage(error)}` : '');
+      write(refs.shapeError, 'textContent', error ? `Not planned: ${roundNumbers(shapeMessage(error))}` : '');
       write(refs.shapeError, 'hidden', !error);
     }
 
@@ -115,10 +125,17 @@ export function createControls(container, mode, actions) {
         timelineFor = null;
       }
     }
+    if (refs.goalFields) write(refs.goalFields, 'disabled', state.locked);
     if (refs.readoutSection) write(refs.readoutSection, 'hidden', !m);
+    const note = countNote(state);
+    if (refs.countNote) {
+      write(refs.countNote, 'textContent', note ?? '');
+      write(refs.countNote, 'hidden', !note);
+    }
     if (!m) {
-      if (refs.time) write(refs.time, 'textContent', state.unplannable ? 'No maneuver: this body cannot be steered.' : '');
-      if (refs.summary) write(refs.summary, 'textContent', state.unplannable ? 'No maneuver: this body cannot be steered.' : '');
+      const none = state.unplannable ? 'No maneuver: this body cannot be steered.' : '';
+      if (refs.time) write(refs.time, 'textContent', none);
+      if (refs.summary) write(refs.summary, 'textContent', none);
       return;
     }
 
@@ -128,7 +145,7 @@ export function createControls(container, mode, actions) {
       write(refs.pauseIcon, 'hidden', !state.playing);
       if (timelineFor !== m) {
         buildTimeline(h, refs.blocks, m);
-        refs.scrub.max = String(m.duration);
+        refs.scrub.max = String(state.duration);
         timelineFor = m;
       }
       write(refs.scrub, 'value', String(state.t));
@@ -136,27 +153,30 @@ export function createControls(container, mode, actions) {
       write(
         refs.time,
         'textContent',
-        `t = ${state.t.toFixed(2)} / ${m.duration.toFixed(2)} · segment ${seg + 1} of ${m.segments.length} (${m.segments[seg].kind})`,
+        `t = ${state.t.toFixed(2)} / ${state.duration.toFixed(2)} · segment ${seg + 1} of ${m.segments.length} (${m.segments[seg].kind})`,
       );
-      write(refs.scrub, 'ariaValueText', `${state.t.toFixed(2)} of ${m.duration.toFixed(2)}, segment ${seg + 1}`);
+      write(refs.scrub, 'ariaValueText', `${state.t.toFixed(2)} of ${state.duration.toFixed(2)}, segment ${seg + 1}`);
     }
+    if (refs.speed) write(refs.speed, 'value', String(state.speed));
 
     if (refs.summary) {
-      write(
-        refs.summary,
-        'textContent',
-        `path ${m.path_length.toFixed(2)} · plate ${m.plate_travel.toFixed(2)} · end error ${errorText(m)} · ${state.solveMs.toFixed(2)} ms`,
-      );
+      const parts = [];
+      if (Number.isFinite(m.path_length)) parts.push(`path ${m.path_length.toFixed(2)}`);
+      if (Number.isFinite(m.plate_travel)) parts.push(`plate ${m.plate_travel.toFixed(2)}`);
+      if (m.end_error) parts.push(`end error ${errorText(m)}`);
+      parts.push(state.solveMs === null ? 'given maneuver' : `${state.solveMs.toFixed(2)} ms`);
+      write(refs.summary, 'textContent', parts.join(' · '));
     }
 
     if (refs.readouts) {
       const unit = state.shape.kind === 'sphere' ? 'radii' : 'body sizes';
-      write(refs.pathLength, 'textContent', `${m.path_length.toFixed(3)} (${unit}: ${(m.path_length / state.unit).toFixed(2)})`);
-      write(refs.plateTravel, 'textContent', m.plate_travel.toFixed(3));
-      write(refs.endError, 'textContent', errorText(m));
+      const num = (x, d) => (Number.isFinite(x) ? x.toFixed(d) : '—');
+      write(refs.pathLength, 'textContent', Number.isFinite(m.path_length) ? `${m.path_length.toFixed(3)} (${unit}: ${(m.path_length / state.unit).toFixed(2)})` : '—');
+      write(refs.plateTravel, 'textContent', num(m.plate_travel, 3));
+      write(refs.endError, 'textContent', m.end_error ? errorText(m) : '—');
       const core = m.solve_time_us > 0 ? ` (core ${m.solve_time_us.toFixed(0)} µs)` : '';
-      write(refs.solveTime, 'textContent', `${state.solveMs.toFixed(2)} ms${core}`);
-      write(refs.solver, 'textContent', `${m.planner}, ${m.iterations} iterations, ${chartText(m.chart)}`);
+      write(refs.solveTime, 'textContent', state.solveMs === null ? 'given, not planned here' : `${state.solveMs.toFixed(2)} ms${core}`);
+      write(refs.solver, 'textContent', m.planner ? `${m.planner}, ${m.iterations} iterations, ${chartText(m.chart)}` : '—');
       if (amplitudesFor !== m) {
         refs.amplitudes.replaceChildren(
           ...m.segments.map((s, i) =>
@@ -164,7 +184,7 @@ export function createControls(container, mode, actions) {
               'li',
               {},
               h('span', { class: 'swatch', style: `background:${segmentColour(s, i)}`, 'aria-hidden': 'true' }),
-              `${i + 1}. ${s.kind} ${signed(s.amplitude)}`,
+              `${i + 1}. ${s.kind}${Number.isFinite(s.amplitude) ? ` ${signed(s.amplitude)}` : ''}`,
             ),
           ),
         );
@@ -176,11 +196,11 @@ export function createControls(container, mode, actions) {
       // Fields show the goal, except the one being typed in.
       const { axis, angle } = toAxisAngle(state.goal.orientation);
       const values = [
-        [refs.goalX, state.goal.position[0].toFixed(2)],
-        [refs.goalY, state.goal.position[1].toFixed(2)],
-        [refs.axisX, axis[0].toFixed(3)],
-        [refs.axisY, axis[1].toFixed(3)],
-        [refs.axisZ, axis[2].toFixed(3)],
+        [refs.goalX, fixed(state.goal.position[0], 2)],
+        [refs.goalY, fixed(state.goal.position[1], 2)],
+        [refs.axisX, fixed(axis[0], 3)],
+        [refs.axisY, fixed(axis[1], 3)],
+        [refs.axisZ, fixed(axis[2], 3)],
         [refs.angle, (angle / DEG).toFixed(1)],
       ];
       for (const [input, value] of values) if (input !== focused) write(input, 'value', value);
@@ -203,14 +223,22 @@ function shapeMessage(message) {
   return message.replace(/^shape: /, '');
 }
 
+/** "a cylinder", "this body" (for the status line). */
+function bodyOf(state) {
+  const kind = state.shape?.kind;
+  return kind && kind !== 'profile' ? `a ${kind}` : 'this body';
+}
+
 /** The status line: why the last request was refused, or why this body cannot be planned for. */
 function statusText(state) {
   if (state.error) {
     if (state.errorKind === 'shape') return `Cannot plan for this shape: ${shapeMessage(state.error)}`;
     if (state.errorKind === 'goal') return `Cannot plan this goal: ${state.error}`;
+    if (state.errorKind === 'maneuver') return `Cannot show this maneuver: ${state.error}`;
+    if (state.errorKind === 'attribute') return `Ignored: ${state.error}`;
     return `Cannot plan: ${state.error}`;
   }
-  if (state.unplannable) return `Cannot plan: ${shapeMessage(state.unplannable)}.`;
+  if (state.unplannable) return `No plan: ${bodyOf(state)} cannot be steered (see Controllability for why).`;
   return '';
 }
 
@@ -233,11 +261,11 @@ function playbackSection(h, refs, actions, mode) {
   ));
   const buttons = h('div', { class: 'buttons' }, refs.play, next);
   if (mode === 'full') {
-    const speed = h(
+    const speed = (refs.speed = h(
       'select',
       { class: 'speed', onchange: (e) => actions.setSpeed(Number(e.target.value)) },
       ...SPEEDS.map((s) => h('option', { value: String(s) }, `${s}×`)),
-    );
+    ));
     speed.value = '1';
     buttons.append(h('label', { class: 'speed-label' }, 'Speed ', speed));
   }
@@ -255,12 +283,15 @@ function playbackSection(h, refs, actions, mode) {
     oninput: (e) => actions.seek(Number(e.target.value)),
   });
   refs.time = h('p', { class: 'time' });
+  refs.countNote = h('p', { class: 'count-note', hidden: '' });
+  // A group, not a region: several instances on a page would repeat the landmark.
   return h(
-    'section',
-    { class: 'playback', 'aria-label': 'Playback' },
+    'div',
+    { class: 'playback', role: 'group', 'aria-label': 'Playback', part: 'playback' },
     buttons,
     h('div', { class: 'timeline' }, refs.blocks, refs.scrub),
     refs.time,
+    refs.countNote,
   );
 }
 
@@ -324,10 +355,8 @@ function goalSection(h, refs, actions) {
     ...PRESETS.map((p) => h('option', { value: p.id }, p.label)),
   );
 
-  return h(
-    'section',
-    { class: 'goal', 'aria-label': 'Goal' },
-    h('h3', {}, 'Goal'),
+  refs.goalFields = h('fieldset', { class: 'goal-fields' });
+  refs.goalFields.append(
     h(
       'div',
       { class: 'goal-row' },
@@ -356,6 +385,7 @@ function goalSection(h, refs, actions) {
       h('button', { class: 'random', type: 'button', onclick: actions.randomGoal }, 'Random goal'),
     ),
   );
+  return h('div', { class: 'goal', role: 'group', 'aria-labelledby': 'goal-heading' }, h('h3', { id: 'goal-heading' }, 'Goal'), refs.goalFields);
 }
 
 function shapeSection(h, refs, actions) {
@@ -388,9 +418,9 @@ function shapeSection(h, refs, actions) {
   );
   refs.shapeError = h('p', { class: 'shape-error', role: 'alert', hidden: '' });
   return h(
-    'section',
-    { class: 'shape-section', 'aria-label': 'Body shape' },
-    h('h3', {}, 'Body'),
+    'div',
+    { class: 'shape-section', role: 'group', 'aria-labelledby': 'body-heading' },
+    h('h3', { id: 'body-heading' }, 'Body'),
     h('label', { class: 'shape-label' }, h('span', {}, 'Shape'), refs.shape),
     refs.shapeFields,
     refs.profileRow,
@@ -429,6 +459,7 @@ function buildShapeFields(h, refs, actions, shape) {
 function controllabilitySection(h, refs) {
   refs.growth = h('span', { class: 'growth' });
   refs.verdict = h('span', { class: 'verdict' });
+  refs.headline = h('span', { class: 'headline' });
   refs.spark = h('span', { class: 'spark', 'aria-hidden': 'true' });
   refs.marks = h('ul', { class: 'marks' });
   refs.meridian = h('canvas', { class: 'meridian', 'aria-hidden': 'true' });
@@ -437,10 +468,13 @@ function controllabilitySection(h, refs) {
   refs.reason = h('p', { class: 'reason', hidden: '' });
   refs.chart = h('p', { class: 'chart-state' });
   refs.singularValues = h('ol', { class: 'singular-values' });
+  // Not a live region: the state changes every frame while playing. The
+  // element announces the verdict alone, when it changes.
   refs.lie = h(
-    'section',
-    { class: 'controllability', 'aria-label': 'Controllability', 'aria-live': 'polite' },
-    h('h3', {}, 'Controllability'),
+    'div',
+    { class: 'controllability', role: 'group', 'aria-labelledby': 'lie-heading' },
+    h('h3', { id: 'lie-heading' }, 'Controllability'),
+    h('p', { class: 'verdict-line' }, refs.verdict, ' ', refs.headline),
     refs.impossible,
     h(
       'div',
@@ -450,43 +484,54 @@ function controllabilitySection(h, refs) {
         'div',
         { class: 'lie-text' },
         h('p', { class: 'growth-line' }, h('span', { class: 'label' }, 'Growth vector '), refs.growth, refs.spark),
-        h('p', {}, refs.verdict),
         refs.marks,
-        refs.chart,
       ),
     ),
-    refs.reason,
-    refs.explanation,
-    h('details', {}, h('summary', {}, 'Singular values per bracket level'), refs.singularValues),
+    h(
+      'details',
+      { class: 'lie-details' },
+      h('summary', {}, 'Details: fields, brackets, singular values'),
+      refs.chart,
+      refs.reason,
+      refs.explanation,
+      h('p', { class: 'sv-label' }, 'Singular values per bracket level'),
+      refs.singularValues,
+    ),
   );
   return refs.lie;
 }
 
 function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
   const lie = state.lie;
-  const impossible = state.unplannable
-    ? `Planning is impossible: ${shapeMessage(state.unplannable)}. It is shown laid on its side, the only contact its model has; the play controls are off.`
+  const unplannable = state.unplannable ? shapeMessage(state.unplannable) : '';
+  // The core's reason reads "a cylinder cannot be steered: its curvature form …": the box says the first part.
+  const [why] = unplannable.split(/:\s/);
+  const impossible = unplannable
+    ? `Planning is impossible: ${why}. It is shown laid on its side, the only contact its model has; the play controls are off.`
     : '';
   write(refs.impossible, 'textContent', impossible);
   write(refs.impossible, 'hidden', !impossible);
   const contact = state.current?.contact;
-  // The contact at a tip (rho = 0) of a closed body: where the chart (u, v, ψ) is singular.
+  // The contact at a tip (rho = 0) of a closed body: where the chart (u, v, ψ) is singular. Not an error:
+  // the default start of every body of revolution is on its tip.
   const atTip =
     state.shapeInfo.closed && Array.isArray(contact) && Math.hypot(contact[0], contact[1]) < 1e-6 * state.unit;
   const marks = [];
-  if (atTip || lie?.singular?.pole) marks.push('at a tip (pole): the chart (u, v, ψ) is singular there');
-  if (lie?.singular?.curvature_zero || !state.shapeInfo.closed) marks.push('curvature zero (κ = 0, k = 0): a singular set');
-  const marksText = marks.join('|');
+  if (atTip || lie?.singular?.pole) marks.push(['note', 'The contact is at a tip: the chart is singular there (not the rolling), so the analysis is taken just beside it.']);
+  if (lie?.singular?.curvature_zero || !state.shapeInfo.closed) marks.push(['warn', 'Curvature zero here (κ = 0): a singular set of the rolling.']);
+  const marksText = marks.map((m) => m.join(':')).join('|');
   if (refs.marks.dataset.text !== marksText) {
-    refs.marks.replaceChildren(...marks.map((m) => h('li', {}, m)));
+    refs.marks.replaceChildren(...marks.map(([cls, text]) => h('li', { class: cls }, text)));
     refs.marks.dataset.text = marksText;
   }
+  const words = verdictWords(state);
+  write(refs.headline, 'textContent', words.headline);
   if (!lie) {
     write(refs.growth, 'textContent', state.lieError ? '—' : '…');
     write(refs.verdict, 'textContent', '');
     write(refs.verdict, 'className', 'verdict');
     write(refs.chart, 'textContent', '');
-    write(refs.explanation, 'textContent', state.lieError ? `No analysis: ${state.lieError}` : '');
+    write(refs.explanation, 'textContent', '');
     write(refs.reason, 'hidden', true);
     return;
   }
@@ -500,20 +545,20 @@ function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
   }
   const [u, v, psi] = lie.state ?? [];
   const deg = (x) => `${Math.round((x * 180) / Math.PI) || 0}°`; // no "-0°"
-  const k = lie.singular && Number.isFinite(lie.singular.k) ? `, k = ${(+lie.singular.k.toFixed(3) || 0).toFixed(3)}` : '';
+  const k = lie.singular && Number.isFinite(lie.singular.k) ? `, k = ${fixed(lie.singular.k, 3)}` : '';
   const where = state.lieNote ? ` (${state.lieWhere})` : '';
   const fields = lie.fields === 'montana' ? "Montana's fields" : `${lie.fields} fields`;
   write(
     refs.chart,
     'textContent',
-    lie.state ? `${fields} at u = ${deg(u)}, v = ${deg(v)}, ψ = ${deg(psi)}${k}${where}` : fields,
+    lie.state ? `Analysed with ${fields} at u = ${deg(u)}, v = ${deg(v)}, ψ = ${deg(psi)}${k}${where}.` : `${fields}.`,
   );
   // The core's message names its field ("state: …", "orientation: …"): the sentence here says what it is about.
   const note = state.lieNote
     ? `Not analysed at the shown state itself: ${state.lieNote.replace(/^\w+: /, '')}. Analysed ${state.lieWhere}. `
     : '';
-  write(refs.explanation, 'textContent', note + (lie.explanation ?? ''));
-  const reason = lie.reason ?? '';
+  write(refs.explanation, 'textContent', prettyCoreText(note + (lie.explanation ?? '')));
+  const reason = lie.reason ? prettyCoreText(lie.reason[0].toUpperCase() + lie.reason.slice(1)) + '.' : '';
   write(refs.reason, 'textContent', reason);
   write(refs.reason, 'hidden', !reason);
   const values = (lie.singular_values ?? [])
@@ -553,8 +598,8 @@ function plannerSection(h, refs, actions) {
     ...SEGMENT_COUNTS.map((n) => h('option', { value: n === null ? '' : String(n) }, n === null ? 'auto' : String(n))),
   );
   return h(
-    'section',
-    { class: 'planner-options', 'aria-label': 'Planner options' },
+    'div',
+    { class: 'planner-options', role: 'group', 'aria-label': 'Planner options' },
     h('label', {}, 'Planner', refs.planner),
     h('label', {}, 'Alternating segments', refs.segments),
   );
@@ -578,9 +623,9 @@ function readoutSection(h, refs) {
     dd('solver'),
   );
   refs.readoutSection = h(
-    'section',
-    { class: 'readout', 'aria-label': 'Plan readouts' },
-    h('h3', {}, 'This plan'),
+    'div',
+    { class: 'readout', role: 'group', 'aria-labelledby': 'plan-heading' },
+    h('h3', { id: 'plan-heading' }, 'This plan'),
     refs.readouts,
     h('h4', {}, 'Segment amplitudes'),
     refs.amplitudes,

@@ -35,8 +35,9 @@ function localPoint(element, event) {
 /**
  * The 3D view: drag the goal ball to move the goal, drag elsewhere to orbit,
  * wheel or pinch to zoom. Keys (when focused): arrows move the goal, Shift+arrows
- * orbit, + and − zoom, Space plays or pauses.
- * actions: {setGoalPosition(x, y), grabGoal(isGrabbed), togglePlay()}.
+ * orbit, + and − zoom, Space plays or pauses, D describes the view in words.
+ * While the page locks the goal (state.locked) a drag orbits and the arrows orbit.
+ * actions: {setGoalPosition(x, y), grabGoal(isGrabbed), togglePlay(), describe()}.
  * Returns a function that removes the listeners.
  */
 export function attachViewInput(canvas, state, actions) {
@@ -46,7 +47,7 @@ export function attachViewInput(canvas, state, actions) {
   const view = () => makeView(state.camera, canvas.clientWidth, canvas.clientHeight);
 
   function overGoal(x, y) {
-    return Boolean(state.current) && hitsBody(view(), state.goalPose.centre, state.mesh.bound, x, y);
+    return Boolean(state.current) && !state.locked && hitsBody(view(), state.goalPose.centre, state.mesh.bound, x, y);
   }
 
   /** The body is dragged in the plane of its centre, so it stays under the pointer. */
@@ -128,7 +129,7 @@ export function attachViewInput(canvas, state, actions) {
       const [x, y] = state.goal.position;
       actions.setGoalPosition(x + r * (a * ahead[0] + s * side[0]), y + r * (a * ahead[1] + s * side[1]));
     };
-    const orbit = e.shiftKey;
+    const orbit = e.shiftKey || state.locked;
     const camera = state.camera;
     switch (e.key) {
       case 'ArrowUp':
@@ -158,11 +159,15 @@ export function attachViewInput(canvas, state, actions) {
       case ' ':
         actions.togglePlay();
         break;
+      case 'd':
+      case 'D':
+        actions.describe?.();
+        break;
       default:
         return;
     }
     const isArrow = e.key.startsWith('Arrow');
-    if ((isArrow && orbit) || (!isArrow && e.key !== ' ')) userMovesCamera();
+    if ((isArrow && orbit) || (!isArrow && e.key !== ' ' && e.key.toLowerCase() !== 'd')) userMovesCamera();
     e.preventDefault();
   }
 

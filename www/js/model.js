@@ -37,6 +37,7 @@ import {
   PLAYBACK_RATE,
   setManeuver,
   setShape,
+  setTime,
   setUnplannable,
   TRACE_SAMPLES,
 } from './state.js';
@@ -218,9 +219,10 @@ function checkRequest(api, wanted) {
  * patch: cylinder, cone) is adopted without a plan: {unplannable: reason}.
  * On failure the last good plan and body stay, `wanted` is reset to them,
  * the state records the error, and the result is {error: {message, kind}}.
- * `frame`: glide the camera to frame the new plan (the body changing always does).
+ * `frame`: glide the camera to frame the new plan (the body changing always does);
+ * `now`: the wall time (ms), from which playback goes on if it is on.
  */
-export function planWanted(state, api, { frame = false } = {}) {
+export function planWanted(state, api, { frame = false, now = performance.now() } = {}) {
   const s = state;
   const w = s.wanted;
   const shapeChanged = JSON.stringify(w.shape) !== JSON.stringify(s.shape);
@@ -266,8 +268,8 @@ export function planWanted(state, api, { frame = false } = {}) {
   const previous = s.maneuver;
   // A finished playback would hide the ghost under the ball: show the start.
   // Otherwise keep the same fraction of the (new) maneuver.
-  const finished = previous && !s.playing && s.t >= previous.duration;
-  const fraction = previous ? s.t / previous.duration : 0;
+  const finished = previous && !s.playing && s.t >= s.duration;
+  const fraction = previous && s.duration > 0 ? s.t / s.duration : 0;
   Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments });
   if (shapeChanged) setShape(s, w.shape, info);
   s.goalPose = goalPose;
@@ -280,9 +282,83 @@ export function planWanted(state, api, { frame = false } = {}) {
     return { unplannable: reason };
   }
   setManeuver(s, planned.maneuver, planned.trace, planned.ms);
-  s.t = finished ? 0 : fraction * planned.maneuver.duration;
+  s.t = finished ? 0 : fraction * s.duration;
+  // Playing on: the new maneuver plays on from the same fraction.
+  if (s.playing) s.clock = { wall: now, t: s.t };
   if (frame || shapeChanged) aimAtManeuver(s);
   return { maneuver: planned.maneuver };
+}
+
+/** A core message about part of a document, prefixed with the document's name: "maneuver.segments[0]…". */
+function within(name, message) {
+  return /^[A-Za-z_]\w*[.[:]/.test(message) ? `${name}.${message}` : `${name}: ${message}`;
+}
+
+/**
+ * Show a given `plateball-maneuver/1` document (e.g. a line of `plateball
+ * plan`) instead of a plan of the element's own: checked by the core
+ * (sample() reads it with the CLI's rules), traced, and adopted with its
+ * start, its body and its goal (the document's `goal` when it has one,
+ * which must be where the segments end; else that end). The same
+ * transaction as planWanted: on any error nothing changes and
+ * {error: {message, kind: 'maneuver'}} is returned; else {maneuver}.
+ */
+export function adoptManeuver(state, api, document, { frame = true, now = performance.now() } = {}) {
+  const s = state;
+  let doc;
+  let info;
+  let trace;
+  let goal;
+  let shape;
+  let goalPose;
+  try {
+    if (!document || typeof document !== 'object' || Array.isArray(document)) {
+      throw new Error(`expected a plateball-maneuver/1 object, got ${document === null ? 'null' : Array.isArray(document) ? 'an array' : typeof document}`);
+    }
+    doc = copyValue(document);
+    api.sample(doc, 0);
+    shape = doc.shape ?? { kind: 'sphere', radius: doc.radius };
+    info = describeShape(api, shape);
+    if (!info.closed || !info.plannable) throw new Error(`shape: ${info.error || `a ${info.kind} cannot be steered`}`);
+    const samples = sphereRadius(shape) === null ? BODY_TRACE_SAMPLES : TRACE_SAMPLES;
+    trace = api.trace(doc, samples);
+    const duration = doc.segments.reduce((sum, seg) => sum + seg.duration, 0);
+    const end = api.sample(doc, duration);
+    const reached = { position: [...end.position], orientation: [...end.orientation] };
+    if (doc.goal !== undefined && doc.goal !== null) {
+      const g = doc.goal;
+      const ok =
+        g && Array.isArray(g.position) && Array.isArray(g.orientation) && g.position.length === 2 && g.orientation.length === 4;
+      if (!ok) throw new Error('goal: expected {"position":[x,y],"orientation":[w,x,y,z]}');
+      const dp = Math.hypot(g.position[0] - reached.position[0], g.position[1] - reached.position[1]);
+      const dot = Math.abs(g.orientation.reduce((sum, x, i) => sum + x * reached.orientation[i], 0));
+      const tol = 1e-6 * (info.size || 1);
+      if (!(dp <= tol && 1 - dot <= 1e-9)) {
+        throw new Error(`goal: the segments end ${dp.toPrecision(3)} away from it (or turned otherwise); it is not this maneuver's goal`);
+      }
+      goal = { position: [...g.position], orientation: [...g.orientation] };
+    } else {
+      goal = reached;
+    }
+    goalPose = poseOf(api, shape, goal);
+  } catch (e) {
+    const message = within('maneuver', e.message);
+    setError(s, message, 'maneuver');
+    s.wanted = acceptedRequest(s);
+    return { error: { message, kind: 'maneuver' } };
+  }
+  const shapeChanged = JSON.stringify(shape) !== JSON.stringify(s.shape);
+  s.start = { position: [...doc.start.position], orientation: [...doc.start.orientation] };
+  s.goal = goal;
+  if (shapeChanged) setShape(s, shape, info);
+  s.draft = { shape: copyShape(shape), info, error: null };
+  s.goalPose = goalPose;
+  setManeuver(s, doc, trace, null);
+  s.wanted = acceptedRequest(s);
+  s.t = 0;
+  if (s.playing) s.clock = { wall: now, t: 0 };
+  if (frame || shapeChanged) aimAtManeuver(s);
+  return { maneuver: doc };
 }
 
 /** Record a refused request (shown in the status line); the last good plan stays. */
@@ -342,34 +418,81 @@ export function nextSegmentTime(state) {
 
 // ---- each frame ----------------------------------------------------------
 
-/**
- * Advance playback and the camera glide by dt seconds of wall time.
- * Returns true when playback reached the end in this step.
- */
-export function advance(state, dt) {
+// Playback runs on the wall clock: t = clock.t + (now − clock.wall)·speed·rate,
+// `now` in milliseconds (performance.now()). An instance whose frames are
+// skipped (off screen) or stop (a hidden tab) is where it should be when
+// they resume, and its end is reported then at the latest.
+
+/** Start playing at wall time `now` (from the start if at the end). False when there is nothing to play. */
+export function startPlayback(state, now) {
   const s = state;
-  let ended = false;
-  if (s.playing && s.maneuver) {
-    s.t += dt * s.speed * PLAYBACK_RATE;
-    if (s.t >= s.maneuver.duration) {
-      s.t = s.maneuver.duration;
-      s.playing = false;
-      ended = true;
-    }
-    s.dirty = true;
-  }
-  if (s.aim) glideCamera(s, dt);
-  return ended;
+  if (!s.maneuver) return false;
+  if (s.t >= s.duration) s.t = 0;
+  s.playing = true;
+  s.clock = { wall: now, t: s.t };
+  s.dirty = true;
+  return true;
 }
 
-/** Ease the camera towards its aim; about 90% of the way in a quarter second. */
-function glideCamera(state, dt) {
+/** Pause at wall time `now`, keeping the time reached. */
+export function pausePlayback(state, now) {
+  if (state.playing) advance(state, now);
+  state.playing = false;
+  state.clock = null;
+  state.dirty = true;
+}
+
+/** Show maneuver time t (clamped); playback, if on, goes on from there. */
+export function seekPlayback(state, t, now) {
+  setTime(state, t);
+  if (state.playing) state.clock = { wall: now, t: state.t };
+}
+
+/** A new playback rate (maneuver time units per second at PLAYBACK_RATE 1); playback goes on from where it is. */
+export function setPlaybackSpeed(state, speed, now) {
+  if (state.playing) advance(state, now);
+  state.speed = speed;
+  if (state.playing) state.clock = { wall: now, t: state.t };
+}
+
+/**
+ * Bring playback to wall time `now`. Returns true when it reached the end
+ * in this step (it then stops there).
+ */
+export function advance(state, now) {
+  const s = state;
+  if (!s.playing || !s.maneuver || !s.clock) return false;
+  const t = s.clock.t + ((now - s.clock.wall) / 1000) * s.speed * PLAYBACK_RATE;
+  s.dirty = true;
+  if (t >= s.duration) {
+    s.t = s.duration;
+    s.playing = false;
+    s.clock = null;
+    return true;
+  }
+  s.t = Math.max(0, t);
+  return false;
+}
+
+/** Wall-clock milliseconds from `now` until playback reaches the end (Infinity when not playing). */
+export function msToEnd(state, now) {
+  const s = state;
+  if (!s.playing || !s.clock || !(s.speed > 0)) return Infinity;
+  const endWall = s.clock.wall + (1000 * (s.duration - s.clock.t)) / (s.speed * PLAYBACK_RATE);
+  return Math.max(0, endWall - now);
+}
+
+/** Ease the camera towards its aim by dt seconds; about 90% of the way in a quarter second. */
+export function glideCamera(state, dt) {
+  if (!state.aim) return;
   const k = 1 - Math.exp(-9 * dt);
   const c = state.camera;
   const aim = state.aim;
   c.target = c.target.map((x, i) => x + k * (aim.target[i] - x));
   c.distance += k * (aim.distance - c.distance);
   if (Math.abs(c.distance - aim.distance) < 1e-3 && c.target.every((x, i) => Math.abs(x - aim.target[i]) < 1e-3)) {
+    c.target = [...aim.target];
+    c.distance = aim.distance;
     state.aim = null;
   }
   state.dirty = true;

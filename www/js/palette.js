@@ -34,3 +34,51 @@ export const OCTANT_COLOURS = [
   '#f2a541', // -x +y +z
   '#e8554e', // +x +y +z
 ];
+
+/**
+ * The colours of the 3D view per theme ('light' | 'dark'). The panel's
+ * colours are CSS (playground.css); these are the canvas's, which CSS
+ * does not reach.
+ */
+export const SCENE_THEMES = {
+  light: {
+    sky: ['#fbfcfd', '#e4e9ef'],
+    plate: '#f3f1ec',
+    grid: 'rgba(90,100,120,0.16)',
+    axes: 'rgba(90,100,120,0.38)',
+    start: '#495057',
+    goal: '#c2255c',
+    text: '#343a40',
+    shadow: '20,30,50',
+    casing: 'rgba(255,255,255,0.85)',
+    knotFill: '#fff',
+    knotStroke: '#495057',
+    ghostOutline: 'rgba(60,60,80,0.75)',
+    frame: 'rgba(40,44,52,0.55)',
+    upperSide: 'rgba(70,120,180,0.30)',
+    upperEdge: 'rgba(50,90,140,0.65)',
+    upperGrid: 'rgba(60,100,150,0.12)',
+    marker: 'rgba(28,95,168,0.75)',
+    markerRing: 'rgba(255,255,255,0.9)',
+  },
+  dark: {
+    sky: ['#1c2127', '#0f1215'],
+    plate: '#262b31',
+    grid: 'rgba(200,210,225,0.12)',
+    axes: 'rgba(200,210,225,0.32)',
+    start: '#ced4da',
+    goal: '#f783ac',
+    text: '#e9ecef',
+    shadow: '0,0,0',
+    casing: 'rgba(16,18,22,0.85)',
+    knotFill: '#212529',
+    knotStroke: '#dee2e6',
+    ghostOutline: 'rgba(225,228,240,0.8)',
+    frame: 'rgba(235,238,245,0.6)',
+    upperSide: 'rgba(120,170,230,0.28)',
+    upperEdge: 'rgba(150,190,240,0.7)',
+    upperGrid: 'rgba(150,190,240,0.12)',
+    marker: 'rgba(116,192,252,0.85)',
+    markerRing: 'rgba(16,18,22,0.9)',
+  },
+};

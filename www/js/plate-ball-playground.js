@@ -1,62 +1,84 @@
 // <plate-ball-playground>: the interactive plate-ball planner as a custom
 // element. One <script type="module" src=".../js/plate-ball-playground.js">
-// defines it; any number of instances may share a page.
+// (or the classic loader, plate-ball-loader.js) defines it; any number of
+// instances may share a page. README "Embedding in course notes" and
+// docs/wasm-api.md "The element" are the reference; in short:
 //
 // Attributes
 //   start, goal   configuration JSON {"position":[x,y],"orientation":[w,x,y,z]}; for a
 //                 body other than the ball, position is its contact point on the lower plate
-//   shape         the rolling body as JSON (default {"kind":"sphere","radius":1}):
-//                 {"kind":"spheroid","equatorial":a,"polar":c}, {"kind":"egg","equatorial":a,
-//                 "polar":c,"taper":e}, {"kind":"cylinder","radius":r,"height":h},
-//                 {"kind":"cone","radius":r,"height":h}, {"kind":"profile","radii":[r0,…,rN]}
-//                 (radii at equal polar angles from the south tip to the north tip).
-//                 Cylinders and cones cannot be steered: the element shows the body at
-//                 the start, says why, and has no maneuver (playback is disabled).
+//   shape         the rolling body as JSON (default {"kind":"sphere","radius":1}); cylinders
+//                 and cones are shown but cannot be steered (no maneuver, playback off)
 //   planner       "auto" (default; also when empty) | "alternating"
 //   segments      5 | 7 | 9, forced alternating segment count (absent or empty: per goal)
-//   autoplay      play once the first plan is ready (not with prefers-reduced-motion)
-//   controls      "full" (with the shape editor and the controllability panel)
-//                 | "minimal" (default) | "none"
-//   Values are passed to the planner core as given and checked there, by its
-//   rules (README: Command line); e.g. a quaternion's norm must be 1 within
-//   1e-6 (it is not normalised here). What the core refuses, a JSON attribute
-//   that is not JSON, or a `segments` that is not a number is reported by
-//   plateball-error (the message names the field), and the last good plan stays.
+//   camera        JSON {"yaw":deg,"pitch":deg,"distance":body sizes,"target":[x,y,z]}
+//   controls      "full" | "minimal" (default) | "none"
+//   autoplay      play once the first plan is shown (not with prefers-reduced-motion)
+//   poster        a maneuver time, "start" or "end": draw that, do not autoplay
+//   exclusive     playing this instance pauses every other one on the page
+//   locked        the goal cannot be moved from the view or the panel
+//   theme         "light" (default) | "dark" | "auto" (follows prefers-color-scheme)
+//   heading-level level of the panel's headings (default 3)
+//   aspect        the view's width/height ("16/9" or a number) when CSS sets no height
+//   label         the instance's accessible name (default "Plate-ball playground", numbered)
+//   see-through   draw the body translucent, its whole contact curve visible
+//   Values are checked by the planner core's rules (a quaternion's norm must be 1
+//   within 1e-6; it is not normalised here). What is refused raises
+//   plateball-error (the message names the attribute or field) and the last
+//   good state stays.
 // Properties and methods
-//   .goal (get/set a configuration), .shape (get/set a shape object), .maneuver
-//   (null while the body cannot be steered), .camera (get/set),
-//   .play(), .pause(), .seek(t), .ready (resolves when the wasm is loaded and
-//   the first plan is made; setting .goal or .shape before that is fine)
+//   start, goal, shape, maneuver (settable: a plateball-maneuver/1 document), camera,
+//   currentTime (settable), duration, playing, speed (settable), ready (a promise),
+//   play(), pause(), seek(t), getState(), setState(partial), describe(),
+//   toBlob(type?, quality?), toDataURL(type?, quality?)
 // Events (bubbling, composed)
-//   plateball-plan  detail: the maneuver          plateball-end  detail: {position, orientation}
-//   plateball-error detail: {message}; a refused request (message names the field): the
-//                   element keeps its last good plan (and body). detail {message,
-//                   unplannable: true}: the body was adopted, but it cannot be steered
-//                   (cylinder, cone); message says why.
+//   plateball-ready (first plan shown), plateball-plan (detail: the maneuver),
+//   plateball-play, plateball-pause, plateball-timeupdate ({currentTime, duration}: at
+//   most 4 per second while playing, and on every seek), plateball-end ({position,
+//   orientation}), plateball-error ({message}, or {message, unplannable: true} for a
+//   body that is shown but cannot be steered).
 //
 // This element only connects: attributes, properties and events ↔ the model
-// (model.js: the plan transaction and the analysis of the shown state, on
-// one state object, state.js) ↔ the views (render/, drawn from the state;
-// input.js and controls.js, which change the state or ask for a request).
-// The wasm is reached through the functions planner.js hands the model.
-// One animation loop per instance, which runs only while the element is
-// connected and on screen: it samples the maneuver (and, when the panel shows
-// it, analyses the sampled state, once per changed orientation) and draws.
+// (model.js: the plan transaction, playback and the analysis of the shown
+// state, on one state object, state.js) ↔ the views (render/, drawn from the
+// state; input.js and controls.js, which change the state or ask for a
+// request). The wasm is reached through the functions planner.js hands the
+// model. Every instance on a page is driven by one animation loop (loop.js),
+// which sleeps while nothing changes.
 
 import { createControls } from './controls.js';
-import { attachGoalBallInput, attachProfileInput, attachViewInput } from './input.js';
 import {
+  applyCamera,
+  createCameraMemo,
+  parseAspect,
+  parseCamera,
+  parseControls,
+  parseHeadingLevel,
+  parsePoster,
+  parseSpeed,
+  parseTheme,
+  parseTime,
+  posterTime,
+  splitState,
+} from './api.js';
+import { attachGoalBallInput, attachProfileInput, attachViewInput } from './input.js';
+import { createLoop } from './loop.js';
+import {
+  adoptManeuver,
   advance,
   analyseShown,
   attributeChanges,
   copyValue,
   errorKindOf,
+  glideCamera,
   goalMoved,
   goalTurned,
   jumpToAim,
+  msToEnd,
   nextSegmentTime,
   parseConfiguration,
   parseShape,
+  pausePlayback,
   planWanted,
   presetGoalChange,
   presetShapeChange,
@@ -64,99 +86,225 @@ import {
   randomGoalChange,
   request,
   sampleShown,
+  seekPlayback,
   setError,
+  setPlaybackSpeed,
   shapeParamChange,
+  startPlayback,
 } from './model.js';
+import { kindColour, OCTANT_COLOURS } from './palette.js';
 import { loadPlanner } from './planner.js';
 import { createGoalBallRenderer } from './render/goal-ball.js';
 import { createMeridianRenderer } from './render/meridian.js';
 import { createProfileEditorRenderer } from './render/profile-editor.js';
 import { createSceneRenderer } from './render/scene.js';
-import { createState, setTime } from './state.js';
-import { clampCamera } from './views.js';
+import { createState, watchDirty } from './state.js';
+import { describeState, verdictWords } from './words.js';
 
 const STYLESHEET = new URL('../css/playground.css', import.meta.url);
-const CONTROL_MODES = ['full', 'minimal', 'none'];
+
+/** Pixels per CSS pixel at most: a phone's 3× would triple the fill cost for little gain. */
+const MAX_DPR = 2;
+/** Pixels per CSS pixel of the stills drawn for print. */
+const PRINT_DPR = 2;
+/** Timeupdate events while playing: at most one per this many ms. */
+const TIMEUPDATE_MS = 250;
+/**
+ * While playing, the panel's text (and the controllability analysis it
+ * shows) is brought up to date at most this often: a text change relays out
+ * and repaints the panel, which cost more than the 3D view's frame.
+ */
+const PANEL_MS = 100;
 
 const VIEW_LABEL =
-  '3D view of the ball between the plates. Drag the ghost ball to move the goal, drag elsewhere to orbit, ' +
-  'use the wheel or a pinch to zoom. Keys: arrows move the goal (Shift+arrows orbit), + and − zoom, Space plays or pauses.';
+  '3D view of the body between the plates. Drag the ghost ball to move the goal, drag elsewhere to orbit, ' +
+  'use the wheel or a pinch to zoom. Keys: arrows move the goal (Shift+arrows orbit), + and − zoom, ' +
+  'Space plays or pauses, D describes the view in words.';
+
+const loop = createLoop({
+  request: (fn) => requestAnimationFrame(fn),
+  cancel: (id) => cancelAnimationFrame(id),
+});
+
+// Frames stop in a hidden tab; when it is shown again, bring every playing
+// instance to the wall clock at once (ends are reported then at the latest).
+document.addEventListener('visibilitychange', () => {
+  if (document.visibilityState === 'visible') loop.runNow(performance.now());
+});
+// Print: every instance draws a still first (one never scrolled into view
+// too); print emulation (matchMedia) gets the same.
+const printStills = (printing) => {
+  for (const instance of loop.instances()) instance.still(printing);
+};
+globalThis.addEventListener?.('beforeprint', () => printStills(true));
+globalThis.addEventListener?.('afterprint', () => printStills(false));
+globalThis.matchMedia?.('print').addEventListener?.('change', (e) => printStills(e.matches));
+
+/** Swatch markup of the key (the view's marks); colours from palette.js. */
+function keyMarkup() {
+  const octants = OCTANT_COLOURS.map((c, i) => {
+    const sign = (bit) => (i & bit ? '+' : '−');
+    return `<span class="oct" style="background:${c}" title="${sign(1)}x ${sign(2)}y ${sign(4)}z"></span>`;
+  }).join('');
+  const line = (colour, dash = '') =>
+    `<svg viewBox="0 0 24 10" width="24" height="10" aria-hidden="true"><path d="M1 5h22" stroke="${colour}" stroke-width="3" ${dash} fill="none"/></svg>`;
+  const shades = (kind) =>
+    `<span class="pair"><span style="background:${kindColour(kind)}"></span><span style="background:${
+      { arc: '#f08c00', line: '#4c9be8', transfer: '#9775fa' }[kind]
+    }"></span></span>`;
+  return `
+    <ul>
+      <li><span class="sym ghost" aria-hidden="true"></span><span><b>Ghost</b> (translucent, dashed outline): the goal, where the body must end up. Drag it.</span></li>
+      <li><span class="sym ring" aria-hidden="true"></span><span><b>Ring</b> on the lower plate: where the body started.</span></li>
+      <li><span class="sym cross" aria-hidden="true"></span><span><b>Crosshair</b>: the goal's point on the lower plate.</span></li>
+      <li><span class="sym disc" aria-hidden="true"></span><span><b>Blue disc</b> on the upper plate: the plate point that was above the body at the start; the dashed line joins it to where the body touches the plate now. The plate moves twice as far as the ball.</span></li>
+      <li><span class="octs" aria-hidden="true">${octants}</span><span><b>Eight colours</b>: the body's octants (signs of its x, y, z); the dark cap marks its +z end. No turn maps the painting onto itself, so every orientation looks different.</span></li>
+      <li>${line('#e8590c')}<span><b>Contact curve</b> on the body and <b>path</b> on the plate: thick where the body has been, thin ahead; white dots are the stops between segments.</span></li>
+      <li>${shades('arc')}<span><b>Arcs</b> (warm) and ${shades('line')} <b>lines</b> (cool); ${shades('transfer')} a straight <b>transfer</b> roll. Neighbouring segments of one kind alternate in shade.</span></li>
+      <li>${line('#c2255c', 'stroke-dasharray="4 3"')}<span><b>Dashed lines on the body</b> (a goal in place): the goal orientation's octant borders; <b>faint lines</b>: the start orientation's.</span></li>
+    </ul>`;
+}
+
+let created = 0;
 
 class PlateBallPlayground extends HTMLElement {
-  static observedAttributes = ['start', 'goal', 'shape', 'planner', 'segments', 'controls'];
+  static observedAttributes = [
+    'start', 'goal', 'shape', 'planner', 'segments', 'controls', 'camera', 'locked', 'theme',
+    'heading-level', 'aspect', 'poster', 'label', 'see-through',
+  ];
 
   #state = createState();
   #api = null; // the planner's functions (planner.js), once the wasm is loaded
   #ready;
+  #stage;
   #canvas;
   #renderer;
   #goalBallRenderer = null;
   #profileRenderer = null;
   #meridianRenderer = null;
   #controls = null;
+  #mode = 'minimal';
+  #headingLevel = 3;
+  #themeSetting = 'light';
+  #poster = null;
+  #pendingCamera = null; // a camera set before the first plan (it wins over the first framing)
+  #cameraMemo = createCameraMemo();
   #detach = []; // listener removers of the current controls
   #observers = [];
-  #frame = 0;
-  #lastTime = null;
+  #loop;
+  #lastFrame = null;
+  #lastTimeupdate = -Infinity;
+  #endTimer = 0;
   #onScreen = false;
-  #announceEnd = false;
+  #shown = false; // the first plan has been drawn
+  #touched = false; // the user has played or moved something: the hint goes
+  #printing = false;
+  #verdict = null; // the verdict last announced
+  #size = { width: 0, height: 0, dpr: 1 };
+  #panelAt = -Infinity; // when the panel was last brought up to date
+  #darkQuery = globalThis.matchMedia?.('(prefers-color-scheme: dark)');
+  #number = ++created;
 
   constructor() {
     super();
     const shadow = this.attachShadow({ mode: 'open' });
     // The panel stays invisible until its stylesheet has loaded, so it never
-    // flashes unstyled. The host is the size container of the layout rules.
+    // flashes unstyled. Children of the tag (fallback text for a browser that
+    // never runs this module) have no slot, so they are hidden now; only
+    // slot="notes" content is shown, under the view.
     shadow.innerHTML = `
       <style>
-        :host { display: block; container-type: inline-size; }
+        :host { display: block; container-type: inline-size; overflow: clip; }
+        :host([hidden]) { display: none; }
         .pb:not(.styled) { visibility: hidden; }
       </style>
       <link rel="stylesheet" href="${STYLESHEET}">
-      <div class="pb">
-        <div class="stage"><canvas class="view" tabindex="0" role="application"
-          aria-roledescription="3D view" aria-label="${VIEW_LABEL}"></canvas></div>
-        <div class="controls"></div>
+      <div class="pb" role="region">
+        <div class="stage" part="view">
+          <canvas class="back" aria-hidden="true"></canvas>
+          <canvas class="view" tabindex="0" role="application" aria-roledescription="3D view"
+            aria-label="${VIEW_LABEL}"></canvas>
+          <p class="view-hint" aria-hidden="true" hidden></p>
+          <div class="view-tools">
+            <button type="button" class="describe" title="Describe the view in words (key D)">Describe</button>
+            <button type="button" class="see-through" aria-pressed="false" title="See through the body">See through</button>
+            <button type="button" class="key-toggle" aria-expanded="false" aria-controls="key">Key</button>
+          </div>
+          <div class="key" id="key" role="group" aria-label="Key to the view" hidden>${keyMarkup()}</div>
+        </div>
+        <slot name="notes"></slot>
+        <div class="controls" part="controls"></div>
+        <p class="announce" aria-live="polite"></p>
       </div>`;
     const pb = shadow.querySelector('.pb');
     const link = shadow.querySelector('link');
-    const styled = () => pb.classList.add('styled');
+    const styled = () => {
+      pb.classList.add('styled');
+      this.#resize();
+    };
     link.addEventListener('load', styled);
     link.addEventListener('error', styled);
 
+    this.#stage = shadow.querySelector('.stage');
     this.#canvas = shadow.querySelector('canvas.view');
-    this.#renderer = createSceneRenderer(this.#canvas);
+    this.#renderer = createSceneRenderer(shadow.querySelector('canvas.back'), this.#canvas);
+    this.#register();
+    watchDirty(this.#state, () => this.#loop.wake());
     attachViewInput(this.#canvas, this.#state, {
-      setGoalPosition: (x, y) => this.#request(goalMoved(this.#state, x, y)),
+      setGoalPosition: (x, y) => {
+        this.#touch();
+        this.#request(goalMoved(this.#state, x, y));
+      },
       grabGoal: (grabbed) => {
         this.#state.goalGrabbed = grabbed;
         this.#state.dirty = true;
       },
-      togglePlay: () => (this.#state.playing ? this.pause() : this.play()),
+      togglePlay: () => this.#togglePlay(),
+      describe: () => this.#announce(this.describe()),
     });
+    this.#canvas.addEventListener('pointerdown', () => this.#touch());
+    shadow.querySelector('.describe').addEventListener('click', () => this.#announce(this.describe()));
+    shadow.querySelector('.see-through').addEventListener('click', () => this.toggleAttribute('see-through'));
+    const keyToggle = shadow.querySelector('.key-toggle');
+    const key = shadow.querySelector('.key');
+    keyToggle.addEventListener('click', () => {
+      key.hidden = !key.hidden;
+      keyToggle.setAttribute('aria-expanded', String(!key.hidden));
+    });
+    this.#darkQuery?.addEventListener?.('change', () => this.#applyTheme());
     this.#buildControls();
+    this.#updateName();
 
     this.#ready = loadPlanner().then(
       (api) => {
         this.#api = api;
         // If the page asked for something the planner refuses, #plan reported
         // it and fell back to the state's own (default) request: plan that.
-        if (this.#plan({ frame: true }).error) this.#plan({ frame: true });
+        const camera = this.#pendingCamera;
+        if (this.#plan({ frame: !camera }).error) this.#plan({ frame: !camera });
         jumpToAim(this.#state);
-        // Autoplay, unless the user asked the system for less motion.
+        if (camera) this.#setCamera(camera);
+        if (this.#poster !== null) this.#seekTo(posterTime(this.#poster, this.#state.duration), { event: false });
+        this.#draw(); // shown now, on screen or not (print, stills)
+        this.#shown = true;
+        this.#updateHint();
+        this.#emit('plateball-ready', { maneuver: this.#state.maneuver });
+        // Autoplay, unless the user asked the system for less motion, or a poster is wanted.
         const calm = globalThis.matchMedia?.('(prefers-reduced-motion: reduce)').matches;
-        if (this.hasAttribute('autoplay') && !calm) this.play();
+        if (this.hasAttribute('autoplay') && this.#poster === null && !calm) this.play();
       },
       (e) => {
-        this.#fail(`the planner could not be loaded (${e.message})`);
+        const where = location.protocol === 'file:' ? ' (pages opened from file:// cannot load it: serve them over http)' : '';
+        this.#fail(`the planner could not be loaded: ${e.message}${where}. If the module is on another site, that site must send Access-Control-Allow-Origin (README, Hosting).`);
         throw e;
       },
     );
     // Reported above; a page that awaits .ready still sees the rejection.
     this.#ready.catch(() => {});
 
-    // A page may have set .goal or .camera on the element before this class
-    // was defined; those own properties would hide the setters: replay them.
-    for (const name of ['goal', 'shape', 'camera']) {
+    // A page may have set properties on the element before this class was
+    // defined; those own properties would hide the setters: replay them.
+    for (const name of ['start', 'goal', 'shape', 'camera', 'maneuver', 'speed', 'currentTime']) {
       if (Object.hasOwn(this, name)) {
         const value = this[name];
         delete this[name];
@@ -169,45 +317,112 @@ class PlateBallPlayground extends HTMLElement {
 
   connectedCallback() {
     const resize = new ResizeObserver(() => this.#resize());
-    resize.observe(this.#canvas);
-    // Off screen, the loop stops: many instances on a long page cost nothing.
+    resize.observe(this.#stage);
+    // Off screen, nothing is drawn, but a playing instance keeps its clock.
     const visibility = new IntersectionObserver((entries) => {
       this.#onScreen = entries[entries.length - 1].isIntersecting;
-      this.#updateLoop();
+      if (this.#onScreen) this.#loop.wake();
     });
     visibility.observe(this);
     this.#observers = [resize, visibility];
+    if (!loop.instances().some((i) => i.element === this)) this.#register();
+    for (const instance of loop.instances()) instance.updateName();
     this.#resize();
+    this.#loop.wake();
   }
 
   disconnectedCallback() {
     for (const o of this.#observers) o.disconnect();
     this.#observers = [];
     this.#onScreen = false;
-    this.#updateLoop();
+    clearTimeout(this.#endTimer);
+    this.#loop.unregister();
+    for (const instance of loop.instances()) instance.updateName();
   }
 
   attributeChangedCallback(name, _old, value) {
-    if (name === 'controls') {
-      this.#buildControls();
-      return;
-    }
-    let changes;
     try {
-      changes = attributeChanges(name, value);
+      this.#attribute(name, value);
     } catch (e) {
-      this.#fail(e.message, errorKindOf(name));
-      return;
+      this.#fail(e.message, name === 'start' || name === 'goal' || name === 'shape' || name === 'segments' || name === 'planner' ? errorKindOf(name) : 'attribute');
     }
-    // A new start, goal or body is framed by the camera; an option is not.
-    if (changes) this.#request(changes, { frame: name === 'start' || name === 'goal' || name === 'shape' });
+  }
+
+  #attribute(name, value) {
+    const s = this.#state;
+    switch (name) {
+      case 'controls': {
+        const mode = parseControls(value);
+        if (mode !== this.#mode) {
+          this.#mode = mode;
+          this.#buildControls();
+        }
+        return;
+      }
+      case 'heading-level': {
+        const level = parseHeadingLevel(value);
+        if (level !== this.#headingLevel) {
+          this.#headingLevel = level;
+          this.#buildControls();
+        }
+        return;
+      }
+      case 'camera':
+        if (value !== null) this.camera = parseCamera(value, s.unit);
+        return;
+      case 'locked':
+        s.locked = value !== null;
+        this.#updateHint();
+        s.dirty = true;
+        return;
+      case 'see-through':
+        s.seeThrough = value !== null;
+        this.shadowRoot.querySelector('.see-through').setAttribute('aria-pressed', String(s.seeThrough));
+        s.dirty = true;
+        return;
+      case 'theme':
+        this.#themeSetting = parseTheme(value);
+        this.#applyTheme();
+        return;
+      case 'aspect': {
+        const ratio = parseAspect(value);
+        const pb = this.shadowRoot.querySelector('.pb');
+        if (ratio === null) pb.style.removeProperty('--pb-aspect');
+        else pb.style.setProperty('--pb-aspect', String(ratio));
+        return;
+      }
+      case 'poster':
+        this.#poster = parsePoster(value);
+        if (this.#poster !== null && this.#api) {
+          this.pause();
+          this.#seekTo(posterTime(this.#poster, s.duration));
+        }
+        this.#updateHint();
+        return;
+      case 'label':
+        this.#updateName();
+        return;
+      default: {
+        const changes = attributeChanges(name, value);
+        // A new start, goal or body is framed by the camera; an option is not.
+        if (changes) this.#request(changes, { frame: name === 'start' || name === 'goal' || name === 'shape' });
+      }
+    }
   }
 
   // ---- public API --------------------------------------------------------
 
-  /** Resolves once the wasm is loaded and the first plan is made. */
+  /** Resolves once the wasm is loaded and the first plan is shown. */
   get ready() {
     return this.#ready;
+  }
+
+  get start() {
+    return copyValue(this.#state.wanted.start);
+  }
+
+  set start(value) {
+    this.#property('start', () => ({ start: parseConfiguration(value, 'start') }));
   }
 
   get goal() {
@@ -215,11 +430,7 @@ class PlateBallPlayground extends HTMLElement {
   }
 
   set goal(value) {
-    try {
-      this.#request({ goal: parseConfiguration(value, 'goal') }, { frame: true });
-    } catch (e) {
-      this.#fail(e.message, 'goal');
-    }
+    this.#property('goal', () => ({ goal: parseConfiguration(value, 'goal') }));
   }
 
   /** The body (a shape object, see the header); setting it re-plans. */
@@ -228,52 +439,226 @@ class PlateBallPlayground extends HTMLElement {
   }
 
   set shape(value) {
-    try {
-      this.#request({ shape: parseShape(value) }, { frame: true });
-    } catch (e) {
-      this.#fail(e.message, 'shape');
-    }
+    this.#property('shape', () => ({ shape: parseShape(value) }));
   }
 
+  /** The shown maneuver (null while the body cannot be steered). */
   get maneuver() {
     return this.#state.maneuver;
   }
 
-  get camera() {
-    const { yaw, pitch, distance, target } = this.#state.camera;
-    return { yaw, pitch, distance, target: [...target] };
+  /** Show a plateball-maneuver/1 document (from `plateball plan`), checked by the core. */
+  set maneuver(document) {
+    const run = () => {
+      const outcome = adoptManeuver(this.#state, this.#api, document);
+      if (outcome.error) this.#emit('plateball-error', { message: outcome.error.message });
+      else this.#emit('plateball-plan', outcome.maneuver);
+    };
+    if (this.#api) run();
+    else this.#ready.then(run, () => {});
   }
 
-  set camera({ yaw, pitch, distance, target }) {
-    const c = this.#state.camera;
-    if (Number.isFinite(yaw)) c.yaw = yaw;
-    if (Number.isFinite(pitch)) c.pitch = pitch;
-    if (Number.isFinite(distance)) c.distance = distance;
-    if (Array.isArray(target) && target.length === 3 && target.every(Number.isFinite)) c.target = [...target];
-    clampCamera(c);
-    this.#state.aim = null;
-    this.#state.dirty = true;
+  /** The camera: {yaw, pitch} in degrees, distance in body sizes, target [x, y, z]. */
+  get camera() {
+    return this.#cameraMemo.read(this.#state.camera, this.#state.unit);
+  }
+
+  set camera(value) {
+    try {
+      const api = parseCamera(value, this.#state.unit);
+      if (!this.#shown) this.#pendingCamera = { ...this.#pendingCamera, ...api };
+      this.#setCamera(api);
+    } catch (e) {
+      this.#fail(e.message, 'attribute');
+    }
+  }
+
+  /** Maneuver time shown (settable, like a media element's). */
+  get currentTime() {
+    return this.#state.t;
+  }
+
+  set currentTime(t) {
+    try {
+      this.#seekTo(parseTime(t));
+    } catch (e) {
+      this.#fail(e.message, 'attribute');
+    }
+  }
+
+  /** Maneuver time of the end (0 when there is no maneuver). */
+  get duration() {
+    return this.#state.duration;
+  }
+
+  get playing() {
+    return this.#state.playing;
+  }
+
+  /** Playback rate: maneuver time units per second. */
+  get speed() {
+    return this.#state.speed;
+  }
+
+  set speed(x) {
+    try {
+      setPlaybackSpeed(this.#state, parseSpeed(x), performance.now());
+      this.#scheduleEnd();
+    } catch (e) {
+      this.#fail(e.message, 'attribute');
+    }
   }
 
   play() {
     const s = this.#state;
-    if (!s.maneuver) return; // nothing to play (a body that cannot be steered)
-    if (s.t >= s.maneuver.duration) s.t = 0;
-    s.playing = true;
-    s.dirty = true;
+    if (s.playing) return;
+    if (this.hasAttribute('exclusive')) {
+      for (const other of loop.instances()) if (other.element !== this) other.element.pause();
+    }
+    if (!startPlayback(s, performance.now())) return; // nothing to play (a body that cannot be steered)
+    this.#touch();
+    this.#emit('plateball-play', this.#timeDetail());
+    this.#scheduleEnd();
   }
 
   pause() {
-    this.#state.playing = false;
-    this.#state.dirty = true;
+    const s = this.#state;
+    if (!s.playing) return;
+    pausePlayback(s, performance.now());
+    clearTimeout(this.#endTimer);
+    this.#emit('plateball-pause', this.#timeDetail());
   }
 
   /** Show the maneuver at time t (clamped to [0, duration]). */
   seek(t) {
-    if (Number.isFinite(t)) setTime(this.#state, t);
+    this.currentTime = t;
+  }
+
+  /**
+   * The state as one JSON-serialisable object: the URL hash's keys (start,
+   * goal, shape, planner, segments, camera, t). setState(getState()) gives
+   * back exactly the same state.
+   */
+  getState() {
+    const s = this.#state;
+    return {
+      start: copyValue(s.start),
+      goal: copyValue(s.goal),
+      shape: copyValue(s.shape),
+      planner: s.planner,
+      segments: s.segments,
+      camera: this.camera,
+      t: s.t,
+    };
+  }
+
+  /**
+   * Merge some of getState()'s keys into the state, as one change: the
+   * request is planned once; if anything is refused, nothing changes and
+   * plateball-error says why.
+   */
+  setState(partial) {
+    let parts;
+    let camera = null;
+    try {
+      parts = splitState(partial);
+      if (parts.camera !== null) camera = parseCamera(parts.camera, this.#state.unit, 'state.camera');
+    } catch (e) {
+      this.#fail(e.message, 'attribute');
+      return;
+    }
+    const apply = () => {
+      const { request: changes, t } = parts;
+      if (Object.keys(changes).length) {
+        request(this.#state, changes);
+        const outcome = this.#plan({ frame: !camera });
+        if (outcome.error) return;
+        jumpToAim(this.#state);
+      }
+      if (camera) this.#setCamera(parseCamera(parts.camera, this.#state.unit, 'state.camera'));
+      if (t !== null) this.#seekTo(t);
+    };
+    if (this.#api) apply();
+    else {
+      if (camera) this.#pendingCamera = camera;
+      this.#ready.then(apply, () => {});
+    }
+  }
+
+  /** A description in words of what the view shows (the same text the D key announces). */
+  describe() {
+    if (this.#api) sampleShown(this.#state, this.#api);
+    return describeState(this.#state);
+  }
+
+  /** The view as an image (a Promise of a Blob); `type` as for a canvas, default PNG. */
+  async toBlob(type = 'image/png', quality) {
+    await this.#ready;
+    return this.#still().convertToBlob({ type, quality });
+  }
+
+  /** The view as a data: URL (drawn now; before the first plan, the empty view). */
+  toDataURL(type = 'image/png', quality) {
+    const still = this.#still();
+    const canvas = document.createElement('canvas');
+    canvas.width = still.width;
+    canvas.height = still.height;
+    canvas.getContext('2d').drawImage(still, 0, 0);
+    return canvas.toDataURL(type, quality);
+  }
+
+  // ---- the shared loop -----------------------------------------------------
+
+  /** Join the page's loop: what it calls on this instance (kept off the element's public API). */
+  #register() {
+    this.#loop = loop.register({
+      element: this,
+      frame: (now, mayDraw) => this.#frame(now, mayDraw),
+      still: (printing) => this.#stillForPrint(printing),
+      updateName: () => this.#updateName(),
+    });
+  }
+
+  /**
+   * One frame of the shared loop; returns whether another is wanted.
+   * `mayDraw` false: the loop sheds load (loop.js), draw in a later frame.
+   */
+  #frame(now, mayDraw = true) {
+    const s = this.#state;
+    const dt = this.#lastFrame === null ? 0 : Math.min(0.1, (now - this.#lastFrame) / 1000);
+    this.#lastFrame = now;
+    const ended = advance(s, now);
+    glideCamera(s, dt);
+    if (ended || (s.playing && now - this.#lastTimeupdate >= TIMEUPDATE_MS)) this.#timeupdate(now);
+    if (s.dirty && mayDraw && (this.#onScreen || this.#printing)) this.#draw();
+    if (ended) {
+      clearTimeout(this.#endTimer);
+      if (this.#api) sampleShown(s, this.#api);
+      const { position, orientation } = s.current;
+      this.#emit('plateball-pause', this.#timeDetail());
+      this.#emit('plateball-end', { position: [...position], orientation: [...orientation] });
+    }
+    const more = s.playing || Boolean(s.aim) || (s.dirty && this.#onScreen);
+    if (!more) this.#lastFrame = null;
+    return more;
+  }
+
+  /** Draw a still now (print), at print resolution while `printing`. */
+  #stillForPrint(printing) {
+    this.#printing = printing;
+    this.#resize();
   }
 
   // ---- planning (model.js) -----------------------------------------------
+
+  /** A property's change: read by `read` (which throws with a message naming it), then planned. */
+  #property(name, read) {
+    try {
+      this.#request(read(), { frame: true });
+    } catch (e) {
+      this.#fail(e.message, errorKindOf(name));
+    }
+  }
 
   /** Ask for changes of the request (null: none); planned now, or as soon as the wasm is ready. */
   #request(changes, { frame = false } = {}) {
@@ -284,14 +669,15 @@ class PlateBallPlayground extends HTMLElement {
 
   /** Plan what is wanted and say how it went. */
   #plan({ frame }) {
-    const outcome = planWanted(this.#state, this.#api, { frame });
+    const outcome = planWanted(this.#state, this.#api, { frame, now: performance.now() });
     if (outcome.error) this.#emit('plateball-error', { message: outcome.error.message });
     else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
     else this.#emit('plateball-plan', outcome.maneuver);
+    if (!outcome.error) this.#scheduleEnd();
     return outcome;
   }
 
-  /** A request that could not even be read (or no planner): reported like a refused one. */
+  /** A value that could not even be read (or no planner): reported like a refused one. */
   #fail(message, kind = 'request') {
     setError(this.#state, message, kind);
     this.#emit('plateball-error', { message });
@@ -301,41 +687,122 @@ class PlateBallPlayground extends HTMLElement {
     this.dispatchEvent(new CustomEvent(type, { detail, bubbles: true, composed: true }));
   }
 
+  #timeDetail() {
+    return { currentTime: this.#state.t, duration: this.#state.duration };
+  }
+
+  #timeupdate(now) {
+    this.#lastTimeupdate = now;
+    this.#emit('plateball-timeupdate', this.#timeDetail());
+  }
+
+  #seekTo(t, { event = true } = {}) {
+    const now = performance.now();
+    seekPlayback(this.#state, t, now);
+    this.#scheduleEnd();
+    if (event) this.#timeupdate(now);
+  }
+
+  #setCamera(api) {
+    const s = this.#state;
+    s.camera = applyCamera(s.camera, api, s.unit);
+    this.#cameraMemo.remember(s.camera, { ...this.#cameraMemo.read(s.camera, s.unit), ...api }, s.unit);
+    s.aim = null;
+    s.dirty = true;
+  }
+
+  /**
+   * Frames stop in a hidden tab: a timer at the expected end (timers still
+   * run there, throttled) reports the end on time all the same.
+   */
+  #scheduleEnd() {
+    clearTimeout(this.#endTimer);
+    const ms = msToEnd(this.#state, performance.now());
+    if (Number.isFinite(ms)) this.#endTimer = setTimeout(() => this.#state.playing && this.#frame(performance.now()), ms + 30);
+  }
+
+  #togglePlay() {
+    if (this.#state.playing) this.pause();
+    else this.play();
+  }
+
+  /** The user did something: the hint in the view has done its job. */
+  #touch() {
+    if (this.#touched) return;
+    this.#touched = true;
+    this.#updateHint();
+  }
+
+  #updateHint() {
+    const hint = this.shadowRoot.querySelector('.view-hint');
+    const show = this.#shown && !this.#touched && this.#poster === null && this.#mode !== 'none' && Boolean(this.#state.maneuver);
+    hint.textContent = this.#state.locked ? 'Press Play to watch the maneuver' : 'Press Play, then drag the ghost ball';
+    hint.hidden = !show;
+  }
+
+  #updateName() {
+    const label = this.getAttribute('label');
+    const all = loop.instances().map((i) => i.element).filter((el) => el.isConnected);
+    const name = label || (all.length > 1 ? `Plate-ball playground ${all.indexOf(this) + 1 || this.#number}` : 'Plate-ball playground');
+    this.shadowRoot.querySelector('.pb').setAttribute('aria-label', name);
+  }
+
+  #announce(text) {
+    const live = this.shadowRoot.querySelector('.announce');
+    // Cleared first, so that the same text is announced again.
+    live.textContent = '';
+    setTimeout(() => (live.textContent = text), 50);
+  }
+
+  #applyTheme() {
+    const theme = this.#themeSetting === 'auto' ? (this.#darkQuery?.matches ? 'dark' : 'light') : this.#themeSetting;
+    this.shadowRoot.querySelector('.pb').dataset.theme = theme;
+    if (this.#state.theme !== theme) {
+      this.#state.theme = theme;
+      this.#state.dirty = true;
+    }
+  }
+
   // ---- controls ----------------------------------------------------------
 
   #buildControls() {
     for (const detach of this.#detach) detach();
     this.#detach = [];
-    const attr = this.getAttribute('controls');
-    const mode = CONTROL_MODES.includes(attr) ? attr : 'minimal';
+    const mode = this.#mode;
     const container = this.shadowRoot.querySelector('.controls');
     container.dataset.mode = mode;
     this.shadowRoot.querySelector('.pb').dataset.controls = mode;
     const s = this.#state;
-    this.#controls = createControls(container, mode, {
-      togglePlay: () => (s.playing ? this.pause() : this.play()),
-      nextSegment: () => this.#nextSegment(),
-      seek: (t) => {
-        this.pause();
-        this.seek(t);
+    this.#controls = createControls(
+      container,
+      mode,
+      {
+        togglePlay: () => this.#togglePlay(),
+        nextSegment: () => this.#nextSegment(),
+        seek: (t) => {
+          this.pause();
+          this.#seekTo(t);
+        },
+        setSpeed: (x) => (this.speed = x),
+        setGoalPosition: (x, y, { frame } = {}) => this.#request(goalMoved(s, x, y), { frame }),
+        setGoalOrientation: (q) => this.#request(goalTurned(s, q)),
+        setPlanner: (planner) => this.#request({ planner }),
+        setSegments: (segments) => this.#request({ segments }),
+        presetGoal: (id) => this.#request(presetGoalChange(s, id), { frame: true }),
+        randomGoal: () => this.#request(randomGoalChange(s), { frame: true }),
+        chooseShape: (id) => this.#request(presetShapeChange(s, id), { frame: true }),
+        setShapeParam: (key, value) => this.#request(shapeParamChange(s, key, value), { frame: true }),
+        setProfileRadius: (i, r) => this.#request(profileRadiusChange(s, i, r)),
       },
-      setSpeed: (x) => (s.speed = x),
-      setGoalPosition: (x, y, { frame } = {}) => this.#request(goalMoved(s, x, y), { frame }),
-      setGoalOrientation: (q) => this.#request(goalTurned(s, q)),
-      setPlanner: (planner) => this.#request({ planner }),
-      setSegments: (segments) => this.#request({ segments }),
-      presetGoal: (id) => this.#request(presetGoalChange(s, id), { frame: true }),
-      randomGoal: () => this.#request(randomGoalChange(s), { frame: true }),
-      chooseShape: (id) => this.#request(presetShapeChange(s, id), { frame: true }),
-      setShapeParam: (key, value) => this.#request(shapeParamChange(s, key, value), { frame: true }),
-      setProfileRadius: (i, r) => this.#request(profileRadiusChange(s, i, r)),
-    });
+      { headingLevel: this.#headingLevel },
+    );
     const { goalBall, profileEditor, meridian } = this.#controls;
     this.#goalBallRenderer = goalBall ? createGoalBallRenderer(goalBall) : null;
     this.#profileRenderer = profileEditor ? createProfileEditorRenderer(profileEditor) : null;
     this.#meridianRenderer = meridian ? createMeridianRenderer(meridian) : null;
     if (goalBall) {
-      this.#detach.push(attachGoalBallInput(goalBall, s, { setGoalOrientation: (q) => this.#request(goalTurned(s, q)) }));
+      const setGoalOrientation = (q) => !s.locked && this.#request(goalTurned(s, q));
+      this.#detach.push(attachGoalBallInput(goalBall, s, { setGoalOrientation }));
     }
     if (profileEditor) {
       const setProfileRadius = (i, r) => this.#request(profileRadiusChange(s, i, r));
@@ -347,20 +814,30 @@ class PlateBallPlayground extends HTMLElement {
       observer.observe(widget);
       this.#detach.push(() => observer.disconnect());
     }
+    this.shadowRoot.querySelector('.view-tools').hidden = mode === 'none';
+    this.#updateHint();
     this.#resize();
   }
 
   #nextSegment() {
     if (!this.#state.maneuver) return;
     this.pause();
-    setTime(this.#state, nextSegmentTime(this.#state));
+    this.#seekTo(nextSegmentTime(this.#state));
   }
 
-  // ---- animation loop ----------------------------------------------------
+  // ---- drawing -----------------------------------------------------------
 
+  /** Fit the canvases to their boxes, and draw at once (a resized canvas is blank until drawn). */
   #resize() {
-    const dpr = globalThis.devicePixelRatio || 1;
-    this.#renderer.resize(this.#canvas.clientWidth, this.#canvas.clientHeight, dpr);
+    const dpr = this.#printing ? PRINT_DPR : Math.min(MAX_DPR, globalThis.devicePixelRatio || 1);
+    const width = this.#canvas.clientWidth;
+    const height = this.#canvas.clientHeight;
+    const size = this.#size;
+    const changed = size.width !== width || size.height !== height || size.dpr !== dpr;
+    if (changed) {
+      this.#size = { width, height, dpr };
+      this.#renderer.resize(width, height, dpr);
+    }
     const { goalBall, profileEditor, meridian } = this.#controls ?? {};
     if (goalBall && this.#goalBallRenderer) this.#goalBallRenderer.resize(goalBall.clientWidth, dpr);
     if (profileEditor && this.#profileRenderer) {
@@ -368,44 +845,41 @@ class PlateBallPlayground extends HTMLElement {
     }
     if (meridian && this.#meridianRenderer) this.#meridianRenderer.resize(meridian.clientWidth, meridian.clientHeight, dpr);
     this.#state.dirty = true;
+    if (this.#shown && (this.#onScreen || this.#printing || changed)) this.#draw();
   }
 
-  #updateLoop() {
-    const run = this.isConnected && this.#onScreen;
-    if (run && !this.#frame) {
-      this.#lastTime = null;
-      this.#frame = requestAnimationFrame(this.#tick);
-    } else if (!run && this.#frame) {
-      cancelAnimationFrame(this.#frame);
-      this.#frame = 0;
-    }
-  }
-
-  #tick = (now) => {
-    this.#frame = requestAnimationFrame(this.#tick);
-    const dt = this.#lastTime === null ? 0 : Math.min(0.1, (now - this.#lastTime) / 1000);
-    this.#lastTime = now;
+  /** Draw everything the state shows (renderers and controls). */
+  #draw() {
     const s = this.#state;
-    if (advance(s, dt)) this.#announceEnd = true;
-    if (!s.dirty) return;
     s.dirty = false;
-
+    const now = performance.now();
+    // The panel: every frame when something is being changed, at PANEL_MS while playing.
+    const panel = !s.playing || now - this.#panelAt >= PANEL_MS;
+    if (panel) this.#panelAt = now;
     if (this.#api) {
       sampleShown(s, this.#api);
-      if (this.#controls.wantsLie) analyseShown(s, this.#api);
+      if (panel && this.#controls.wantsLie) analyseShown(s, this.#api);
     }
     this.#renderer.render(s);
     this.#goalBallRenderer?.render(s);
     this.#profileRenderer?.render(s);
+    if (!panel) return;
     this.#meridianRenderer?.render(s);
     this.#controls.update(s);
-
-    if (this.#announceEnd) {
-      this.#announceEnd = false;
-      const { position, orientation } = s.current;
-      this.#emit('plateball-end', { position: [...position], orientation: [...orientation] });
+    if (this.#controls.wantsLie && s.lie) {
+      // Announce the verdict only when it changes (a new body), never the numbers.
+      const { headline } = verdictWords(s);
+      if (this.#verdict !== null && headline !== this.#verdict) this.#announce(headline);
+      this.#verdict = headline;
     }
-  };
+  }
+
+  /** The whole view drawn now, as one canvas. */
+  #still() {
+    const s = this.#state;
+    if (this.#api) sampleShown(s, this.#api);
+    return this.#renderer.snapshot(s);
+  }
 }
 
 if (!customElements.get('plate-ball-playground')) {

@@ -402,3 +402,42 @@ export function lyingOrientation(info, q) {
   // Turning about hinge = axis × (−e_z) by a positive angle brings the axis towards −e_z.
   return normalize(multiply(fromAxisAngle(hinge, now - want), q));
 }
+
+/**
+ * The octant borders of a closed body, where its painting changes colour:
+ * the meridians in the planes x = 0 and y = 0 and the ring z = 0 (the ball's
+ * three great circles), as contact-curve-like frames (contactFrames), so
+ * that an orientation can be drawn as lines on the body. Null for an open
+ * patch or a body without a ring at z = 0.
+ */
+export function octantBorders(info) {
+  if (!info.closed) return null;
+  const { rho, h } = info;
+  const n = rho.length;
+  const lines = [];
+  for (const u of [0, Math.PI / 2]) {
+    // One full loop: down one side of the axis and up the other.
+    const pts = [];
+    const [c, s] = [Math.cos(u), Math.sin(u)];
+    for (let i = 0; i < n; i++) pts.push(rho[i] * c, rho[i] * s, h[i]);
+    for (let i = n - 1; i >= 0; i--) pts.push(-rho[i] * c, -rho[i] * s, h[i]);
+    lines.push(contactFrames(info, pts));
+  }
+  let ring = null;
+  for (let i = 0; i < n - 1; i++) {
+    if ((h[i] <= 0 && h[i + 1] > 0) || (h[i] >= 0 && h[i + 1] < 0)) {
+      const f = h[i] / (h[i] - h[i + 1]);
+      ring = rho[i] + f * (rho[i + 1] - rho[i]);
+      break;
+    }
+  }
+  if (ring) {
+    const pts = [];
+    for (let k = 0; k <= 72; k++) {
+      const a = (2 * Math.PI * k) / 72;
+      pts.push(ring * Math.cos(a), ring * Math.sin(a), 0);
+    }
+    lines.push(contactFrames(info, pts));
+  }
+  return lines;
+}

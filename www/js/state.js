@@ -15,6 +15,11 @@ const DEFAULT_GOAL = Object.freeze({
   orientation: [Math.SQRT1_2, 0, 0, Math.SQRT1_2], // 90° about the vertical
 });
 
+/**
+ * The planner menu: the core's planner names that plan today. The core also
+ * knows "shortest", "straight" and "li-canny", but refuses them until they
+ * exist; add a name here when it plans.
+ */
 export const PLANNERS = ['auto', 'alternating'];
 /** Alternating segment counts; null lets the planner choose per goal. */
 export const SEGMENT_COUNTS = [null, 5, 7, 9];
@@ -58,6 +63,7 @@ export function createState() {
     trace: null,
     contactFrames: null, // contact points lifted off the body, and normals (shapes.js)
     segmentStarts: [0], // maneuver time at which each segment starts, plus the end
+    duration: 0, // maneuver time of the end (the segments' durations added up)
     solveMs: 0,
     extent: { minX: -3, maxX: 3, minY: -3, maxY: 3 }, // plate area to draw
     plateHalfSize: 3, // the upper plate must cover the body all along the path
@@ -75,10 +81,12 @@ export function createState() {
     lieNote: null, // why the analysis is not of the shown state itself (then lieWhere says where)
     lieWhere: null,
 
-    // Playback.
+    // Playback (model.js startPlayback …): t is maneuver time; while playing,
+    // `clock` {wall, t} ties it to the wall clock.
     t: 0,
     playing: false,
     speed: 1,
+    clock: null,
     current: null, // sample of the maneuver at t (filled in by the element)
 
     // The camera orbits `target`; `aim`, when set, is where it glides to.
@@ -86,6 +94,9 @@ export function createState() {
     aim: null,
 
     goalGrabbed: false, // the goal ball is being dragged: draw it highlighted
+    locked: false, // the page forbids moving the goal from the view and the panel
+    seeThrough: false, // the body drawn translucent, the whole contact curve visible
+    theme: 'light', // 'light' | 'dark': the colours the canvases use (the element resolves "auto")
     error: null, // message of the last failed plan, cleared by the next good one
     errorKind: null, // 'shape' | 'goal' | 'request' (start, planner, segments): what was refused
     dirty: true,
@@ -128,6 +139,7 @@ export function setManeuver(state, maneuver, trace, ms) {
   const starts = [0];
   for (const s of maneuver.segments) starts.push(starts[starts.length - 1] + s.duration);
   state.segmentStarts = starts;
+  state.duration = starts[starts.length - 1];
 
   // Extent of everything on the lower plate: trace, body centres, start and goal.
   const p = trace.position;
@@ -170,7 +182,7 @@ export function setManeuver(state, maneuver, trace, ms) {
   }
   state.topHeight = top;
 
-  state.t = Math.min(state.t, maneuver.duration);
+  state.t = Math.min(state.t, state.duration);
   state.dirty = true;
 }
 
@@ -184,8 +196,10 @@ export function setUnplannable(state, reason, startPose) {
   state.contactFrames = null;
   state.unplannable = reason;
   state.playing = false;
+  state.clock = null;
   state.t = 0;
   state.segmentStarts = [0];
+  state.duration = 0;
   state.current = {
     t: 0,
     segment: 0,
@@ -206,6 +220,24 @@ export function setUnplannable(state, reason, startPose) {
   state.dirty = true;
 }
 
+/**
+ * Call `wake` whenever something sets `state.dirty = true`: the element's
+ * animation loop sleeps while nothing changed, and every change (input,
+ * controls, planning) wakes it without knowing about it.
+ */
+export function watchDirty(state, wake) {
+  let dirty = state.dirty;
+  Object.defineProperty(state, 'dirty', {
+    get: () => dirty,
+    set(value) {
+      dirty = value;
+      if (value) wake();
+    },
+    enumerable: true,
+  });
+  if (dirty) wake();
+}
+
 /** Index of the segment playing at maneuver time t (the last one at the end). */
 export function segmentAt(state, t) {
   const s = state.segmentStarts;
@@ -215,16 +247,20 @@ export function segmentAt(state, t) {
 }
 
 export function setTime(state, t) {
-  const end = state.maneuver ? state.maneuver.duration : 0;
+  const end = state.maneuver ? state.duration : 0;
   state.t = Math.min(end, Math.max(0, t));
   state.dirty = true;
 }
 
-/** Let the camera glide to frame the whole maneuver (keeping its direction). */
+/**
+ * Let the camera glide to frame the whole maneuver (keeping its direction):
+ * the plate area it covers with a body's size around it, and never less
+ * than a few body sizes, so that a goal in place still shows the plates.
+ */
 export function aimAtManeuver(state) {
   const { minX, maxX, minY, maxY } = state.extent;
   const r = state.mesh.bound;
-  const half = Math.hypot(maxX - minX, maxY - minY) / 2 + r;
+  const half = Math.max(Math.hypot(maxX - minX, maxY - minY) / 2 + 1.5 * r, 3 * r, state.topHeight);
   state.aim = {
     target: [(minX + maxX) / 2, (minY + maxY) / 2, state.topHeight / 2],
     distance: distanceToFit(half),

@@ -66,27 +66,79 @@ export function paintBody(ctx, view, mesh, c, m, scale = 1, placed = placeBody(v
 
   ctx.lineWidth = 0.8;
   ctx.lineJoin = 'round';
+  // Shades are rounded to 1/48 steps, so that patches of one colour share a
+  // path: a convex body is a few dozen fills instead of one per patch (the
+  // cost of a frame is mostly the number of fills). A non-convex body is
+  // painted patch by patch, back to front.
+  const groups = new Map();
   for (const { patch, n, toEye } of visible) {
     const diffuse = Math.max(0, dot3(n, light));
     const half = normalize3([light[0] + toEye[0], light[1] + toEye[1], light[2] + toEye[2]]);
     const specular = 0.35 * Math.pow(Math.max(0, dot3(n, half)), 24);
-    const shade = 0.5 + 0.55 * diffuse;
-    const [R, G, B] = patch.rgb.map((k) => Math.min(255, Math.round(k * shade + 255 * specular)));
+    const shade = Math.round(48 * (0.5 + 0.55 * diffuse)) / 48;
+    const spec = Math.round(48 * specular) / 48;
+    const [R, G, B] = patch.rgb.map((k) => Math.min(255, Math.round(k * shade + 255 * spec)));
     const colour = `rgb(${R},${G},${B})`;
+    if (!mesh.convex) {
+      ctx.beginPath();
+      patchPath(ctx, patch, screen);
+      fillAndSeal(ctx, colour);
+      continue;
+    }
+    let group = groups.get(colour);
+    if (!group) groups.set(colour, (group = []));
+    group.push(patch);
+  }
+  // Each patch is grown by half a pixel about its centre, so that
+  // neighbours overlap and no seam shows: one fill per colour, no stroke.
+  for (const [colour, patches] of groups) {
     ctx.beginPath();
-    patch.corners.forEach((k, i) => {
-      const s = screen[k];
-      if (i === 0) ctx.moveTo(s[0], s[1]);
-      else ctx.lineTo(s[0], s[1]);
-    });
-    ctx.closePath();
+    for (const patch of patches) grownPatchPath(ctx, patch, screen);
     ctx.fillStyle = colour;
     ctx.fill();
-    // Stroking with the fill colour closes the hairline seams that
-    // anti-aliasing leaves between neighbouring patches.
-    ctx.strokeStyle = colour;
-    ctx.stroke();
   }
+}
+
+function grownPatchPath(ctx, patch, screen) {
+  const k = patch.corners;
+  let cx = 0;
+  let cy = 0;
+  for (const i of k) {
+    cx += screen[i][0];
+    cy += screen[i][1];
+  }
+  cx /= k.length;
+  cy /= k.length;
+  k.forEach((i, j) => {
+    const [x, y] = screen[i];
+    const d = Math.hypot(x - cx, y - cy) || 1;
+    const g = 1 + 0.6 / d;
+    const px = cx + g * (x - cx);
+    const py = cy + g * (y - cy);
+    if (j === 0) ctx.moveTo(px, py);
+    else ctx.lineTo(px, py);
+  });
+  ctx.closePath();
+}
+
+function patchPath(ctx, patch, screen) {
+  patch.corners.forEach((k, i) => {
+    const s = screen[k];
+    if (i === 0) ctx.moveTo(s[0], s[1]);
+    else ctx.lineTo(s[0], s[1]);
+  });
+  ctx.closePath();
+}
+
+/**
+ * Fill the path; stroking it with the fill colour closes the hairline seams
+ * that anti-aliasing leaves between neighbouring patches.
+ */
+function fillAndSeal(ctx, colour) {
+  ctx.fillStyle = colour;
+  ctx.fill();
+  ctx.strokeStyle = colour;
+  ctx.stroke();
 }
 
 /** Whether two redraw keys (arrays) hold the same values; `b` may be null (never drawn). */

@@ -1,4 +1,10 @@
-// The 3D view: turns a playground state into pixels on a 2D canvas.
+// The 3D view: turns a playground state into pixels on two stacked 2D
+// canvases. The back one holds what stands still while the body plays (the
+// sky, the lower plate, the whole path drawn thin, the markers, the goal
+// ghost when it is behind the body) and is repainted only when one of those
+// changes (camera, plan, size, theme); the front one is cleared and painted
+// every frame with what moves. A software-rasterised frame costs about what
+// its fills cover, so most of the picture is not painted again while playing.
 //
 // There is no depth buffer, so the scene is painted back to front, which is
 // simple here because the eye always looks down on the lower plate:
@@ -13,13 +19,15 @@
 // drawn at the height the sample gives (it rides up and down on an egg).
 // Nothing here changes the state or calls the planner.
 
-import { kindColour, segmentColour } from '../palette.js';
+import { kindColour, SCENE_THEMES, segmentColour } from '../palette.js';
 import { applyMatrix, dot3, sub3, toMatrix } from '../quat.js';
+import { octantBorders } from '../shapes.js';
 import { segmentAt } from '../state.js';
 import { makeView, NEAR } from '../views.js';
 import { paintBody, placeBody, sameKey } from './paint.js';
 
 const GHOST_ALPHA = 0.42;
+const SEE_THROUGH_ALPHA = 0.4;
 
 /** Keep the part of a camera-space polygon in front of the near plane (Sutherland–Hodgman). */
 function clipNear(points) {
@@ -106,49 +114,82 @@ function hull(points) {
   return lower.slice(0, -1).concat(upper.slice(0, -1));
 }
 
-/** The contact curve (body coordinates) drawn on the body at its current pose. */
-function paintContactCurve(ctx, view, state, c, m) {
-  const { trace, contactFrames } = state;
-  if (!contactFrames) return;
-  const { points, normals } = contactFrames;
-  const n = trace.t.length;
-  const t = state.t;
-  // Each visible piece of the curve is drawn twice: a white casing so it
-  // reads on every octant colour, then the segment colour on top.
+
+/**
+ * A curve on the body (contactFrames: body points lifted off the surface,
+ * and normals) at the body's pose, split into screen polylines by whether
+ * each point faces the eye. `split(i)` may cut it further (segment, past).
+ */
+function curvePieces(view, frames, c, m, { back = false, split = null } = {}) {
+  const { points, normals } = frames;
+  const n = points.length / 3;
   const pieces = [];
   let piece = null;
   for (let i = 0; i < n; i++) {
     const d = applyMatrix(m, [normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]]);
     const q = applyMatrix(m, [points[3 * i], points[3 * i + 1], points[3 * i + 2]]);
     const p = [c[0] + q[0], c[1] + q[1], c[2] + q[2]];
-    const visible = dot3(d, sub3(view.eye, p)) > 0;
-    const seg = trace.segment[i];
-    const past = trace.t[i] <= t;
-    if (!visible) {
+    const facing = dot3(d, sub3(view.eye, p)) > 0;
+    if (facing === back) {
       piece = null;
       continue;
     }
-    if (!piece || piece.seg !== seg || piece.past !== past) {
-      piece = { seg, past, points: piece ? [piece.points.at(-1)] : [] };
+    const key = split ? split(i) : 0;
+    if (!piece || piece.key !== key) {
+      piece = { key, points: piece ? [piece.points.at(-1)] : [] };
       pieces.push(piece);
     }
     piece.points.push(view.project(p));
   }
+  return pieces.filter((x) => x.points.length >= 2);
+}
+
+function strokeScreen(ctx, pts) {
+  ctx.beginPath();
+  pts.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+  ctx.stroke();
+}
+
+/** The contact curve (body coordinates) drawn on the body at its current pose; `back`: its hidden side (see-through). */
+function paintContactCurve(ctx, view, state, c, m, colours, back = false) {
+  const { trace, contactFrames } = state;
+  if (!contactFrames) return;
+  const t = state.t;
+  const pieces = curvePieces(view, contactFrames, c, m, {
+    back,
+    split: (i) => 2 * trace.segment[i] + (trace.t[i] <= t ? 1 : 0),
+  });
   ctx.lineCap = 'round';
   ctx.lineJoin = 'round';
-  for (const casing of [true, false]) {
-    for (const { seg, past, points: pts } of pieces) {
-      if (pts.length < 2) continue;
-      ctx.beginPath();
-      pts.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+  // Each visible piece is drawn twice: a casing so it reads on every octant
+  // colour, then the segment colour on top.
+  for (const casing of back ? [false] : [true, false]) {
+    for (const { key, points } of pieces) {
+      const seg = key >> 1;
+      const past = key & 1;
       const width = past ? 3 : 1.6;
-      ctx.globalAlpha = past ? 1 : 0.75;
+      ctx.globalAlpha = back ? 0.8 : past ? 1 : 0.75;
       ctx.lineWidth = casing ? width + 2.5 : width;
-      ctx.strokeStyle = casing ? 'rgba(255,255,255,0.85)' : segmentColour(state.maneuver.segments[seg], seg);
-      ctx.stroke();
+      ctx.strokeStyle = casing ? colours.casing : segmentColour(state.maneuver.segments[seg], seg);
+      if (back) ctx.setLineDash([4, 3]);
+      strokeScreen(ctx, points);
+      ctx.setLineDash([]);
     }
   }
   ctx.globalAlpha = 1;
+}
+
+/** An orientation's octant borders drawn on the body placed at c, m (visible side only). */
+function paintFrameLines(ctx, view, lines, c, m, colour, { dash = null, width = 1.5, alpha = 1 } = {}) {
+  if (!lines) return;
+  ctx.save();
+  ctx.globalAlpha = alpha;
+  ctx.lineWidth = width;
+  ctx.strokeStyle = colour;
+  ctx.lineCap = 'round';
+  if (dash) ctx.setLineDash(dash);
+  for (const line of lines) for (const { points } of curvePieces(view, line, c, m)) strokeScreen(ctx, points);
+  ctx.restore();
 }
 
 /** The numbers a camera's view depends on. */
@@ -161,97 +202,204 @@ function centreOf(sample, unit) {
   return sample.centre ? sample.centre : [sample.position[0], sample.position[1], unit];
 }
 
-/** Creates the renderer of one playground; it owns the canvases it draws on. */
-export function createSceneRenderer(canvas) {
-  const ctx = canvas.getContext('2d');
-  // The ghost body is painted opaque here, then copied translucent onto the
-  // main canvas: painting translucent patches directly would darken every seam.
+/** Whether the goal is (nearly) where the body starts: the ghost would hide in the body. */
+function inPlace(state) {
+  const [sx, sy] = state.start.position;
+  const [gx, gy] = state.goal.position;
+  return Math.hypot(gx - sx, gy - sy) < 0.5 * state.mesh.bound;
+}
+
+const FRAMES = new WeakMap();
+
+/** Octant borders of a shape_info, computed once per info. */
+function bordersOf(info) {
+  if (!FRAMES.has(info)) FRAMES.set(info, octantBorders(info));
+  return FRAMES.get(info);
+}
+
+/**
+ * Creates the renderer of one playground; it draws on `back` and `front`,
+ * two canvases of the same size, `front` on top.
+ */
+export function createSceneRenderer(back, front) {
+  const bctx = back.getContext('2d');
+  const ctx = front.getContext('2d');
+  // Translucent bodies (the ghost; the body seen through) are painted opaque
+  // on a layer, then copied translucent: painting translucent patches
+  // directly would darken every seam.
   const ghostLayer = new OffscreenCanvas(1, 1);
   const ghostCtx = ghostLayer.getContext('2d');
+  const bodyLayer = new OffscreenCanvas(1, 1);
+  const bodyCtx = bodyLayer.getContext('2d');
   let width = 1;
   let height = 1;
   let dpr = 1;
   let ghostFor = null; // what the ghost was placed for (see render)
   let ghostPlaced = null;
-  let ghostPainted = null; // the device-pixel box of the ghost layer, once painted
+  let ghostPainted = false;
+  let backFor = null; // what the back canvas shows
+  let legendEnd = 10; // where the legend on the back canvas ends (the playhead's text follows)
 
   function resize(cssWidth, cssHeight, pixelRatio) {
     width = Math.max(1, cssWidth);
     height = Math.max(1, cssHeight);
     dpr = pixelRatio;
-    canvas.width = ghostLayer.width = Math.round(width * dpr);
-    canvas.height = ghostLayer.height = Math.round(height * dpr);
+    const w = Math.round(width * dpr);
+    const h = Math.round(height * dpr);
+    for (const c of [back, front, ghostLayer, bodyLayer]) {
+      if (c.width !== w) c.width = w;
+      if (c.height !== h) c.height = h;
+    }
     ghostFor = null;
+    backFor = null;
+  }
+
+  /** Copy the device-pixel box `box` (CSS pixels) of a layer onto ctx at alpha. */
+  function blit(layer, box, alpha) {
+    const [x0, y0, x1, y1] = deviceBox(box);
+    if (x1 <= x0 || y1 <= y0) return;
+    ctx.save();
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.globalAlpha = alpha;
+    ctx.drawImage(layer, x0, y0, x1 - x0, y1 - y0, x0, y0, x1 - x0, y1 - y0);
+    ctx.restore();
+  }
+
+  function deviceBox([bx0, by0, bx1, by1]) {
+    const margin = 4; // for anti-aliasing
+    return [
+      Math.max(0, Math.floor((bx0 - margin) * dpr)),
+      Math.max(0, Math.floor((by0 - margin) * dpr)),
+      Math.min(front.width, Math.ceil((bx1 + margin) * dpr)),
+      Math.min(front.height, Math.ceil((by1 + margin) * dpr)),
+    ];
+  }
+
+  /** Paint a body on a layer (cleared in its box first). */
+  function paintOnLayer(layerCtx, view, mesh, centre, m, placed) {
+    const [x0, y0, x1, y1] = deviceBox(placed.box);
+    layerCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    layerCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
+    paintBody(layerCtx, view, mesh, centre, m, 1, placed);
   }
 
   function render(state) {
+    const colours = SCENE_THEMES[state.theme] ?? SCENE_THEMES.light;
     const view = makeView(state.camera, width, height);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    const sky = ctx.createLinearGradient(0, 0, 0, height);
-    sky.addColorStop(0, '#fbfcfd');
-    sky.addColorStop(1, '#e4e9ef');
-    ctx.fillStyle = sky;
-    ctx.fillRect(0, 0, width, height);
-    if (!state.current) return;
-
+    ctx.clearRect(0, 0, width, height);
+    if (!state.current) {
+      paintBack(state, view, colours, null);
+      return;
+    }
     const { mesh } = state;
     const cur = state.current;
     const centre = centreOf(cur, state.unit);
     const goalCentre = state.goalPose.centre;
     const plateZ = cur.plate_height ?? 2 * state.unit;
     const eyeAbovePlate = view.eye[2] > plateZ;
-
     const m = toMatrix(cur.orientation);
     const gm = toMatrix(state.goalPose.orientation ?? state.goal.orientation);
     const body = placeBody(view, mesh, centre, m);
-    // The ghost stands still while the body plays: placed (and painted, see
-    // paintGhostBody) again only when it or the camera moved.
+    // The ghost stands still while the body plays: placed (and painted)
+    // again only when it or the camera moved.
     const ghostKey = [mesh, ...gm, ...goalCentre, ...viewKey(state.camera), width, height, dpr];
     if (!sameKey(ghostKey, ghostFor)) {
       ghostFor = ghostKey;
       ghostPlaced = placeBody(view, mesh, goalCentre, gm);
-      ghostPainted = null;
+      ghostPainted = false;
     }
     const ghost = ghostPlaced;
+    const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * mesh.bound;
+    const ghostBehind = apart && view.toCamera(goalCentre)[2] > view.toCamera(centre)[2];
+    paintBack(state, view, colours, { ghost, goalCentre, gm, ghostBehind });
 
-    paintLowerPlate(ctx, view, state);
-    paintShadow(ctx, view, ghost, goalCentre, 0.05);
-    paintShadow(ctx, view, body, centre, 0.14);
-    if (state.trace) paintTrace(ctx, view, state);
-    paintMarkers(ctx, view, state);
-    if (!eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ);
+    paintShadow(ctx, view, body, centre, 0.14, colours, mesh.sphere ? mesh.bound : null);
+    if (state.trace) paintTrace(ctx, view, state, colours, { past: true });
+    if (!eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ, body, colours);
 
     const paintActual = () => {
-      paintBody(ctx, view, mesh, centre, m, 1, body);
-      if (state.trace) paintContactCurve(ctx, view, state, centre, m);
+      if (!body) return;
+      if (state.seeThrough) {
+        if (state.trace) paintContactCurve(ctx, view, state, centre, m, colours, true);
+        paintOnLayer(bodyCtx, view, mesh, centre, m, body);
+        blit(bodyLayer, body.box, SEE_THROUGH_ALPHA);
+      } else {
+        paintBody(ctx, view, mesh, centre, m, 1, body);
+      }
+      if (state.trace) paintContactCurve(ctx, view, state, centre, m, colours);
     };
     const paintGhost = () => {
-      paintGhostBody(view, state, ghost, goalCentre, gm);
-      paintGhostOutline(view, state, ghost, goalCentre);
+      if (!ghost) return;
+      if (!ghostPainted) {
+        paintOnLayer(ghostCtx, view, mesh, goalCentre, gm, ghost);
+        ghostPainted = true;
+      }
+      blit(ghostLayer, ghost.box, GHOST_ALPHA);
+      paintGhostOutline(view, state, ghost, goalCentre, colours);
     };
-    const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * mesh.bound;
     if (apart) {
-      // Two separate bodies: the farther one is painted first.
-      const ghostFirst = view.toCamera(goalCentre)[2] > view.toCamera(centre)[2];
-      if (ghostFirst) paintGhost();
+      // Two separate bodies: the farther one first (a ghost behind is on the back canvas).
+      if (ghostBehind) paintGhostOutline(view, state, ghost, goalCentre, colours);
       paintActual();
-      if (!ghostFirst) paintGhost();
+      if (!ghostBehind) paintGhost();
     } else {
-      // Overlapping (e.g. a goal in place, or the end of the maneuver): a
+      // Overlapping (a goal in place, or the end of the maneuver): a
       // translucent ghost over the body would blend two orientations into
-      // one confusing picture, so the body hides the ghost's and only
-      // the ghost's outline is drawn over it.
-      paintGhostBody(view, state, ghost, goalCentre, gm);
+      // one picture, so the body hides the ghost, and the goal's
+      // orientation is drawn on the body as its octant borders (dashed).
       paintActual();
-      paintGhostOutline(view, state, ghost, goalCentre);
+      paintGhostOutline(view, state, ghost, goalCentre, colours);
+      if (inPlace(state) && body) {
+        const borders = bordersOf(state.shapeInfo);
+        // Where it started (faint), once it has moved; where it must end up (dashed).
+        if (state.t > 0) paintFrameLines(ctx, view, borders, centre, toMatrix(state.start.orientation), colours.frame, { width: 1.2, alpha: 0.55 });
+        if (state.t < state.duration) paintFrameLines(ctx, view, borders, centre, gm, colours.goal, { dash: [5, 4], width: 2 });
+      }
     }
 
-    if (eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ);
-    if (state.maneuver) paintLegend(ctx, state);
+    if (eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ, body, colours);
+    if (state.maneuver) paintPlayhead(ctx, state, colours, legendEnd);
+  }
+
+  /** The back canvas: repainted only when what it shows changed. */
+  function paintBack(state, view, colours, ghostInfo) {
+    const key = [
+      ...viewKey(state.camera), width, height, dpr, state.theme, state.maneuver, state.trace, state.mesh,
+      ...state.start.position, ...state.goal.position, state.unplannable, state.current ? 1 : 0,
+      ghostInfo?.ghostBehind ?? null, ghostInfo?.ghost ?? null, state.goalGrabbed,
+    ];
+    if (sameKey(key, backFor)) return;
+    backFor = key;
+    bctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    const sky = bctx.createLinearGradient(0, 0, 0, height);
+    sky.addColorStop(0, colours.sky[0]);
+    sky.addColorStop(1, colours.sky[1]);
+    bctx.fillStyle = sky;
+    bctx.fillRect(0, 0, width, height);
+    if (!state.current) return;
+    paintLowerPlate(bctx, view, state, colours);
+    if (ghostInfo?.ghost) paintShadow(bctx, view, ghostInfo.ghost, ghostInfo.goalCentre, 0.05, colours, state.mesh.sphere ? state.mesh.bound : null);
+    if (state.trace) paintTrace(bctx, view, state, colours, { past: false });
+    paintMarkers(bctx, view, state, colours);
+    if (state.maneuver) legendEnd = paintLegend(bctx, state, colours);
+    if (ghostInfo?.ghostBehind && ghostInfo.ghost) {
+      ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      paintOnLayer(ghostCtx, view, state.mesh, ghostInfo.goalCentre, ghostInfo.gm, ghostInfo.ghost);
+      ghostPainted = true;
+      const [x0, y0, x1, y1] = deviceBox(ghostInfo.ghost.box);
+      if (x1 > x0 && y1 > y0) {
+        bctx.save();
+        bctx.setTransform(1, 0, 0, 1, 0, 0);
+        bctx.globalAlpha = GHOST_ALPHA;
+        bctx.drawImage(ghostLayer, x0, y0, x1 - x0, y1 - y0, x0, y0, x1 - x0, y1 - y0);
+        bctx.restore();
+      }
+    }
   }
 
   /** A dashed outline says "the body should end up here"; solid while dragged. */
-  function paintGhostOutline(view, state, ghost, centre) {
+  function paintGhostOutline(view, state, ghost, centre, colours) {
     if (!ghost) return;
     ctx.beginPath();
     if (state.mesh.sphere) {
@@ -263,36 +411,25 @@ export function createSceneRenderer(canvas) {
     }
     ctx.setLineDash(state.goalGrabbed ? [] : [5, 4]);
     ctx.lineWidth = state.goalGrabbed ? 2.5 : 1.5;
-    ctx.strokeStyle = state.goalGrabbed ? '#c2255c' : 'rgba(60,60,80,0.75)';
+    ctx.strokeStyle = state.goalGrabbed ? colours.goal : colours.ghostOutline;
     ctx.stroke();
     ctx.setLineDash([]);
   }
 
-  /** The goal body itself, translucent. */
-  function paintGhostBody(view, state, ghost, centre, gm) {
-    if (!ghost) return;
-    const [bx0, by0, bx1, by1] = ghost.box;
-    const margin = 4; // for anti-aliasing
-    // Work on the ghost's bounding box only, in device pixels.
-    const x0 = Math.max(0, Math.floor((bx0 - margin) * dpr));
-    const y0 = Math.max(0, Math.floor((by0 - margin) * dpr));
-    const x1 = Math.min(ghostLayer.width, Math.ceil((bx1 + margin) * dpr));
-    const y1 = Math.min(ghostLayer.height, Math.ceil((by1 + margin) * dpr));
-    if (x1 <= x0 || y1 <= y0) return;
-    if (!ghostPainted) {
-      ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ghostCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
-      paintBody(ghostCtx, view, state.mesh, centre, gm, 1, ghost);
-      ghostPainted = true;
-    }
-    ctx.save();
-    ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.globalAlpha = GHOST_ALPHA;
-    ctx.drawImage(ghostLayer, x0, y0, x1 - x0, y1 - y0, x0, y0, x1 - x0, y1 - y0);
-    ctx.restore();
+  /**
+   * The whole picture on one canvas (for toBlob, toDataURL and print):
+   * renders the state, then composes the back and front canvases.
+   */
+  function snapshot(state) {
+    render(state);
+    const out = new OffscreenCanvas(front.width, front.height);
+    const o = out.getContext('2d');
+    o.drawImage(back, 0, 0);
+    o.drawImage(front, 0, 0);
+    return out;
   }
 
-  return { resize, render };
+  return { resize, render, snapshot };
 }
 
 /**
@@ -305,7 +442,7 @@ function gridStep(span, r) {
   return step;
 }
 
-function paintLowerPlate(ctx, view, state) {
+function paintLowerPlate(ctx, view, state, colours) {
   const r = state.unit;
   // The plate covers the maneuver with a margin, and always the region
   // around the origin, on whole grid cells of one radius.
@@ -317,7 +454,7 @@ function paintLowerPlate(ctx, view, state) {
 
   ctx.beginPath();
   polygonPath(ctx, view, [[x0, y0, 0], [x1, y0, 0], [x1, y1, 0], [x0, y1, 0]]);
-  ctx.fillStyle = '#f3f1ec';
+  ctx.fillStyle = colours.plate;
   ctx.fill();
 
   const step = gridStep(Math.max(x1 - x0, y1 - y0), r);
@@ -325,33 +462,36 @@ function paintLowerPlate(ctx, view, state) {
   for (let x = Math.ceil(x0 / step) * step; x <= x1 + 1e-9; x += step) polylinePath(ctx, view, [[x, y0, 0], [x, y1, 0]]);
   for (let y = Math.ceil(y0 / step) * step; y <= y1 + 1e-9; y += step) polylinePath(ctx, view, [[x0, y, 0], [x1, y, 0]]);
   ctx.lineWidth = 1;
-  ctx.strokeStyle = 'rgba(90,100,120,0.16)';
+  ctx.strokeStyle = colours.grid;
   ctx.stroke();
 
   // The axes through the origin, slightly stronger, to orient the viewer.
   ctx.beginPath();
   polylinePath(ctx, view, [[x0, 0, 0], [x1, 0, 0]]);
   polylinePath(ctx, view, [[0, y0, 0], [0, y1, 0]]);
-  ctx.strokeStyle = 'rgba(90,100,120,0.38)';
+  ctx.strokeStyle = colours.axes;
   ctx.stroke();
 }
 
 /** A soft shadow: the body's outline seen from above, shrunk a little towards its centre. */
-function paintShadow(ctx, view, placed, centre, alpha) {
+function paintShadow(ctx, view, placed, centre, alpha, colours, sphere = null) {
   if (!placed) return;
-  const outline = hull(placed.world).map(([x, y]) => [
-    centre[0] + 0.9 * (x - centre[0]),
-    centre[1] + 0.9 * (y - centre[1]),
-    0,
-  ]);
+  // A ball's outline from above is a circle: no hull to compute every frame.
+  const outline = sphere
+    ? horizontalCircle(centre[0], centre[1], 0, 0.9 * sphere, 24)
+    : hull(placed.world).map(([x, y]) => [centre[0] + 0.9 * (x - centre[0]), centre[1] + 0.9 * (y - centre[1]), 0]);
   ctx.beginPath();
   polygonPath(ctx, view, outline);
-  ctx.fillStyle = `rgba(20,30,50,${alpha})`;
+  ctx.fillStyle = `rgba(${colours.shadow},${alpha})`;
   ctx.fill();
 }
 
-/** The contact point's path on the lower plate (the ball's centre's): thick where the body has been, thin ahead. */
-function paintTrace(ctx, view, state) {
+/**
+ * The contact point's path on the lower plate (the ball's centre's). The
+ * back canvas has all of it thin; each frame draws the part the body has
+ * covered thick (`past`), with the knots on top.
+ */
+function paintTrace(ctx, view, state, colours, { past }) {
   const { trace, maneuver, t, current } = state;
   const pos = trace.position;
   const n = trace.t.length;
@@ -359,24 +499,23 @@ function paintTrace(ctx, view, state) {
   ctx.lineCap = 'round';
   ctx.lineJoin = 'round';
   for (let s = 0; s < maneuver.segments.length; s++) {
-    const past = [];
-    const ahead = [];
+    if (past && s > now) break;
+    const points = [];
     for (let i = 0; i < n; i++) {
       if (trace.segment[i] !== s) continue;
-      const p = [pos[2 * i], pos[2 * i + 1], 0];
-      if (s < now || (s === now && trace.t[i] <= t)) past.push(p);
-      else ahead.push(p);
-    }
-    // Split exactly at the ball, so the thick part ends under it.
-    if (s === now) {
-      const here = [current.position[0], current.position[1], 0];
-      past.push(here);
-      ahead.unshift(here);
+      if (past && s === now && trace.t[i] > t) break;
+      points.push([pos[2 * i], pos[2 * i + 1], 0]);
     }
     const colour = segmentColour(maneuver.segments[s], s);
-    strokePolyline(ctx, view, ahead, colour, 2, 0.55);
-    strokePolyline(ctx, view, past, colour, 4, 1);
+    if (past) {
+      // Split exactly at the body, so the thick part ends under it.
+      if (s === now) points.push([current.position[0], current.position[1], 0]);
+      strokePolyline(ctx, view, points, colour, 4, 1);
+    } else {
+      strokePolyline(ctx, view, points, colour, 2, 0.55);
+    }
   }
+  if (!past) return;
 
   // Knots: the plates must stop at every switch between segments.
   const starts = state.segmentStarts;
@@ -387,10 +526,10 @@ function paintTrace(ctx, view, state) {
     if (depth < NEAR) continue;
     ctx.beginPath();
     ctx.arc(x, y, 3, 0, 2 * Math.PI);
-    ctx.fillStyle = '#fff';
+    ctx.fillStyle = colours.knotFill;
     ctx.fill();
     ctx.lineWidth = 1.5;
-    ctx.strokeStyle = '#495057';
+    ctx.strokeStyle = colours.knotStroke;
     ctx.stroke();
   }
 }
@@ -406,15 +545,15 @@ function strokePolyline(ctx, view, points, colour, width, alpha) {
   ctx.globalAlpha = 1;
 }
 
-/** Where the ball started and where it must go, marked on the lower plate. */
-function paintMarkers(ctx, view, state) {
+/** Where the body started (a ring) and where it must go (a crosshair), marked on the lower plate. */
+function paintMarkers(ctx, view, state, colours) {
   const r = state.unit;
   const [sx, sy] = state.start.position;
   const [gx, gy] = state.goal.position;
   ctx.beginPath();
   polygonPath(ctx, view, horizontalCircle(sx, sy, 0, 0.25 * r));
   ctx.lineWidth = 1.5;
-  ctx.strokeStyle = '#495057';
+  ctx.strokeStyle = colours.start;
   ctx.stroke();
 
   ctx.beginPath();
@@ -422,46 +561,93 @@ function paintMarkers(ctx, view, state) {
   polylinePath(ctx, view, [[gx - 0.4 * r, gy, 0], [gx + 0.4 * r, gy, 0]]);
   polylinePath(ctx, view, [[gx, gy - 0.4 * r, 0], [gx, gy + 0.4 * r, 0]]);
   ctx.lineWidth = 2;
-  ctx.strokeStyle = '#c2255c';
+  ctx.strokeStyle = colours.goal;
   ctx.stroke();
 }
 
-/** The translucent upper plate at height z, with its own grid so its motion shows. */
-function paintUpperPlate(ctx, view, state, z) {
+/**
+ * The upper plate at height z: a glass slab with edges and a thickness (so
+ * it reads as a plate above the body, not a rectangle on the floor), a grid
+ * that shows its motion, and its marker (the point that was above the start)
+ * joined by a line to where the body touches it now.
+ */
+function paintUpperPlate(ctx, view, state, z, body, colours) {
   const r = state.unit;
   const [px, py] = state.current.plate;
   const h = state.plateHalfSize;
+  const th = 0.12 * r;
+  const corner = (i, zz) => {
+    const sx = i === 0 || i === 3 ? -1 : 1;
+    const sy = i < 2 ? -1 : 1;
+    return [px + sx * h, py + sy * h, zz];
+  };
+  const bottom = [0, 1, 2, 3].map((i) => corner(i, z));
+  const top = [0, 1, 2, 3].map((i) => corner(i, z + th));
+  const eyeAbove = view.eye[2] > z + th;
+
+  // The side faces the eye sees: a band along the near edges.
   ctx.beginPath();
-  polygonPath(ctx, view, [[px - h, py - h, z], [px + h, py - h, z], [px + h, py + h, z], [px - h, py + h, z]]);
-  ctx.fillStyle = 'rgba(150,190,230,0.10)';
+  const outward = [[0, -1], [1, 0], [0, 1], [-1, 0]];
+  for (let i = 0; i < 4; i++) {
+    const j = (i + 1) % 4;
+    const [ox, oy] = outward[i];
+    const mid = [px + ox * h, py + oy * h, z];
+    if (ox * (view.eye[0] - mid[0]) + oy * (view.eye[1] - mid[1]) <= 0) continue;
+    polygonPath(ctx, view, [bottom[i], bottom[j], top[j], top[i]]);
+  }
+  ctx.fillStyle = colours.upperSide;
   ctx.fill();
-  ctx.lineWidth = 1.5;
-  ctx.strokeStyle = 'rgba(60,100,150,0.45)';
+
+  // No fill of the face itself: it covers half the view, and a
+  // translucent fill that size is the most expensive thing in a frame.
+  ctx.beginPath();
+  polygonPath(ctx, view, top);
+  polygonPath(ctx, view, bottom);
+  for (let i = 0; i < 4; i++) polylinePath(ctx, view, [bottom[i], top[i]]);
+  ctx.lineWidth = 1.2;
+  ctx.strokeStyle = colours.upperEdge;
   ctx.stroke();
 
+  const zz = eyeAbove ? z + th : z;
   const step = gridStep(2 * h, r);
   ctx.beginPath();
   for (let k = -h + step; k < h - 1e-9; k += step) {
-    polylinePath(ctx, view, [[px + k, py - h, z], [px + k, py + h, z]]);
-    polylinePath(ctx, view, [[px - h, py + k, z], [px + h, py + k, z]]);
+    polylinePath(ctx, view, [[px + k, py - h, zz], [px + k, py + h, zz]]);
+    polylinePath(ctx, view, [[px - h, py + k, zz], [px + h, py + k, zz]]);
   }
   ctx.lineWidth = 1;
-  ctx.strokeStyle = 'rgba(60,100,150,0.10)';
+  ctx.strokeStyle = colours.upperGrid;
   ctx.stroke();
 
-  // A handle on the plate, at the point that was above the start: it
-  // travels twice as far as the ball (and other bodies at other rates).
+  // Where the body touches the plate now: its highest point.
+  let touch = null;
+  if (body) {
+    for (const p of body.world) if (!touch || p[2] > touch[2]) touch = p;
+  }
+  if (touch) {
+    ctx.beginPath();
+    polylinePath(ctx, view, [[touch[0], touch[1], z], [px, py, z]]);
+    ctx.setLineDash([4, 3]);
+    ctx.lineWidth = 1.5;
+    ctx.strokeStyle = colours.marker;
+    ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.beginPath();
+    polygonPath(ctx, view, horizontalCircle(touch[0], touch[1], z, 0.06 * r, 12));
+    ctx.fillStyle = colours.marker;
+    ctx.fill();
+  }
   ctx.beginPath();
   polygonPath(ctx, view, horizontalCircle(px, py, z, 0.22 * r));
-  ctx.fillStyle = 'rgba(28,95,168,0.55)';
+  ctx.fillStyle = colours.marker;
   ctx.fill();
   ctx.lineWidth = 1.5;
-  ctx.strokeStyle = 'rgba(255,255,255,0.9)';
+  ctx.strokeStyle = colours.markerRing;
   ctx.stroke();
 }
 
-/** Which colour is which kind (only the kinds this maneuver has), and where playback is. */
-function paintLegend(ctx, state) {
+/** Which colour is which kind (only the kinds this maneuver has); on the back canvas. */
+function paintLegend(ctx, state, colours) {
   const kinds = new Set(state.maneuver.segments.map((s) => s.kind));
   const items = ['transfer', 'arc', 'line'].filter((k) => kinds.has(k)).map((k) => [k, kindColour(k)]);
   ctx.font = '12px system-ui, sans-serif';
@@ -471,11 +657,18 @@ function paintLegend(ctx, state) {
   for (const [label, colour] of items) {
     ctx.fillStyle = colour;
     ctx.fillRect(x, y - 2, 16, 4);
-    ctx.fillStyle = '#343a40';
+    ctx.fillStyle = colours.text;
     ctx.fillText(label, x + 21, y);
     x += 26 + ctx.measureText(label).width + 10;
   }
+  return x;
+}
+
+/** Where playback is, after the legend. */
+function paintPlayhead(ctx, state, colours, x) {
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.textBaseline = 'middle';
+  ctx.fillStyle = colours.text;
   const seg = state.maneuver.segments.length;
-  ctx.fillStyle = '#495057';
-  ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, y);
+  ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, 16);
 }

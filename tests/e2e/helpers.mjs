@@ -11,7 +11,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { serveStatic } from './server.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 export const WWW = path.resolve(here, '../../www');
@@ -55,23 +55,21 @@ export async function launchChromium({ args = [], viewport = { width: 1280, heig
 
 /**
  * Start the server and the browser. Returns {baseUrl, context, close()}.
- * A fresh user-data dir per run keeps runs independent of each other.
+ * www/ is served at /, the test pages (tests/e2e/pages/) at /pages/.
  */
 export async function startBrowser() {
   if (!fs.existsSync(path.join(WWW, 'pkg', 'plateball.js'))) {
     throw new Error('www/pkg/plateball.js is missing: run scripts/build-wasm.sh first');
   }
   fs.mkdirSync(OUT, { recursive: true });
-  const server = await startServer({ root: WWW, port: 0, quiet: true });
-  const baseUrl = `http://127.0.0.1:${server.address().port}/`;
+  const server = await serveStatic({ '/': WWW, '/pages/': PAGES });
   const browser = await launchChromium();
   return {
-    baseUrl,
+    baseUrl: server.url('/'),
     context: browser.context,
     async close() {
       await browser.close();
-      server.closeAllConnections?.();
-      await new Promise((resolve) => server.close(resolve));
+      await server.close();
     },
   };
 }
@@ -252,4 +250,32 @@ export async function dragInCircle(page, from, { ms, radius = 60, turnMs = 2000 
   }
   await page.mouse.up();
   return moves;
+}
+
+// ---- accessibility ----------------------------------------------------------
+
+const AXE = path.resolve(here, '../../node_modules/axe-core/axe.min.js');
+
+/**
+ * Run axe-core (its default rule set, best-practice rules included) on the
+ * page, shadow roots included. Resolves to its violations, each as
+ * {id, impact, help, nodes: [target selectors and failure summaries]}.
+ */
+export async function axeViolations(page, context = null) {
+  if (!(await page.evaluate(() => Boolean(window.axe)))) await page.addScriptTag({ path: AXE });
+  const violations = await page.evaluate(async (ctx) => {
+    const result = await window.axe.run(ctx ?? document, { resultTypes: ['violations'] });
+    return result.violations.map((v) => ({
+      id: v.id,
+      impact: v.impact,
+      help: v.help,
+      nodes: v.nodes.slice(0, 5).map((n) => `${JSON.stringify(n.target)}: ${n.failureSummary?.split('\n').slice(0, 3).join(' ')}`),
+    }));
+  }, context);
+  return violations;
+}
+
+/** The axe-core version that runs (pinned by package-lock.json). */
+export async function axeVersion(page) {
+  return page.evaluate(() => window.axe?.version ?? null);
 }

@@ -141,6 +141,8 @@ test('cylinder: not controllable [2, 2], the UI says why, and nothing is planned
       growth: root.querySelector('.growth').textContent,
       verdict: root.querySelector('.verdict').textContent,
       impossible: visible('.impossible') ? root.querySelector('.impossible').textContent : null,
+      reason: root.querySelector('.reason').hidden ? null : root.querySelector('.reason').textContent,
+      headline: root.querySelector('.headline').textContent,
       status: visible('.status') ? root.querySelector('.status').textContent : null,
       playDisabled: root.querySelector('button.play').disabled,
       nextDisabled: root.querySelector('button.next').disabled,
@@ -152,8 +154,11 @@ test('cylinder: not controllable [2, 2], the UI says why, and nothing is planned
   assert.deepEqual(ui.shape, { kind: 'cylinder', radius: 1, height: 2 });
   assert.equal(ui.growth, '[2, 2]');
   assert.equal(ui.verdict, 'not controllable');
-  assert.match(ui.impossible ?? '', /Planning is impossible: a cylinder cannot be steered: its curvature form is singular/);
-  assert.match(ui.status ?? '', /Cannot plan: a cylinder cannot be steered/);
+  assert.match(ui.impossible ?? '', /^Planning is impossible: a cylinder cannot be steered\. It is shown laid on its side/);
+  assert.match(ui.status ?? '', /^No plan: a cylinder cannot be steered \(see Controllability for why\)\.$/);
+  // The core's reason once, behind "details", in the page's notation.
+  assert.match(ui.reason ?? '', /^A cylinder is developable \(κ = 0 along its generators\): its curvature form K is singular, so .*\(both need K⁻¹\)/);
+  assert.match(ui.headline, /can only reach a two-dimensional set of positions and orientations/);
   assert.ok(ui.playDisabled && ui.nextDisabled && ui.scrubDisabled, 'the play controls are disabled');
   assert.ok(ui.readoutHidden, 'no readouts of a plan that does not exist');
 

@@ -53,7 +53,11 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
   const base = builder(container.ownerDocument);
   const level = Math.min(6, Math.max(1, headingLevel));
   // h('h3') and h('h4') stand for the panel's heading and sub-heading levels.
-  const h = (tag, ...rest) => base(tag === 'h3' ? `h${level}` : tag === 'h4' ? `h${Math.min(6, level + 1)}` : tag, ...rest);
+  const h = (tag, attrs = {}, ...rest) => {
+    if (tag === 'h3') return base(`h${level}`, { ...attrs, class: 'panel-heading' }, ...rest);
+    if (tag === 'h4') return base(`h${Math.min(6, level + 1)}`, { ...attrs, class: 'panel-subheading' }, ...rest);
+    return base(tag, attrs, ...rest);
+  };
   const refs = {};
   container.replaceChildren();
 
@@ -517,7 +521,8 @@ function updateControllability(h, refs, state, sparkFor, setSparkFor, write) {
   const atTip =
     state.shapeInfo.closed && Array.isArray(contact) && Math.hypot(contact[0], contact[1]) < 1e-6 * state.unit;
   const marks = [];
-  if (atTip || lie?.singular?.pole) marks.push(['note', 'The contact is at a tip: the chart is singular there (not the rolling), so the analysis is taken just beside it.']);
+  // The ball has no tips of its own (any chart's pole is one): nothing to say there.
+  if ((atTip || lie?.singular?.pole) && state.shape.kind !== 'sphere') marks.push(['note', 'The contact is at a tip: the chart is singular there (not the rolling), so the analysis is taken just beside it.']);
   if (lie?.singular?.curvature_zero || !state.shapeInfo.closed) marks.push(['warn', 'Curvature zero here (κ = 0): a singular set of the rolling.']);
   const marksText = marks.map((m) => m.join(':')).join('|');
   if (refs.marks.dataset.text !== marksText) {

@@ -230,7 +230,7 @@ class PlateBallPlayground extends HTMLElement {
             <button type="button" class="see-through" aria-pressed="false" title="See through the body">See through</button>
             <button type="button" class="key-toggle" aria-expanded="false" aria-controls="key">Key</button>
           </div>
-          <div class="key" id="key" role="group" aria-label="Key to the view" hidden>${keyMarkup()}</div>
+          <div class="key" id="key" role="group" aria-label="Key to the view" tabindex="0" hidden>${keyMarkup()}</div>
         </div>
         <slot name="notes"></slot>
         <div class="controls" part="controls"></div>

@@ -303,14 +303,17 @@ class PlateBallPlayground extends HTMLElement {
     this.#ready.catch(() => {});
 
     // A page may have set properties on the element before this class was
-    // defined; those own properties would hide the setters: replay them.
+    // defined; those own properties would hide the setters: replay them,
+    // after the upgrade has read the markup's attributes (a script's value
+    // is newer than the markup's).
+    const early = [];
     for (const name of ['start', 'goal', 'shape', 'camera', 'maneuver', 'speed', 'currentTime']) {
       if (Object.hasOwn(this, name)) {
-        const value = this[name];
+        early.push([name, this[name]]);
         delete this[name];
-        this[name] = value;
       }
     }
+    if (early.length) queueMicrotask(() => early.forEach(([name, value]) => (this[name] = value)));
   }
 
   // ---- lifecycle ---------------------------------------------------------

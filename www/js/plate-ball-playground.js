@@ -632,7 +632,8 @@ class PlateBallPlayground extends HTMLElement {
     this.#lastFrame = now;
     const ended = advance(s, now);
     glideCamera(s, dt);
-    if (ended || (s.playing && now - this.#lastTimeupdate >= TIMEUPDATE_MS)) this.#timeupdate(now);
+    // Spaced by the clock at dispatch (a frame's time stamp is its start).
+    if (ended || (s.playing && performance.now() - this.#lastTimeupdate >= TIMEUPDATE_MS)) this.#timeupdate();
     if (s.dirty && mayDraw && (this.#onScreen || this.#printing)) this.#draw();
     if (ended) {
       clearTimeout(this.#endTimer);
@@ -694,8 +695,8 @@ class PlateBallPlayground extends HTMLElement {
     return { currentTime: this.#state.t, duration: this.#state.duration };
   }
 
-  #timeupdate(now) {
-    this.#lastTimeupdate = now;
+  #timeupdate() {
+    this.#lastTimeupdate = performance.now();
     this.#emit('plateball-timeupdate', this.#timeDetail());
   }
 
@@ -703,7 +704,7 @@ class PlateBallPlayground extends HTMLElement {
     const now = performance.now();
     seekPlayback(this.#state, t, now);
     this.#scheduleEnd();
-    if (event) this.#timeupdate(now);
+    if (event) this.#timeupdate();
   }
 
   #setCamera(api) {

@@ -184,12 +184,10 @@ test('playback properties and events: play, pause, timeupdate (≤ 4/s and on ev
   assert.equal(log.playing, true);
   assert.equal(types[1], 'play');
   // While playing: at most 4 timeupdates per second.
-  const playStart = log.events[1].at;
-  const pauseAt = log.events.find((e) => e.type === 'pause').at;
-  const during = log.events.filter((e) => e.type === 'timeupdate' && e.at > playStart && e.at <= pauseAt);
+  const during = log.events.slice(2, types.indexOf('pause')).filter((e) => e.type === 'timeupdate');
   assert.ok(during.length >= 3 && during.length <= 4 * 1.5 + 1, `${during.length} timeupdates in 1.5 s`);
   const gaps = during.slice(1).map((e, i) => e.at - during[i].at);
-  assert.ok(gaps.every((g) => g >= 249), `at most 4 per second: gaps ${gaps.map((g) => g.toFixed(0))}`);
+  assert.ok(gaps.every((g) => g >= 249), `at most 4 per second: gaps ${gaps.map((g) => g.toFixed(0))} ${JSON.stringify(log.events.map((e) => [e.type, Math.round(e.at), e.detail?.currentTime]))}`);
   // Speed 2: two time units per second of wall time.
   assert.ok(Math.abs(log.paused.t - (1.5 + 2 * log.paused.elapsed)) < 0.1, JSON.stringify(log.paused));
   assert.equal(log.paused.playing, false);

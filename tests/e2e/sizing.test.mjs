@@ -22,8 +22,10 @@ function boxesOf(selector) {
     for (const el of root.querySelectorAll('*')) {
       const b = el.getBoundingClientRect();
       if (!b.width || !b.height || getComputedStyle(el).visibility === 'hidden') continue;
-      // What a scroll container clips is not painted outside it: skip the panel's children.
-      if (el.closest('.controls') && el !== el.closest('.controls')) continue;
+      // What a scroll container clips is not painted outside it: skip the children of one.
+      let clipped = false;
+      for (let a = el.parentElement; a; a = a.parentElement) if (['auto', 'scroll', 'hidden', 'clip'].includes(getComputedStyle(a).overflowY)) clipped = true;
+      if (clipped) continue;
       out.push({ name: `${el.tagName.toLowerCase()}.${el.className}`, left: b.left - h.left, top: b.top - h.top, right: b.right - h.left, bottom: b.bottom - h.top });
     }
   };
@@ -53,7 +55,8 @@ test('CSS size 600 × 300: nothing outside the box, the next paragraph uncovered
   );
   assert.deepEqual(covered, [true, true], 'the next paragraph is not covered');
   const panel = await page.evaluate(() => {
-    const c = document.querySelector('#boxed-full').shadowRoot.querySelector('.controls');
+    // Stacked (600 px is narrow for the panel beside the view), the panel scrolls.
+    const c = document.querySelector('#boxed-full').shadowRoot.querySelector('.panel');
     return { scrollHeight: c.scrollHeight, clientHeight: c.clientHeight, overflow: getComputedStyle(c).overflowY };
   });
   assert.ok(panel.scrollHeight > panel.clientHeight && panel.overflow === 'auto', `the panel scrolls: ${JSON.stringify(panel)}`);

@@ -50,6 +50,7 @@ import {
 export const BODY_TRACE_SAMPLES = 24;
 
 const UNIT_BALL = Object.freeze({ kind: 'sphere', radius: 1 });
+const DEFAULT_KEY = JSON.stringify(UNIT_BALL);
 
 // ---- reading attributes and properties -----------------------------------
 
@@ -173,6 +174,9 @@ export function describeShape(api, shape) {
   const cache = INFOS.get(api);
   const key = JSON.stringify(shape);
   let info = cache.get(key);
+  // The default body needs no check, and its description is known here: the
+  // first page load does not wait for the core to compile shape_info.
+  if (!info && key === DEFAULT_KEY) info = sphereInfo(1);
   if (!info) {
     if (typeof api.shape_info === 'function') {
       // The ball too: it is sent to plan() as a radius, so this is where the

@@ -183,6 +183,7 @@ class PlateBallPlayground extends HTMLElement {
   #profileRenderer = null;
   #meridianRenderer = null;
   #controls = null;
+  #controlsStale = false;
   #mode = 'minimal';
   #headingLevel = 3;
   #themeSetting = 'light';
@@ -272,7 +273,7 @@ class PlateBallPlayground extends HTMLElement {
       keyToggle.setAttribute('aria-expanded', String(!key.hidden));
     });
     this.#darkQuery?.addEventListener?.('change', () => this.#applyTheme());
-    this.#buildControls();
+    this.#controlsLater();
     this.#updateName();
 
     this.#ready = loadPlanner().then(
@@ -287,6 +288,7 @@ class PlateBallPlayground extends HTMLElement {
         if (this.#poster !== null) this.#seekTo(posterTime(this.#poster, this.#state.duration), { event: false });
         this.#draw(); // shown now, on screen or not (print, stills)
         this.#shown = true;
+        this.#state.dirty = true; // the panel's analysis, in the next frame
         this.#updateHint();
         this.#emit('plateball-ready', { maneuver: this.#state.maneuver });
         // Autoplay, unless the user asked the system for less motion, or a poster is wanted.
@@ -319,6 +321,7 @@ class PlateBallPlayground extends HTMLElement {
   // ---- lifecycle ---------------------------------------------------------
 
   connectedCallback() {
+    this.#ensureControls();
     const resize = new ResizeObserver(() => this.#resize());
     resize.observe(this.#stage);
     // Off screen, nothing is drawn, but a playing instance keeps its clock.
@@ -358,7 +361,7 @@ class PlateBallPlayground extends HTMLElement {
         const mode = parseControls(value);
         if (mode !== this.#mode) {
           this.#mode = mode;
-          this.#buildControls();
+          this.#controlsLater();
         }
         return;
       }
@@ -366,7 +369,7 @@ class PlateBallPlayground extends HTMLElement {
         const level = parseHeadingLevel(value);
         if (level !== this.#headingLevel) {
           this.#headingLevel = level;
-          this.#buildControls();
+          this.#controlsLater();
         }
         return;
       }
@@ -769,7 +772,23 @@ class PlateBallPlayground extends HTMLElement {
 
   // ---- controls ----------------------------------------------------------
 
+  /**
+   * Build the controls after the current task's attribute changes (an
+   * upgrade sets controls and heading-level one by one: built once), or
+   * as soon as something needs them.
+   */
+  #controlsLater() {
+    if (this.#controlsStale) return;
+    this.#controlsStale = true;
+    queueMicrotask(() => this.#ensureControls());
+  }
+
+  #ensureControls() {
+    if (this.#controlsStale) this.#buildControls();
+  }
+
   #buildControls() {
+    this.#controlsStale = false;
     for (const detach of this.#detach) detach();
     this.#detach = [];
     const mode = this.#mode;
@@ -854,6 +873,7 @@ class PlateBallPlayground extends HTMLElement {
 
   /** Draw everything the state shows (renderers and controls). */
   #draw() {
+    this.#ensureControls();
     const s = this.#state;
     s.dirty = false;
     const now = performance.now();
@@ -862,7 +882,8 @@ class PlateBallPlayground extends HTMLElement {
     if (panel) this.#panelAt = now;
     if (this.#api) {
       sampleShown(s, this.#api);
-      if (panel && this.#controls.wantsLie) analyseShown(s, this.#api);
+      // Not in the very first drawing: the view is shown first, the analysis a frame later.
+      if (panel && this.#controls.wantsLie && this.#shown) analyseShown(s, this.#api);
     }
     this.#renderer.render(s);
     this.#goalBallRenderer?.render(s);

@@ -126,6 +126,14 @@ test('theme="dark" on a black page: readable (axe colour contrast); --plateball-
   });
   assert.equal(colours.text, 'rgb(233, 236, 239)');
   assert.equal(colours.accent, 'rgb(156, 54, 181)', '--plateball-accent on the host');
+  // theme="auto" follows the system's colour scheme.
+  await page.evaluate(() => document.querySelector('#wide').setAttribute('theme', 'auto'));
+  const scheme = async (colorScheme) => {
+    await page.emulateMedia({ colorScheme });
+    return page.evaluate(() => document.querySelector('#wide').shadowRoot.querySelector('.pb').dataset.theme);
+  };
+  assert.equal(await scheme('dark'), 'dark');
+  assert.equal(await scheme('light'), 'light');
   await page.locator('#boxed-full').screenshot({ path: path.join(OUT, 'theme-dark-full.png') });
   await page.locator('#boxed').screenshot({ path: path.join(OUT, 'theme-dark.png') });
   assert.deepEqual(problems, []);

@@ -329,13 +329,16 @@ export function createSceneRenderer(back, front) {
       }
       if (state.trace) paintContactCurve(ctx, view, state, centre, m, colours);
     };
-    const paintGhost = () => {
+    const paintGhostBody = () => {
       if (!ghost) return;
       if (!ghostPainted) {
         paintOnLayer(ghostCtx, view, mesh, goalCentre, gm, ghost);
         ghostPainted = true;
       }
       blit(ghostLayer, ghost.box, GHOST_ALPHA);
+    };
+    const paintGhost = () => {
+      paintGhostBody();
       paintGhostOutline(view, state, ghost, goalCentre, colours);
     };
     if (apart) {
@@ -348,6 +351,7 @@ export function createSceneRenderer(back, front) {
       // translucent ghost over the body would blend two orientations into
       // one picture, so the body hides the ghost, and the goal's
       // orientation is drawn on the body as its octant borders (dashed).
+      paintGhostBody();
       paintActual();
       paintGhostOutline(view, state, ghost, goalCentre, colours);
       if (inPlace(state) && body) {

@@ -130,6 +130,8 @@ test('theme="dark" on a black page: readable (axe colour contrast); --plateball-
   await page.evaluate(() => document.querySelector('#wide').setAttribute('theme', 'auto'));
   const scheme = async (colorScheme) => {
     await page.emulateMedia({ colorScheme });
+    // The media query's change event comes with the next rendering update.
+    await page.waitForFunction((want) => document.querySelector('#wide').shadowRoot.querySelector('.pb').dataset.theme === want, colorScheme, { timeout: 5000 }).catch(() => {});
     return page.evaluate(() => document.querySelector('#wide').shadowRoot.querySelector('.pb').dataset.theme);
   };
   assert.equal(await scheme('dark'), 'dark');

@@ -110,11 +110,12 @@ const PRINT_DPR = 2;
 /** Timeupdate events while playing: at most one per this many ms. */
 const TIMEUPDATE_MS = 250;
 /**
- * While playing, the panel's text (and the controllability analysis it
- * shows) is brought up to date at most this often: a text change relays out
- * and repaints the panel, which cost more than the 3D view's frame.
+ * While playing, the panel's text, timeline and the controllability
+ * analysis it shows are brought up to date at most this often (as a media
+ * player's do): a text change relays out and repaints the panel, which cost
+ * more than the 3D view's frame.
  */
-const PANEL_MS = 100;
+const PANEL_MS = 250;
 
 const VIEW_LABEL =
   '3D view of the body between the plates. Drag the ghost ball to move the goal, drag elsewhere to orbit, ' +

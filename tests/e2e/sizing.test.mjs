@@ -121,11 +121,14 @@ test('theme="dark" on a black page: readable (axe colour contrast); --plateball-
   const colours = await page.evaluate(() => {
     const el = document.querySelector('#boxed-full').shadowRoot;
     const style = (sel, prop) => getComputedStyle(el.querySelector(sel))[prop];
-    const accent = getComputedStyle(document.querySelector('#accented').shadowRoot.querySelector('button.play')).backgroundColor;
-    return { time: style('.time', 'color'), text: style('.pb', 'color'), accent };
+    const accented = document.querySelector('#accented').shadowRoot;
+    const accent = getComputedStyle(accented.querySelector('button.play')).backgroundColor;
+    const parts = [getComputedStyle(accented.querySelector('.stage')).outlineColor, getComputedStyle(accented.querySelector('.controls')).borderTopColor];
+    return { time: style('.time', 'color'), text: style('.pb', 'color'), accent, parts };
   });
   assert.equal(colours.text, 'rgb(233, 236, 239)');
   assert.equal(colours.accent, 'rgb(156, 54, 181)', '--plateball-accent on the host');
+  assert.deepEqual(colours.parts, ['rgb(1, 2, 3)', 'rgb(4, 5, 6)'], '::part(view) and ::part(controls)');
   // theme="auto" follows the system's colour scheme.
   await page.evaluate(() => document.querySelector('#wide').setAttribute('theme', 'auto'));
   const scheme = async (colorScheme) => {

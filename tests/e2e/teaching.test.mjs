@@ -110,6 +110,7 @@ test('the panel in plain words; a tip start is no error; added segments are expl
   const { page, problems } = await openPage(browser.context, `${browser.baseUrl}index.html`);
   await playgroundsReady(page);
   await page.evaluate((sel) => document.querySelector(sel).pause(), EL);
+  await frames(page); // the analysis is shown a frame after the plan
   const text = (sel) => page.evaluate(([el, s]) => document.querySelector(el).shadowRoot.querySelector(s).textContent, [EL, sel]);
   assert.match(await text('.headline'), /^Rolling, the ball can reach any position and orientation/);
   assert.equal(await page.evaluate((sel) => document.querySelector(sel).shadowRoot.querySelector('.lie-details').open, EL), false, 'the details are closed');

@@ -363,7 +363,7 @@ export function createSceneRenderer(back, front) {
     }
 
     if (eyeAbovePlate) paintUpperPlate(ctx, view, state, plateZ, body, colours);
-    if (state.maneuver) paintPlayhead(ctx, state, colours, legendEnd);
+    if (state.maneuver) paintPlayhead(ctx, state, colours, legendEnd, legendY(width));
   }
 
   /** The back canvas: repainted only when what it shows changed. */
@@ -386,7 +386,7 @@ export function createSceneRenderer(back, front) {
     if (ghostInfo?.ghost) paintShadow(bctx, view, ghostInfo.ghost, ghostInfo.goalCentre, 0.05, colours, state.mesh.sphere ? state.mesh.bound : null);
     if (state.trace) paintTrace(bctx, view, state, colours, { past: false });
     paintMarkers(bctx, view, state, colours);
-    if (state.maneuver) legendEnd = paintLegend(bctx, state, colours);
+    if (state.maneuver) legendEnd = paintLegend(bctx, state, colours, legendY(width));
     if (ghostInfo?.ghostBehind && ghostInfo.ghost) {
       ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
       paintOnLayer(ghostCtx, view, state.mesh, ghostInfo.goalCentre, ghostInfo.gm, ghostInfo.ghost);
@@ -651,13 +651,17 @@ function paintUpperPlate(ctx, view, state, z, body, colours) {
 }
 
 /** Which colour is which kind (only the kinds this maneuver has); on the back canvas. */
-function paintLegend(ctx, state, colours) {
+/** The legend's line: under the view's buttons (top right) when the view is too narrow for both. */
+function legendY(width) {
+  return width < 460 ? 46 : 16;
+}
+
+function paintLegend(ctx, state, colours, y) {
   const kinds = new Set(state.maneuver.segments.map((s) => s.kind));
   const items = ['transfer', 'arc', 'line'].filter((k) => kinds.has(k)).map((k) => [k, kindColour(k)]);
   ctx.font = '12px system-ui, sans-serif';
   ctx.textBaseline = 'middle';
   let x = 10;
-  const y = 16;
   for (const [label, colour] of items) {
     ctx.fillStyle = colour;
     ctx.fillRect(x, y - 2, 16, 4);
@@ -669,10 +673,10 @@ function paintLegend(ctx, state, colours) {
 }
 
 /** Where playback is, after the legend. */
-function paintPlayhead(ctx, state, colours, x) {
+function paintPlayhead(ctx, state, colours, x, y) {
   ctx.font = '12px system-ui, sans-serif';
   ctx.textBaseline = 'middle';
   ctx.fillStyle = colours.text;
   const seg = state.maneuver.segments.length;
-  ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, 16);
+  ctx.fillText(`segment ${segmentAt(state, state.t) + 1}/${seg}`, x + 4, y);
 }

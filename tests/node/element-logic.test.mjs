@@ -182,3 +182,15 @@ test('words: plain verdicts, added segments explained, core text readable, a des
   ball.current = pkg.sample(ball.maneuver, 0);
   assert.match(describeState(ball), /^The ball is at \(0\.00, 0\.00\), not turned\. The goal is at \(2\.50, 1\.50\), turned 90° about \(0\.00, 0\.00, 1\.00\)\. Paused at time 0\.00 of /);
 });
+
+test('plate stops: every switch of an alternating plan, none inside a smooth run', async () => {
+  const { plateStops } = await import('../../www/js/state.js');
+  const state = createState();
+  planWanted(state, pkg);
+  const n = state.maneuver.segments.length;
+  assert.deepEqual(state.stops, Array.from({ length: n - 1 }, (_, i) => i + 1), 'the alternating plan stops at every switch');
+  // Two arcs that join tangentially (the second starts heading where the first ends), then a corner.
+  const arc = (heading, turn) => ({ duration: 1, velocity: [Math.cos(heading), Math.sin(heading)], turn_rate: turn });
+  assert.deepEqual(plateStops([arc(0, 0.5), arc(0.5, -0.2), arc(2, 0)]), [2]);
+  assert.deepEqual(plateStops([arc(Math.PI - 0.1, 0.2), arc(-Math.PI + 0.1, 0)]), [], 'headings compared modulo a full turn');
+});

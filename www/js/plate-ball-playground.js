@@ -160,7 +160,7 @@ function keyMarkup() {
       <li><span class="sym cross" aria-hidden="true"></span><span><b>Crosshair</b>: the goal's point on the lower plate.</span></li>
       <li><span class="sym disc" aria-hidden="true"></span><span><b>Blue disc</b> on the upper plate: the plate point that was above the body at the start; the dashed line joins it to where the body touches the plate now. The plate moves twice as far as the ball.</span></li>
       <li><span class="octs" aria-hidden="true">${octants}</span><span><b>Eight colours</b>: the body's octants (signs of its x, y, z); the dark cap marks its +z end. No turn maps the painting onto itself, so every orientation looks different.</span></li>
-      <li>${line('#e8590c')}<span><b>Contact curve</b> on the body and <b>path</b> on the plate: thick where the body has been, thin ahead; white dots are the stops between segments.</span></li>
+      <li>${line('#e8590c')}<span><b>Contact curve</b> on the body and <b>path</b> on the plate: thick where the body has been, thin ahead; white dots are where the plate must stop (where the direction of rolling jumps).</span></li>
       <li>${shades('arc')}<span><b>Arcs</b> (warm) and ${shades('line')} <b>lines</b> (cool); ${shades('transfer')} a straight <b>transfer</b> roll. Neighbouring segments of one kind alternate in shade.</span></li>
       <li>${line('#c2255c', 'stroke-dasharray="4 3"')}<span><b>Dashed lines on the body</b> (a goal in place): the goal orientation's octant borders; <b>faint lines</b>: the start orientation's.</span></li>
     </ul>`;

@@ -63,6 +63,7 @@ export function createState() {
     trace: null,
     contactFrames: null, // contact points lifted off the body, and normals (shapes.js)
     segmentStarts: [0], // maneuver time at which each segment starts, plus the end
+    stops: [], // segments that start after a plate stop (plateStops)
     duration: 0, // maneuver time of the end (the segments' durations added up)
     solveMs: 0,
     extent: { minX: -3, maxX: 3, minY: -3, maxY: 3 }, // plate area to draw
@@ -140,6 +141,7 @@ export function setManeuver(state, maneuver, trace, ms) {
   for (const s of maneuver.segments) starts.push(starts[starts.length - 1] + s.duration);
   state.segmentStarts = starts;
   state.duration = starts[starts.length - 1];
+  state.stops = plateStops(maneuver.segments);
 
   // Extent of everything on the lower plate: trace, body centres, start and goal.
   const p = trace.position;
@@ -187,6 +189,25 @@ export function setManeuver(state, maneuver, trace, ms) {
 }
 
 /**
+ * The segment boundaries where the plate must stop: where the heading of
+ * the motion jumps (by more than 1e-6 rad, the core's threshold). An
+ * alternating plan stops at every switch; a smooth one (G1 arcs) nowhere.
+ * Returns the indices i of the segments that start after a stop.
+ */
+export function plateStops(segments) {
+  const stops = [];
+  const heading = (v) => Math.atan2(v[1], v[0]);
+  for (let i = 1; i < segments.length; i++) {
+    const a = segments[i - 1];
+    const b = segments[i];
+    let jump = heading(b.velocity) - (heading(a.velocity) + a.turn_rate * a.duration);
+    jump -= 2 * Math.PI * Math.round(jump / (2 * Math.PI));
+    if (Math.abs(jump) > 1e-6) stops.push(i);
+  }
+  return stops;
+}
+
+/**
  * No maneuver: the body cannot be steered (`reason`). It is shown at the
  * start, `startPose` ({centre, top_world}), and playback is off.
  */
@@ -199,6 +220,7 @@ export function setUnplannable(state, reason, startPose) {
   state.clock = null;
   state.t = 0;
   state.segmentStarts = [0];
+  state.stops = [];
   state.duration = 0;
   state.current = {
     t: 0,

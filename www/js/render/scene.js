@@ -521,9 +521,8 @@ function paintTrace(ctx, view, state, colours, { past }) {
   }
   if (!past) return;
 
-  // Knots: the plates must stop at every switch between segments.
-  const starts = state.segmentStarts;
-  for (let s = 1; s < starts.length - 1; s++) {
+  // Knots: where the plates must stop (a switch of heading between segments).
+  for (const s of state.stops) {
     const i = trace.segment.indexOf(s);
     if (i < 0) continue;
     const [x, y, depth] = view.project([pos[2 * i], pos[2 * i + 1], 0]);

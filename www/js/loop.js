@@ -18,12 +18,15 @@
 
 /** A gap between frames longer than this (ms) is a missed frame (60 Hz: 16.7 ms). */
 export const LATE_MS = 24;
-/** Missed frames among the last WINDOW frames that raise the level. */
-const LATE_COUNT = 3;
-const WINDOW = 20;
+/**
+ * Missed frames among the last WINDOW frames that raise the level: a
+ * single slow frame (another process, a collection) is no reason to shed.
+ */
+const LATE_COUNT = 5;
+const WINDOW = 30;
 /** Frames without a missed one after which the level is lowered again. */
-const CALM_FRAMES = 180;
-const MAX_LEVEL = 4;
+const CALM_FRAMES = 90;
+const MAX_LEVEL = 3;
 
 /**
  * A loop over `scheduler` = {request(callback) → id, cancel(id)}; in a page,

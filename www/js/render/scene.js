@@ -238,6 +238,9 @@ export function createSceneRenderer(back, front) {
   let ghostPlaced = null;
   let ghostPainted = false;
   let backFor = null; // what the back canvas shows
+  const floorLayer = new OffscreenCanvas(1, 1); // the sky and the lower plate
+  const floorCtx = floorLayer.getContext('2d');
+  let floorFor = null;
   let legendEnd = 10; // where the legend on the back canvas ends (the playhead's text follows)
 
   function resize(cssWidth, cssHeight, pixelRatio) {
@@ -246,12 +249,13 @@ export function createSceneRenderer(back, front) {
     dpr = pixelRatio;
     const w = Math.round(width * dpr);
     const h = Math.round(height * dpr);
-    for (const c of [back, front, ghostLayer, bodyLayer]) {
+    for (const c of [back, front, ghostLayer, bodyLayer, floorLayer]) {
       if (c.width !== w) c.width = w;
       if (c.height !== h) c.height = h;
     }
     ghostFor = null;
     backFor = null;
+    floorFor = null;
   }
 
   /** Copy the device-pixel box `box` (CSS pixels) of a layer onto ctx at alpha. */
@@ -375,14 +379,25 @@ export function createSceneRenderer(back, front) {
     ];
     if (sameKey(key, backFor)) return;
     backFor = key;
+    // The sky and the lower plate change only with the camera and the
+    // plate's extent (whole cells): while the goal is dragged (a new plan
+    // per move) they are copied from their own layer, not painted again.
+    const plate = state.current ? plateBounds(state) : null;
+    const floorKey = [...viewKey(state.camera), width, height, dpr, state.theme, state.unit, ...(plate ?? [])];
+    if (!sameKey(floorKey, floorFor)) {
+      floorFor = floorKey;
+      floorCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      const sky = floorCtx.createLinearGradient(0, 0, 0, height);
+      sky.addColorStop(0, colours.sky[0]);
+      sky.addColorStop(1, colours.sky[1]);
+      floorCtx.fillStyle = sky;
+      floorCtx.fillRect(0, 0, width, height);
+      if (plate) paintLowerPlate(floorCtx, view, state, colours, plate);
+    }
+    bctx.setTransform(1, 0, 0, 1, 0, 0);
+    bctx.drawImage(floorLayer, 0, 0);
     bctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    const sky = bctx.createLinearGradient(0, 0, 0, height);
-    sky.addColorStop(0, colours.sky[0]);
-    sky.addColorStop(1, colours.sky[1]);
-    bctx.fillStyle = sky;
-    bctx.fillRect(0, 0, width, height);
     if (!state.current) return;
-    paintLowerPlate(bctx, view, state, colours);
     if (ghostInfo?.ghost) paintShadow(bctx, view, ghostInfo.ghost, ghostInfo.goalCentre, 0.05, colours, state.mesh.sphere ? state.mesh.bound : null);
     if (state.trace) paintTrace(bctx, view, state, colours, { past: false });
     paintMarkers(bctx, view, state, colours);
@@ -446,15 +461,23 @@ function gridStep(span, r) {
   return step;
 }
 
-function paintLowerPlate(ctx, view, state, colours) {
+/**
+ * The lower plate's area [x0, x1, y0, y1]: it covers the maneuver with a
+ * margin, and always the region around the origin, on whole grid cells of one radius.
+ */
+function plateBounds(state) {
   const r = state.unit;
-  // The plate covers the maneuver with a margin, and always the region
-  // around the origin, on whole grid cells of one radius.
   const { minX, maxX, minY, maxY } = state.extent;
-  const x0 = Math.floor(Math.min(minX, -4 * r) / r - 3) * r;
-  const x1 = Math.ceil(Math.max(maxX, 4 * r) / r + 3) * r;
-  const y0 = Math.floor(Math.min(minY, -4 * r) / r - 3) * r;
-  const y1 = Math.ceil(Math.max(maxY, 4 * r) / r + 3) * r;
+  return [
+    Math.floor(Math.min(minX, -4 * r) / r - 3) * r,
+    Math.ceil(Math.max(maxX, 4 * r) / r + 3) * r,
+    Math.floor(Math.min(minY, -4 * r) / r - 3) * r,
+    Math.ceil(Math.max(maxY, 4 * r) / r + 3) * r,
+  ];
+}
+
+function paintLowerPlate(ctx, view, state, colours, [x0, x1, y0, y1]) {
+  const r = state.unit;
 
   ctx.beginPath();
   polygonPath(ctx, view, [[x0, y0, 0], [x1, y0, 0], [x1, y1, 0], [x0, y1, 0]]);

@@ -7,13 +7,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 
-# Size budget for what the page downloads (bytes). The code (ball and body
-# planners, the exact-AD Lie analysis, the request reader) comes to about
+# Size budget for what the page downloads (bytes). The ball and body
+# planners, the exact-AD Lie analysis and the request reader came to about
 # 253 KB / 112 KB gzipped; the canonical seed tables, shipped built so that
 # the first plan is as fast as any, add 57 KB / 36 KB
-# (src/planner/canonical/seed_table.bin).
-MAX_RAW=330000
-MAX_GZIP=160000
+# (src/planner/canonical/seed_table.bin); the shortest, straight and
+# Li–Canny planners and the plate metrics about 130 KB / 54 KB more.
+MAX_RAW=470000
+MAX_GZIP=220000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

@@ -304,6 +304,59 @@ impl SplitMix64 {
     }
 }
 
+/// Eigenvalues and orthonormal eigenvectors of the symmetric `n × n`
+/// matrix `a` (row-major), by cyclic Jacobi rotations: `(values, vectors)`,
+/// `vectors[k n + i]` the `k`-th entry of the `i`-th eigenvector (so the
+/// vectors are the columns of the row-major `n × n` result). Accurate to
+/// about `ε‖a‖` in every eigenvalue, deterministic, and small: no general
+/// eigen-solver code in the wasm module. For the small matrices of the
+/// shortest planner (n ≤ 62).
+pub fn symmetric_eigen(mut a: Vec<f64>, n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut v = vec![0.0; n * n];
+    for i in 0..n {
+        v[i * n + i] = 1.0;
+    }
+    let norm: f64 = a.iter().map(|x| x * x).sum();
+    for _sweep in 0..60 {
+        let off: f64 = (0..n)
+            .flat_map(|p| (0..n).filter(move |&q| q != p).map(move |q| (p, q)))
+            .map(|(p, q)| a[p * n + q] * a[p * n + q])
+            .sum();
+        if off <= f64::EPSILON * f64::EPSILON * norm {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a[p * n + q];
+                if apq == 0.0 {
+                    continue;
+                }
+                // The rotation that zeroes a[p][q] (Golub & Van Loan 8.4.2).
+                let theta = (a[q * n + q] - a[p * n + p]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (x, y) = (a[k * n + p], a[k * n + q]);
+                    a[k * n + p] = c * x - s * y;
+                    a[k * n + q] = s * x + c * y;
+                }
+                for k in 0..n {
+                    let (x, y) = (a[p * n + k], a[q * n + k]);
+                    a[p * n + k] = c * x - s * y;
+                    a[q * n + k] = s * x + c * y;
+                }
+                for k in 0..n {
+                    let (x, y) = (v[k * n + p], v[k * n + q]);
+                    v[k * n + p] = c * x - s * y;
+                    v[k * n + q] = s * x + c * y;
+                }
+            }
+        }
+    }
+    ((0..n).map(|i| a[i * n + i]).collect(), v)
+}
+
 #[cfg(test)]
 // Reference values from the platform's own libm: a second implementation.
 #[allow(clippy::disallowed_methods)]
@@ -388,5 +441,38 @@ mod tests {
             k.add(nalgebra::Vector2::new(1e-9, 0.0));
         }
         assert!((k.sum.x - (1e8 + 1e-3)).abs() < 1e-8);
+    }
+
+    #[test]
+    fn symmetric_eigen_diagonalises() {
+        let n = 6;
+        let mut rng = SplitMix64(7);
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in i..n {
+                let x = rng.next_f64() * 2.0 - 1.0;
+                a[i * n + j] = x;
+                a[j * n + i] = x;
+            }
+        }
+        let (values, vectors) = symmetric_eigen(a.clone(), n);
+        for i in 0..n {
+            for r in 0..n {
+                let av: f64 = (0..n).map(|k| a[r * n + k] * vectors[k * n + i]).sum();
+                assert!(
+                    (av - values[i] * vectors[r * n + i]).abs() < 1e-13,
+                    "A v = λ v"
+                );
+            }
+            for j in 0..n {
+                let d: f64 = (0..n)
+                    .map(|k| vectors[k * n + i] * vectors[k * n + j])
+                    .sum();
+                assert!(
+                    (d - if i == j { 1.0 } else { 0.0 }).abs() < 1e-13,
+                    "orthonormal"
+                );
+            }
+        }
     }
 }

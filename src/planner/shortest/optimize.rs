@@ -5,7 +5,29 @@
 //! gradient, each step followed by a return to the manifold.
 
 use super::arcs::{end, Target, FIRST, LENGTH};
-use nalgebra::{DMatrix, DVector, Matrix5, SymmetricEigen, Vector5};
+use crate::numeric::symmetric_eigen;
+use nalgebra::{DMatrix, DVector, Matrix5, Vector5};
+
+/// Eigenvalues and eigenvectors (the columns of `vectors`) of a symmetric matrix.
+struct Eigen {
+    values: Vec<f64>,
+    vectors: DMatrix<f64>,
+}
+
+impl Eigen {
+    fn of(m: &DMatrix<f64>) -> Eigen {
+        let n = m.nrows();
+        let (values, v) = symmetric_eigen((0..n * n).map(|k| m[(k / n, k % n)]).collect(), n);
+        Eigen {
+            values,
+            vectors: DMatrix::from_row_slice(n, n, &v),
+        }
+    }
+
+    fn largest_magnitude(&self) -> f64 {
+        self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+    }
+}
 
 /// How well a point must meet the five boundary equations (radii, rad)
 /// before it counts as feasible: far below the acceptance test, so that
@@ -176,15 +198,15 @@ fn multipliers(jac: &DMatrix<f64>, g: &DVector<f64>) -> (Vector5<f64>, f64) {
         Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
     let b = Vector5::from_fn(|r, _| (0..jac.ncols()).map(|k| jac[(r, k)] * g[k]).sum());
     let lambda = match a.cholesky() {
-        Some(c) if rank(&a) == 5 => -c.solve(&b),
+        Some(c) if full_rank(&c) => -c.solve(&b),
         _ => {
-            let e = a.symmetric_eigen();
-            let floor = RANK * e.eigenvalues.amax();
+            let e = Eigen::of(&DMatrix::from_fn(5, 5, |r, c| a[(r, c)]));
+            let floor = RANK * e.largest_magnitude();
             let mut l = Vector5::zeros();
             for i in 0..5 {
-                if e.eigenvalues[i] > floor {
-                    let v = e.eigenvectors.column(i);
-                    l -= v * (v.dot(&b) / e.eigenvalues[i]);
+                if e.values[i] > floor {
+                    let v = Vector5::from_fn(|r, _| e.vectors[(r, i)]);
+                    l -= v * (v.dot(&b) / e.values[i]);
                 }
             }
             l
@@ -207,11 +229,19 @@ fn objective(n: usize) -> DVector<f64> {
 /// Relative size below which an eigenvalue of `JJᵀ` counts as zero.
 const RANK: f64 = 1e-12;
 
+/// Whether the Cholesky factor of `JJᵀ` shows full rank: every pivot
+/// `L_ii²` above [`RANK`] times the largest (cheap; [`rank`] where it fails).
+fn full_rank(c: &nalgebra::Cholesky<f64, nalgebra::U5>) -> bool {
+    let l = c.l_dirty();
+    let pivots = Vector5::from_fn(|i, _| l[(i, i)] * l[(i, i)]);
+    pivots.min() > RANK * pivots.max()
+}
+
 /// The rank of the symmetric positive semi-definite `JJᵀ`.
 fn rank(a: &Matrix5<f64>) -> usize {
-    let e = a.symmetric_eigenvalues();
-    let floor = RANK * e.amax();
-    e.iter().filter(|&&v| v > floor).count()
+    let e = Eigen::of(&DMatrix::from_fn(5, 5, |r, c| a[(r, c)]));
+    let floor = RANK * e.largest_magnitude();
+    e.values.iter().filter(|&&v| v > floor).count()
 }
 
 /// An orthonormal basis of the tangent space `{δ : J δ = 0}` whatever the
@@ -223,12 +253,12 @@ fn tangent(jac: &DMatrix<f64>) -> DMatrix<f64> {
     if rank(&a) == 5 {
         return null_space(jac);
     }
-    let e = SymmetricEigen::new(jac.transpose() * jac);
-    let floor = RANK * e.eigenvalues.amax();
-    let keep: Vec<usize> = (0..e.eigenvalues.len())
-        .filter(|&i| e.eigenvalues[i] <= floor)
+    let e = Eigen::of(&(jac.transpose() * jac));
+    let floor = RANK * e.largest_magnitude();
+    let keep: Vec<usize> = (0..e.values.len())
+        .filter(|&i| e.values[i] <= floor)
         .collect();
-    DMatrix::from_fn(jac.ncols(), keep.len(), |r, c| e.eigenvectors[(r, keep[c])])
+    DMatrix::from_fn(jac.ncols(), keep.len(), |r, c| e.vectors[(r, keep[c])])
 }
 
 /// How the reduced Hessian's columns are differenced.
@@ -258,7 +288,7 @@ fn reduced(
     jac: &DMatrix<f64>,
     lambda: &Vector5<f64>,
     differences: Differences,
-) -> (DMatrix<f64>, SymmetricEigen<f64, nalgebra::Dyn>) {
+) -> (DMatrix<f64>, Eigen) {
     let basis = match differences {
         Differences::Forward => null_space(jac),
         Differences::Central => tangent(jac),
@@ -270,9 +300,9 @@ fn reduced(
         let none = DMatrix::<f64>::zeros(0, 0);
         return (
             basis,
-            SymmetricEigen {
-                eigenvectors: none,
-                eigenvalues: DVector::zeros(0),
+            Eigen {
+                vectors: none,
+                values: vec![],
             },
         );
     }
@@ -305,15 +335,11 @@ fn reduced(
         w.set_column(j, &column);
     }
     let w = (&w + w.transpose()) * 0.5;
-    (basis, SymmetricEigen::new(w))
+    (basis, Eigen::of(&w))
 }
 
-fn smallest(eigen: &SymmetricEigen<f64, nalgebra::Dyn>) -> f64 {
-    eigen
-        .eigenvalues
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min)
+fn smallest(eigen: &Eigen) -> f64 {
+    eigen.values.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 /// Minimises `L` from a feasible `z` by Newton steps on the constraint
@@ -345,20 +371,20 @@ pub(super) fn minimise(
         iterations += 1;
         // Reduced gradient and the modified Newton step in the null space.
         let g_red = basis.transpose() * &g;
-        let largest = eigen.eigenvalues.amax().max(1e-300);
-        let vt_g = eigen.eigenvectors.transpose() * &g_red;
+        let largest = eigen.largest_magnitude().max(1e-300);
+        let vt_g = eigen.vectors.transpose() * &g_red;
         // Directions of no curvature at all (a symmetry: a spin in place
         // may start at any heading) get no step; the rest a Newton step on
         // |λ|, so that every step descends.
         let scaled_step = DVector::from_fn(vt_g.len(), |i, _| {
-            let l = eigen.eigenvalues[i].abs();
+            let l = eigen.values[i].abs();
             if l <= 1e-9 * largest {
                 0.0
             } else {
                 vt_g[i] / l
             }
         });
-        let d_red = -(&eigen.eigenvectors * scaled_step);
+        let d_red = -(&eigen.vectors * scaled_step);
         let descent = g_red.dot(&d_red);
         let dz = &basis * d_red;
         let mut alpha = 1.0;

@@ -10,10 +10,14 @@
 // shape: the kind, then its numbers in the order of the element's shape JSON:
 //   sphere,r  spheroid,a,c  egg,a,c,e  cylinder,r,h  cone,r,h  profile,r0,r1,…,rN
 // (absent: the ball of radius 1); t: the maneuver time shown.
+// disturbance, controller, seed: the execution panel's settings, once it
+// has executed (disturb.js executionToHash has their form).
 // Page options: controls (full | minimal | none), autoplay, share=0 (no
 // share row), theme (light | dark | auto), locked.
 // Numbers are written with 6 significant digits: only links are rounded,
 // getState()/setState() in memory are exact. Pure: no DOM.
+
+import { executionFromHash, executionToHash } from './disturb.js';
 
 /** Numbers in the hash: short, but exact enough to reproduce the plan. */
 export function num(x, digits = 6) {
@@ -76,6 +80,7 @@ export function stateToHash(state, options = {}) {
   const c = state.camera;
   if (c) put('camera', [c.yaw, c.pitch, c.distance, ...c.target].map((x) => num(x)).join(','));
   if (state.t) put('t', num(state.t));
+  for (const [key, text] of executionToHash(state)) put(key, text);
   for (const key of PAGE_OPTIONS) if (options[key]) put(key, encodeURIComponent(options[key]));
   if (options.autoplay) put('autoplay', '');
   if (options.locked) put('locked', '');
@@ -120,6 +125,7 @@ export function hashToState(hash) {
     if (t && t[0] >= 0) state.t = t[0];
     else problems.push('t');
   }
+  executionFromHash(params, state, problems);
   for (const key of PAGE_OPTIONS) if (params.has(key)) options[key] = params.get(key);
   options.autoplay = params.has('autoplay');
   options.locked = params.has('locked');

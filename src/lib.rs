@@ -46,6 +46,7 @@ mod numeric; // 0: shared numerics
 mod planner;
 mod rolling; // 4: the world-frame executor
 mod shape;
+mod sim; // executing plans: the disturbed plant and its controllers
 mod so3;
 mod surface; // 2: surfaces of revolution
 #[cfg(target_arch = "wasm32")]
@@ -69,6 +70,12 @@ pub use format::{
     MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES,
     REQUEST_FIELDS, STUDY_FORMAT,
 };
+pub use format::{
+    read_simulation, trajectory_csv_row, trajectory_input, trajectory_record, trial_error_line,
+    ControllerDoc, SimRequestDoc, Summaries, SummaryDoc, TrajectoryOptions, TrajectorySampleDoc,
+    TrialDoc, CONTROLLER_FIELDS, DEFAULT_TRAJECTORY_RATE, DISTURBANCE_FIELDS, SIMULATE_FIELDS,
+    TRAJECTORY_CSV_HEADER,
+};
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
 pub use lie::{
@@ -86,11 +93,19 @@ pub use planner::{
     SHORTEST_PIECES, STUDY_TOLERANCE,
 };
 pub use rolling::{
-    execution_time, plate_stops, trapezoid_time, Limits, Maneuver, Roller, RollingState, Segment,
-    CORNER_ANGLE, DEFAULT_ACCELERATION, DEFAULT_SPEED,
+    execution_time, plate_stops, trapezoid_time, Limits, Maneuver, Place, Roller, RollingState,
+    Run, Segment, TimeLaw, Trajectory, TrajectorySample, CORNER_ANGLE, DEFAULT_ACCELERATION,
+    DEFAULT_SPEED, MAX_TRAJECTORY_SAMPLES,
 };
 pub use shape::{
     Shape, ShapeError, ShapeKind, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,
     MIN_RELATIVE_CURVATURE,
+};
+pub use sim::{
+    resimulate, run_trial, run_trials, tick_time, trial_seed, Command, ControllerKind,
+    ControllerOptions, Disturbance, DisturbanceSpec, Draw, Motion, Plant, SimError, SimRequest,
+    Stats, Trial, DEADBAND, DEFAULT_CONTACT_RATE, DEFAULT_DWELL, DEFAULT_GAIN,
+    DEFAULT_MAX_CORRECTIONS, DEFAULT_RATE, DEFAULT_SETTLE, MAX_CORRECTIONS, MAX_RATE, MAX_SECONDS,
+    MAX_TICKS, MAX_TRIALS, POSITION_PROCESS, ROTATION_PROCESS,
 };
 pub use surface::{analysable_surface, shared_surface, BodyPose, Meridian, Surface};

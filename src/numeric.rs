@@ -45,6 +45,12 @@ pub fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 
+/// Natural logarithm (NaN below 0, −∞ at 0).
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
 /// Arccosine, in `[0, π]` (NaN outside `[−1, 1]`).
 #[inline]
 pub fn acos(x: f64) -> f64 {

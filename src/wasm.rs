@@ -6,17 +6,20 @@
 //! recurses deeper than the tree's nesting limit, so no input can break
 //! the instance for the calls after it.
 
+use crate::config::Configuration;
 #[cfg(feature = "wasm-text")]
 use crate::format::{error_line, plan_record, Record, Records};
 use crate::format::{
-    quaternion_from_tree, shape_from_tree, ConfigDoc, FormatError, Json, ManeuverDoc,
-    ManeuverInput, PoseDoc, RequestDoc, SampleDoc, ShapeInfo, MAX_ENTRIES, MAX_NESTING,
-    MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_VALUES,
+    quaternion_from_tree, shape_from_tree, trajectory_input, ConfigDoc, FormatError, Json,
+    ManeuverDoc, ManeuverInput, PoseDoc, RequestDoc, SampleDoc, ShapeInfo, SimRequestDoc,
+    TrajectoryOptions, TrialDoc, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER,
+    MAX_VALUES,
 };
 use crate::lie::{analyse, LieOptions};
 use crate::planner::plan as plan_core;
-use crate::rolling::Maneuver;
+use crate::rolling::{Maneuver, Trajectory};
 use crate::shape::Shape;
+use crate::sim::run_trial;
 use crate::surface::Surface;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -395,6 +398,143 @@ pub fn lie(shape: JsValue, orientation: JsValue) -> Result<JsValue, JsError> {
     };
     let analysis = analyse(&shape, q.as_ref(), &LieOptions::default()).map_err(js_error)?;
     to_js(&analysis)
+}
+
+/// `{key: Float64Array}` for each list of numbers, on `object`.
+fn set_arrays(object: &JsValue, arrays: &[(&str, Vec<f64>)]) -> Result<(), JsError> {
+    for (key, values) in arrays {
+        set(
+            object,
+            key,
+            &js_sys::Float64Array::from(values.as_slice()).into(),
+        )?;
+    }
+    Ok(())
+}
+
+/// The options object of `trajectory` and `simulate` (absent: defaults).
+fn options_tree(options: &JsValue) -> Result<Option<Json>, JsError> {
+    if options.is_undefined() || options.is_null() {
+        Ok(None)
+    } else {
+        Ok(Some(tree(options)?))
+    }
+}
+
+/// Time-stamped samples of `maneuver` at `options.rate` Hz (default 100)
+/// under the plate limits (`options.speed`, `options.acceleration`, else
+/// the maneuver's `limits`, else 1 and 1), as typed arrays: `t`, `plate`
+/// and `plate_velocity` (x, y pairs), `position` (x, y), `orientation`
+/// (w, x, y, z), `centre`, `contact` (body), `lower_contact`,
+/// `upper_contact` (x, y, z triples), `segment` (Uint32Array), and
+/// `duration` (seconds).
+#[wasm_bindgen]
+pub fn trajectory(maneuver: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    let options = match options_tree(&options)? {
+        Some(t) => TrajectoryOptions::from_tree(&t, "options")?,
+        None => TrajectoryOptions::default(),
+    };
+    let (m, limits) = trajectory_input(&tree(&maneuver)?, &options)?;
+    let tr = Trajectory::new(&m, &limits);
+    let samples: Vec<_> = tr.times(options.rate).map(|t| tr.sample(t)).collect();
+    let flat = |f: &dyn Fn(&crate::rolling::TrajectorySample) -> Vec<f64>| -> Vec<f64> {
+        samples.iter().flat_map(f).collect()
+    };
+    let out: JsValue = js_sys::Object::new().into();
+    set_arrays(
+        &out,
+        &[
+            ("t", flat(&|s| vec![s.time])),
+            ("plate", flat(&|s| vec![s.plate.x, s.plate.y])),
+            (
+                "plate_velocity",
+                flat(&|s| vec![s.plate_velocity.x, s.plate_velocity.y]),
+            ),
+            (
+                "position",
+                flat(&|s| vec![s.configuration.position.x, s.configuration.position.y]),
+            ),
+            (
+                "orientation",
+                flat(&|s| s.configuration.orientation_array().to_vec()),
+            ),
+            ("centre", flat(&|s| s.centre.iter().copied().collect())),
+            ("contact", flat(&|s| s.contact.iter().copied().collect())),
+            (
+                "lower_contact",
+                flat(&|s| s.lower_contact.iter().copied().collect()),
+            ),
+            (
+                "upper_contact",
+                flat(&|s| s.upper_contact.iter().copied().collect()),
+            ),
+        ],
+    )?;
+    let segment: Vec<u32> = samples.iter().map(|s| s.segment as u32).collect();
+    set(
+        &out,
+        "segment",
+        &js_sys::Uint32Array::from(segment.as_slice()).into(),
+    )?;
+    set(&out, "duration", &JsValue::from_f64(tr.duration()))?;
+    Ok(out)
+}
+
+/// One trial of a simulation request (the request of `plateball simulate`;
+/// `options.trial`, default 0, picks the trial): the trial line's fields,
+/// with `commands` a Float64Array of `t, u_x, u_y` triples, plus `maneuver`
+/// (the first plan, for its ghost path) and the states at each command's
+/// time: `true_position`, `estimated_position` (x, y pairs),
+/// `true_orientation`, `estimated_orientation` (w, x, y, z), one more
+/// than the commands (the last at the end).
+#[wasm_bindgen]
+pub fn simulate(request: JsValue, options: JsValue) -> Result<JsValue, JsError> {
+    let doc = SimRequestDoc::from_tree(&tree(&request)?)?;
+    let trial = match options_tree(&options)? {
+        Some(t) => match t.get("trial") {
+            Some(v) => v
+                .as_f64()
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= MAX_SAFE_INTEGER)
+                .ok_or_else(|| JsError::new("options.trial: expected a whole number"))?
+                as u64,
+            None => 0,
+        },
+        None => 0,
+    };
+    let t = run_trial(&doc.simulation, trial, true).map_err(js_error)?;
+    let mut line = TrialDoc::new(
+        &t,
+        &doc.simulation.controller,
+        doc.request.id.unwrap_or(Json::Null),
+    );
+    let commands: Vec<f64> = line.commands.iter().flatten().copied().collect();
+    line.commands = vec![];
+    let out = to_js(&line)?;
+    let (truth, estimate) = t.states.unwrap_or_default();
+    let positions = |s: &[Configuration]| -> Vec<f64> {
+        s.iter()
+            .flat_map(|c| [c.position.x, c.position.y])
+            .collect()
+    };
+    let orientations = |s: &[Configuration]| -> Vec<f64> {
+        s.iter().flat_map(|c| c.orientation_array()).collect()
+    };
+    set_arrays(
+        &out,
+        &[
+            ("commands", commands),
+            ("true_position", positions(&truth)),
+            ("true_orientation", orientations(&truth)),
+            ("estimated_position", positions(&estimate)),
+            ("estimated_orientation", orientations(&estimate)),
+        ],
+    )?;
+    set(
+        &out,
+        "maneuver",
+        &to_js(&ManeuverDoc::from_plan(&t.plan, None))?,
+    )?;
+    Ok(out)
 }
 
 /// The crate version.

@@ -24,8 +24,9 @@ const LAYERS: &[(&str, u32)] = &[
     ("check", 6),
     ("lie", 6),
     ("planner", 6),
-    ("format", 7),
-    ("wasm", 8),
+    ("sim", 7),
+    ("format", 8),
+    ("wasm", 9),
 ];
 
 /// Longest a source file may be before its `#[cfg(test)]` module.

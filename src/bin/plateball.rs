@@ -1,6 +1,11 @@
 //! `plateball`: plan, check and benchmark rolling maneuvers from the command
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
+// The executing subcommands, beside this file (not a binary of their own).
+#[path = "plateball/execute.rs"]
+mod execute;
+
+use execute::{cmd_simulate, cmd_trajectory};
 use plateball::{
     analyse, bench_goals, body_bench_pairs, check_record, error_line, execution_time, plan,
     plan_record, plan_shortest, plate_stops, shared_surface, straight_search, unit_quaternion,
@@ -12,7 +17,7 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::process::ExitCode;
 use std::time::Instant;
 
-const USAGE: &str = "usage:
+pub(crate) const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
   plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME [--pieces P]] [--sweep-check]
@@ -25,7 +30,17 @@ const USAGE: &str = "usage:
   plateball lie --shape JSON [--state JSON]... [--tolerance T] [--max-depth D]
                                      controllability (Lie bracket growth vector) of a body:
                                      one line per --state ([w,x,y,z] or {\"orientation\":[w,x,y,z]},
-                                     body -> world), or for a generic state without one";
+                                     body -> world), or for a generic state without one
+  plateball trajectory [--rate HZ] [--csv] [--speed V] [--acceleration A] [FILE]
+                                     time-stamped samples of maneuvers under the plate limits
+                                     (upper plate position and velocity, pose, both contacts)
+  plateball simulate [--threads T] [FILE]
+                                     execute plans on the disturbed plant: one line per trial,
+                                     then one summary line per controller
+  plateball simulate --bench [--n N] [--seed S] [--only NAME] [--threads T] [--emit-requests]
+                                     the benchmark experiment (radius error 0.1, slip 0.02,
+                                     spin 0.01, sensor noise); NAME: open-loop, contact-tracking,
+                                     replan, replan-no-camera";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -35,6 +50,8 @@ fn main() -> ExitCode {
         Some("bench") => cmd_bench(&args[1..]),
         Some("lie") => cmd_lie(&args[1..]),
         Some("study") => cmd_study(&args[1..]),
+        Some("trajectory") => cmd_trajectory(&args[1..]),
+        Some("simulate") => cmd_simulate(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(true)
@@ -118,7 +135,7 @@ fn cmd_check(path: Option<&str>) -> io::Result<bool> {
 }
 
 /// Most goals one `bench` plans.
-const MAX_BENCH_GOALS: usize = 100_000_000;
+pub(crate) const MAX_BENCH_GOALS: usize = 100_000_000;
 
 fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut n = 1000usize;

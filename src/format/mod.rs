@@ -9,14 +9,18 @@
 //! * `records`: splitting a byte stream into records and answering each
 //!   with one output line (the CLI's `plan` and `check`, and the wasm
 //!   batch API, share it);
-//! * `study`: the segment-count study as JSON and as an SVG plot.
+//! * `study`: the segment-count study as JSON and as an SVG plot;
+//! * `simulate`: simulation requests, trial lines and summaries;
+//! * `trajectory`: a maneuver's time-stamped samples as JSON and CSV.
 
 mod json;
 mod maneuver;
 mod read;
 mod records;
 mod request;
+mod simulate;
 mod study;
+mod trajectory;
 mod views;
 
 pub use json::{Json, MAX_ENTRIES, MAX_NESTING, MAX_RECORD_BYTES, MAX_VALUES};
@@ -31,7 +35,15 @@ pub(crate) use request::{quaternion_from_tree, shape_from_tree};
 pub use request::{
     ConfigDoc, LimitsRequest, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING, REQUEST_FIELDS,
 };
+pub use simulate::{
+    read_simulation, trial_error_line, ControllerDoc, SimRequestDoc, Summaries, SummaryDoc,
+    TrialDoc, CONTROLLER_FIELDS, DISTURBANCE_FIELDS, SIMULATE_FIELDS,
+};
 pub use study::{CellDoc, Fractions, StudyDoc, STUDY_FORMAT};
+pub use trajectory::{
+    trajectory_csv_row, trajectory_input, trajectory_record, TrajectoryOptions,
+    TrajectorySampleDoc, DEFAULT_TRAJECTORY_RATE, TRAJECTORY_CSV_HEADER,
+};
 pub use views::{PoseDoc, SampleDoc, ShapeInfo, MERIDIAN_SAMPLES};
 
 use crate::config::InputError;

@@ -231,7 +231,7 @@ pub struct LimitsRequest {
 
 /// Reads `limits`: an object with at most `speed` and `acceleration`,
 /// numbers (their range is checked with the other options).
-fn limits_of(value: &Json) -> Result<LimitsRequest, FormatError> {
+pub(super) fn limits_of(value: &Json) -> Result<LimitsRequest, FormatError> {
     let o = Object::of(value, "limits")?;
     o.only(&["speed", "acceleration"])?;
     let num = |key: &str| o.get(key).map(|v| number(v, &o.path(key))).transpose();

@@ -8,16 +8,19 @@
 //! The ball's segments have closed forms (`ball`); a body's segment is in
 //! closed form when it is a `g₁` arc or a `g₂` line of its chart, and is
 //! integrated otherwise (`body`). `profile` is the time model: how long the
-//! upper plate takes under speed and acceleration limits.
+//! upper plate takes under speed and acceleration limits; `trajectory`
+//! applies it: where the plate is, and how fast it moves, at each instant.
 
 mod ball;
 mod body;
 mod profile;
+mod trajectory;
 
 pub use profile::{
     execution_time, plate_stops, trapezoid_time, Limits, CORNER_ANGLE, DEFAULT_ACCELERATION,
     DEFAULT_SPEED,
 };
+pub use trajectory::{Place, Run, TimeLaw, Trajectory, TrajectorySample, MAX_TRAJECTORY_SAMPLES};
 
 use crate::config::Configuration;
 use crate::surface::Surface;
@@ -43,9 +46,10 @@ impl Segment {
     }
 
     /// The part of this segment after its first `t`: same turn rate, the
-    /// velocity turned by `k t`.
-    fn rest(&self, t: f64) -> Segment {
+    /// velocity turned by `k t`, the duration `T − t`.
+    pub fn rest(&self, t: f64) -> Segment {
         Segment {
+            duration: self.duration - t,
             velocity: Rotation2::new(self.turn_rate * t) * self.velocity,
             ..*self
         }

@@ -56,7 +56,7 @@ fn jump(a: f64, b: f64) -> f64 {
 
 /// Whether the plate must stop between segment `i` and segment `i + 1`
 /// (segments that do not move are skipped).
-fn corners(m: &Maneuver) -> Vec<bool> {
+pub(super) fn corners(m: &Maneuver) -> Vec<bool> {
     let mut out = Vec::with_capacity(m.segments.len());
     let mut last: Option<f64> = None;
     for s in &m.segments {
@@ -81,7 +81,7 @@ pub fn plate_stops(m: &Maneuver) -> usize {
 /// Upper-plate path length of each segment: twice the centre's for the
 /// ball (docs/MATH.md §1), the integral of the upper contact's speed for a
 /// body.
-fn plate_lengths(m: &Maneuver) -> Vec<f64> {
+pub(super) fn plate_lengths(m: &Maneuver) -> Vec<f64> {
     match &m.roller {
         Roller::Ball(_) => m.segments.iter().map(|s| 2.0 * s.length()).collect(),
         Roller::Body(b) => {

@@ -185,8 +185,9 @@ test('sampling: exact between samples of a constant motion, at rest before and a
 /** An execution of two synthetic runs of different lengths and a ghost. */
 function synthetic() {
   const ex = createExecution();
-  const runA = { ...track(21, 0.1, [1, 0], 1), kind: 'open-loop', positionError: 0.5, rotationErrorDeg: 12 };
-  const runB = { ...track(31, 0.1, [0.6, 0.2], 0.5), kind: 'replan', positionError: 0.005, rotationErrorDeg: 0.4 };
+  const deg = Math.PI / 180;
+  const runA = { ...track(21, 0.1, [1, 0], 1), kind: 'open-loop', positionError: 0.5, rotationError: 12 * deg };
+  const runB = { ...track(31, 0.1, [0.6, 0.2], 0.5), kind: 'replan', positionError: 0.005, rotationError: 0.4 * deg };
   const ghost = track(21, 0.1, [1, 0.1], 1);
   setExecution(ex, { runs: [runA, runB], ghost, duration: 3 }, 'k');
   return ex;
@@ -222,8 +223,15 @@ test('words: errors in radii and degrees, the verdict compares the runs', () => 
   const [open, closed] = synthetic().runs;
   assert.equal(errorWords(open), '0.5 radii and 12° from the goal');
   assert.equal(errorWords(closed), '5.0·10⁻³ radii and 0.4° from the goal');
-  assert.equal(verdictOf([open, closed]), 'Re-planning ends 100× closer to the goal than open loop.');
-  assert.equal(verdictOf([open, { ...closed, positionError: 0.4 }]), 'Re-planning ends about as far from the goal as open loop.');
+  assert.equal(verdictOf([open, closed]), "Re-planning ends 100× closer to the goal's position and 30× closer to its orientation than open loop.");
+  assert.equal(
+    verdictOf([open, { ...closed, positionError: 0.4, rotationError: 1 }]),
+    "Re-planning ends about as close to the goal's position and farther to its orientation than open loop.",
+  );
+  // A radius error alone: open loop on the goal's position (to rounding), turned wrong.
+  assert.match(verdictOf([{ ...open, positionError: 5e-15 }, closed]), /^Open loop reaches the goal's position .* turned 12° wrong; Re-planning ends 30× closer to the goal's orientation\.$/);
+  assert.equal(errorWords({ positionError: 5e-15, rotationError: 2e-3 }), '0 radii and 0.115° from the goal');
+  assert.equal(verdictOf([{ ...open, positionError: 0, rotationError: 0 }, closed]), 'Both end on the goal: nothing disturbs this plate.');
   assert.equal(figure(1234.5), '1235');
   assert.equal(figure(0), '0');
 });
@@ -243,16 +251,25 @@ const pkgFile = join(repo, 'pkg', 'node', 'plateball.js');
 const pkg = existsSync(pkgFile) ? await import(pkgFile) : null;
 const withSimulate = pkg?.simulate ? {} : { skip: 'the Node build has no simulate() (run scripts/build-wasm.sh)' };
 
-test('with the core: a 10 % radius error leaves open loop off the goal, re-planning on it', withSimulate, () => {
+test('with the core: a 10 % radius error turns open loop wrong, re-planning with a camera ends on the goal', withSimulate, () => {
   const ex = createExecution();
-  ex.settings.disturbance = parseDisturbance({ radius_error: 0.1 });
+  ex.settings.disturbance = parseDisturbance({ radius_error: 0.1, orientation_rate: 10 });
   const out = runExecution(ex, pkg, PLAN);
   assert.equal(out.error, undefined, out.error);
   const [open, replan] = out.detail.runs;
   assert.equal(open.controller, 'open-loop');
   assert.equal(replan.controller, 'replan');
-  assert.ok(open.position_error > 0.05, `open loop ends ${open.position_error} radii off`);
-  assert.ok(replan.position_error < open.position_error / 10, `replan ${replan.position_error} vs open ${open.position_error}`);
+  // The centre moves u/2 whatever the radius: open loop is on the goal's
+  // position, but a larger ball turns less (by L/(1.1 r) instead of L/r).
+  assert.ok(open.position_error < 1e-9, `open loop ends ${open.position_error} radii off`);
+  assert.ok(open.rotation_error_deg > 5, `open loop ends ${open.rotation_error_deg}° off`);
+  assert.ok(replan.rotation_error_deg < open.rotation_error_deg / 100, `replan ${replan.rotation_error_deg}° vs open ${open.rotation_error_deg}°`);
+  assert.ok(replan.position_error < 1e-6, `replan ${replan.position_error} radii`);
+  assert.match(verdictOf(ex.runs), /^Open loop reaches the goal's position/);
+  // Slip moves the centre too: then open loop is off the goal's position.
+  ex.settings.disturbance = parseDisturbance({ slip: 0.05, orientation_rate: 10 });
+  const slipped = runExecution(ex, pkg, PLAN).detail.runs;
+  assert.ok(slipped[0].position_error > 0.05 && slipped[1].position_error < slipped[0].position_error / 10, JSON.stringify(slipped));
   // The ghost follows the plan: at the end it is on the goal.
   const end = executionFrame(ex, ex.duration).ghost.position;
   assert.ok(Math.hypot(end[0] - 2, end[1] - 1) < 1e-6, `ghost ends at ${end}`);

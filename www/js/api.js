@@ -15,7 +15,7 @@ export const THEMES = ['light', 'dark', 'auto'];
 export const MAX_SPEED = 64;
 
 const CAMERA_FIELDS = ['yaw', 'pitch', 'distance', 'target'];
-export const STATE_KEYS = ['start', 'goal', 'shape', 'planner', 'segments', 'camera', 't'];
+export const STATE_KEYS = ['start', 'goal', 'shape', 'planner', 'segments', 'camera', 't', 'disturbance', 'controller', 'seed'];
 
 const shown = (value) => (typeof value === 'string' ? JSON.stringify(value) : String(value));
 

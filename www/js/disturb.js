@@ -520,6 +520,9 @@ export const WHY_FEEDBACK =
   'makes it roll short and turn wrong with nothing to bring it back, while a controller that measures where the ' +
   'ball is and re-plans from there still ends on the goal.';
 
+/** Errors below this (radii, rad) are rounding: the core reaches a goal to 1e-9. */
+export const EXACT = 1e-9;
+
 /** A number with about three significant digits (small errors stay readable). */
 export function figure(x) {
   if (!Number.isFinite(x)) return '—';
@@ -527,12 +530,18 @@ export function figure(x) {
   if (a === 0) return '0';
   if (a >= 100) return x.toFixed(0);
   if (a >= 0.01) return String(+x.toPrecision(3));
-  return x.toExponential(1).replace('e-', '·10⁻').replace(/⁻(\d+)/, (_, d) => '⁻' + [...d].map((c) => '⁰¹²³⁴⁵⁶⁷⁸⁹'[c]).join(''));
+  const digits = (d) => [...d].map((c) => '⁰¹²³⁴⁵⁶⁷⁸⁹'[c]).join('');
+  return x.toExponential(1).replace(/e-(\d+)$/, (_, d) => `·10⁻${digits(d)}`);
+}
+
+/** A final error: 0 below EXACT (radii or rad; `scale` converts rad to degrees). */
+function errorFigure(x, scale = 1) {
+  return Math.abs(x) < EXACT ? '0' : figure(x * scale);
 }
 
 /** The final errors of a run in words: "0.836 radii and 12.4° from the goal". */
 export function errorWords(run) {
-  return `${figure(run.positionError)} radii and ${figure(run.rotationErrorDeg)}° from the goal`;
+  return `${errorFigure(run.positionError)} radii and ${errorFigure(run.rotationError, 1 / DEG)}° from the goal`;
 }
 
 /** How a run's controller is named. */
@@ -540,19 +549,40 @@ export function runName(run) {
   return run.controller?.name ?? CONTROLLER_NAMES[run.kind] ?? run.kind;
 }
 
+/** "170× closer", "about as close", "farther": a closed-loop error `c` against open loop's `o`. */
+function closer(o, c) {
+  const ratio = o / Math.max(c, EXACT * 1e-3);
+  if (ratio >= 10000) return 'over 10,000× closer';
+  if (ratio >= 2) return `${ratio >= 10 ? Math.round(ratio).toLocaleString('en') : ratio.toFixed(1)}× closer`;
+  if (ratio > 0.5) return 'about as close';
+  return 'farther';
+}
+
 /**
  * The comparison of an execution's runs in one sentence (the panel's
- * verdict): how much closer the closed loop ends than the open loop.
+ * verdict): how much closer the chosen controller ends than open loop, in
+ * position and in orientation. A radius error alone leaves open loop on
+ * the goal's position (the centre moves half the plate's motion whatever
+ * the radius, docs/MATH.md §12) but turned wrong: the sentence says so.
  */
 export function verdictOf(runs) {
-  if (!runs || runs.length < 2) return runs ? `${runName(runs[0])} ends ${errorWords(runs[0])}.` : '';
+  if (!runs) return '';
+  if (runs.length < 2) return `${runName(runs[0])} ends ${errorWords(runs[0])}.`;
   const [open, closed] = runs;
-  const ratio = open.positionError / closed.positionError;
   const name = runName(closed);
-  if (!(open.positionError > 0)) return `Without disturbance both end on the goal.`;
-  if (ratio >= 2) return `${name} ends ${ratio >= 100 ? figure(ratio) : ratio.toFixed(ratio >= 10 ? 0 : 1)}× closer to the goal than open loop.`;
-  if (ratio > 0.5) return `${name} ends about as far from the goal as open loop.`;
-  return `${name} ends farther from the goal than open loop.`;
+  const onPosition = open.positionError < EXACT;
+  const onRotation = open.rotationError < EXACT;
+  if (onPosition && onRotation) return 'Both end on the goal: nothing disturbs this plate.';
+  if (onPosition) {
+    return (
+      `Open loop reaches the goal's position (the centre goes where the plate sends it, whatever the ball's size) ` +
+      `but ends turned ${errorFigure(open.rotationError, 1 / DEG)}° wrong; ${name} ends ${closer(open.rotationError, closed.rotationError)} to the goal's orientation.`
+    );
+  }
+  if (onRotation) return `${name} ends ${closer(open.positionError, closed.positionError)} to the goal's position than open loop.`;
+  const p = closer(open.positionError, closed.positionError);
+  const r = closer(open.rotationError, closed.rotationError);
+  return `${name} ends ${p} to the goal's position and ${r === p ? 'as much' : r} to its orientation than open loop.`;
 }
 
 /** The setting of a slider as shown (radii for the contact noise of a ball of radius r). */

@@ -50,7 +50,7 @@ function writeHash() {
 // would trip the browser's history rate limit, so wait for a pause. A body
 // that cannot be steered is adopted with an error event instead of a plan.
 let pending = 0;
-for (const type of ['plateball-plan', 'plateball-error']) {
+for (const type of ['plateball-plan', 'plateball-error', 'plateball-execute']) {
   el.addEventListener(type, () => {
     clearTimeout(pending);
     pending = setTimeout(writeHash, 300);

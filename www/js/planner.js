@@ -21,6 +21,8 @@ export const planner = Object.freeze({
   shape_info: wasm.shape_info,
   pose: wasm.pose,
   lie: wasm.lie,
+  simulate: wasm.simulate,
+  trajectory: wasm.trajectory,
   version: wasm.version,
 });
 

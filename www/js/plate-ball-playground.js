@@ -22,6 +22,12 @@
 //   aspect        the view's width/height ("16/9" or a number) when CSS sets no height
 //   label         the instance's accessible name (default "Plate-ball playground", numbered)
 //   see-through   draw the body translucent, its whole contact curve visible
+//   disturbance   JSON, the simulate request's {"slip","spin","radius_error","contact_noise",
+//                 "contact_rate","orientation_noise","orientation_rate"}: execute the plan on
+//                 a plate disturbed so (the "Execute with disturbances" panel, execution-panel.js)
+//   controller    JSON {"kind": "open-loop" | "contact-tracking" | "replan", "rate", "replan_period", …}:
+//                 the controller run beside open loop
+//   seed          the execution's seed (noise, drawn values), a whole number
 //   Values are checked by the planner core's rules (a quaternion's norm must be 1
 //   within 1e-6; it is not normalised here). What is refused raises
 //   plateball-error (the message names the attribute or field) and the last
@@ -30,13 +36,16 @@
 //   start, goal, shape, maneuver (settable: a plateball-maneuver/1 document), camera,
 //   currentTime (settable), duration, playing, speed (settable), ready (a promise),
 //   play(), pause(), seek(t), getState(), setState(partial), describe(),
-//   toBlob(type?, quality?), toDataURL(type?, quality?)
+//   toBlob(type?, quality?), toDataURL(type?, quality?), execute() (a promise of the
+//   plateball-execute detail)
 // Events (bubbling, composed)
 //   plateball-ready (first plan shown), plateball-plan (detail: the maneuver),
 //   plateball-play, plateball-pause, plateball-timeupdate ({currentTime, duration}: at
 //   most 4 per second while playing, and on every seek), plateball-end ({position,
 //   orientation}), plateball-error ({message}, or {message, unplannable: true} for a
-//   body that is shown but cannot be steered).
+//   body that is shown but cannot be steered), plateball-execute ({disturbance, controller,
+//   seed, duration, runs: [{controller, position_error (radii), rotation_error (rad),
+//   rotation_error_deg, …}]}: open loop first).
 //
 // This element only connects: attributes, properties and events ↔ the model
 // (model.js: the plan transaction, playback and the analysis of the shown
@@ -47,6 +56,8 @@
 // which sleeps while nothing changes.
 
 import { createControls } from './controls.js';
+import { readExecutionState } from './disturb.js';
+import { createExecutionPanel } from './execution-panel.js';
 import {
   applyCamera,
   createCameraMemo,
@@ -98,10 +109,11 @@ import { createGoalBallRenderer } from './render/goal-ball.js';
 import { createMeridianRenderer } from './render/meridian.js';
 import { createProfileEditorRenderer } from './render/profile-editor.js';
 import { createSceneRenderer } from './render/scene.js';
-import { createState, watchDirty } from './state.js';
+import { acceptedRequest, createState, watchDirty } from './state.js';
 import { describeState, verdictWords } from './words.js';
 
 const STYLESHEET = new URL('../css/playground.css', import.meta.url);
+const EXECUTION_STYLESHEET = new URL('../css/execution.css', import.meta.url);
 
 /** Pixels per CSS pixel at most: a phone's 3× would triple the fill cost for little gain. */
 const MAX_DPR = 2;
@@ -171,7 +183,7 @@ let created = 0;
 class PlateBallPlayground extends HTMLElement {
   static observedAttributes = [
     'start', 'goal', 'shape', 'planner', 'segments', 'controls', 'camera', 'locked', 'theme',
-    'heading-level', 'aspect', 'poster', 'label', 'see-through',
+    'heading-level', 'aspect', 'poster', 'label', 'see-through', 'disturbance', 'controller', 'seed',
   ];
 
   #state = createState();
@@ -184,6 +196,7 @@ class PlateBallPlayground extends HTMLElement {
   #profileRenderer = null;
   #meridianRenderer = null;
   #controls = null;
+  #execution = null; // the "Execute with disturbances" panel (execution-panel.js)
   #controlsStale = false;
   #mode = 'minimal';
   #headingLevel = 3;
@@ -219,8 +232,10 @@ class PlateBallPlayground extends HTMLElement {
         :host { display: block; container-type: inline-size; overflow: clip; }
         :host([hidden]) { display: none; }
         .pb:not(.styled) { visibility: hidden; }
+        .execution { display: none; }
       </style>
       <link rel="stylesheet" href="${STYLESHEET}">
+      <link rel="stylesheet" href="${EXECUTION_STYLESHEET}">
       <div class="pb" role="region">
         <div class="stage" part="view">
           <canvas class="back" aria-hidden="true"></canvas>
@@ -236,6 +251,7 @@ class PlateBallPlayground extends HTMLElement {
         </div>
         <slot name="notes"></slot>
         <div class="controls" part="controls"></div>
+        <section class="execution" part="execution" hidden></section>
         <p class="announce" aria-live="polite"></p>
       </div>`;
     const pb = shadow.querySelector('.pb');
@@ -250,6 +266,16 @@ class PlateBallPlayground extends HTMLElement {
     this.#stage = shadow.querySelector('.stage');
     this.#canvas = shadow.querySelector('canvas.view');
     this.#renderer = createSceneRenderer(shadow.querySelector('canvas.back'), this.#canvas);
+    this.#execution = createExecutionPanel(shadow.querySelector('.execution'), {
+      state: this.#state,
+      api: () => this.#api,
+      ready: () => this.#ready,
+      plan: () => acceptedRequest(this.#state),
+      emit: (type, detail) => this.#emit(type, detail),
+      wake: () => this.#loop.wake(),
+      hasAttribute: (name) => this.hasAttribute(name),
+      announce: (text) => this.#announce(text),
+    });
     this.#register();
     watchDirty(this.#state, () => this.#loop.wake());
     attachViewInput(this.#canvas, this.#state, {
@@ -409,6 +435,11 @@ class PlateBallPlayground extends HTMLElement {
       case 'label':
         this.#updateName();
         return;
+      case 'disturbance':
+      case 'controller':
+      case 'seed':
+        this.#execution.attribute(name, value);
+        return;
       default: {
         const changes = attributeChanges(name, value);
         // A new start, goal or body is framed by the camera; an option is not.
@@ -556,6 +587,7 @@ class PlateBallPlayground extends HTMLElement {
       segments: s.segments,
       camera: this.camera,
       t: s.t,
+      ...this.#execution.getState(), // disturbance, controller, seed: once executed
     };
   }
 
@@ -567,8 +599,10 @@ class PlateBallPlayground extends HTMLElement {
   setState(partial) {
     let parts;
     let camera = null;
+    let execution;
     try {
       parts = splitState(partial);
+      execution = readExecutionState(partial);
       if (parts.camera !== null) camera = parseCamera(parts.camera, this.#state.unit, 'state.camera');
     } catch (e) {
       this.#fail(e.message, 'attribute');
@@ -584,12 +618,23 @@ class PlateBallPlayground extends HTMLElement {
       }
       if (camera) this.#setCamera(parseCamera(parts.camera, this.#state.unit, 'state.camera'));
       if (t !== null) this.#seekTo(t);
+      this.#execution.setState(execution);
     };
     if (this.#api) apply();
     else {
       if (camera) this.#pendingCamera = camera;
       this.#ready.then(apply, () => {});
     }
+  }
+
+  /**
+   * Execute the shown plan on the disturbed plate of the execution
+   * settings (the disturbance, controller and seed attributes or the
+   * panel's): resolves to the plateball-execute detail, rejects with the
+   * core's message.
+   */
+  execute() {
+    return this.#execution.execute();
   }
 
   /** A description in words of what the view shows (the same text the D key announces). */
@@ -646,7 +691,8 @@ class PlateBallPlayground extends HTMLElement {
       this.#emit('plateball-pause', this.#timeDetail());
       this.#emit('plateball-end', { position: [...position], orientation: [...orientation] });
     }
-    const more = s.playing || Boolean(s.aim) || (s.dirty && this.#onScreen);
+    const executing = this.#execution.frame(now, mayDraw && (this.#onScreen || this.#printing));
+    const more = s.playing || Boolean(s.aim) || (s.dirty && this.#onScreen) || executing;
     if (!more) this.#lastFrame = null;
     return more;
   }
@@ -682,6 +728,7 @@ class PlateBallPlayground extends HTMLElement {
     else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
     else this.#emit('plateball-plan', outcome.maneuver);
     if (!outcome.error) this.#scheduleEnd();
+    this.#execution.planChanged();
     return outcome;
   }
 
@@ -768,6 +815,7 @@ class PlateBallPlayground extends HTMLElement {
     if (this.#state.theme !== theme) {
       this.#state.theme = theme;
       this.#state.dirty = true;
+      this.#execution?.redraw();
     }
   }
 
@@ -839,6 +887,7 @@ class PlateBallPlayground extends HTMLElement {
       this.#detach.push(() => observer.disconnect());
     }
     this.shadowRoot.querySelector('.view-tools').hidden = mode === 'none';
+    this.#execution.build(mode, this.#headingLevel);
     this.#updateHint();
     this.#resize();
   }
@@ -868,6 +917,7 @@ class PlateBallPlayground extends HTMLElement {
       this.#profileRenderer.resize(profileEditor.clientWidth, profileEditor.clientHeight, dpr);
     }
     if (meridian && this.#meridianRenderer) this.#meridianRenderer.resize(meridian.clientWidth, meridian.clientHeight, dpr);
+    this.#execution.resize(dpr);
     this.#state.dirty = true;
     if (this.#shown && (this.#onScreen || this.#printing || changed)) this.#draw();
   }

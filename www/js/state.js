@@ -5,6 +5,7 @@
 // shown plan), and the renderers draw whatever it holds. `dirty` tells the
 // animation loop that something changed and a frame must be drawn.
 
+import { createExecution } from './disturb.js';
 import { IDENTITY } from './quat.js';
 import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
 import { distanceToFit } from './views.js';
@@ -93,6 +94,9 @@ export function createState() {
     // The camera orbits `target`; `aim`, when set, is where it glides to.
     camera: { yaw: (-60 * Math.PI) / 180, pitch: (32 * Math.PI) / 180, distance: 12, target: [1, 0.5, 1] },
     aim: null,
+
+    // The execution panel's settings, runs and playback (disturb.js).
+    execution: createExecution(),
 
     goalGrabbed: false, // the goal ball is being dragged: draw it highlighted
     locked: false, // the page forbids moving the goal from the view and the panel

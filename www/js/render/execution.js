@@ -4,12 +4,15 @@
 // the planned centre path (dashed: where the ghost goes), the true path the
 // disturbed ball took (thick where it has been), the ghost ball on the plan
 // at the same moment, the true ball (painted by octants, drawn at its true
-// size: a radius error shows), and the goal. Both views share one camera
+// size: a radius error shows), and the goal. While the two balls overlap,
+// the ghost is only its dashed outline and the plan's orientation is drawn
+// on the true ball as dashed octant borders: the rotation error is the
+// distance between those and the ball's colour borders. Both views share one camera
 // (the main view's direction), so they compare at a glance.
 // Nothing here changes the state or calls the planner.
 
 import { SCENE_THEMES } from '../palette.js';
-import { toMatrix } from '../quat.js';
+import { applyMatrix, dot3, sub3, toMatrix } from '../quat.js';
 import { executionFrame } from '../disturb.js';
 import { makeView } from '../views.js';
 import { paintBody, placeBody } from './paint.js';
@@ -21,19 +24,37 @@ export const RUN_COLOURS = {
 };
 
 const GHOST_ALPHA = 0.4;
-const PITCH = (52 * Math.PI) / 180;
+const PITCH = (58 * Math.PI) / 180;
 const HALF_FOV = (20 * Math.PI) / 180; // views.js's field of view, halved
 
-/** The camera of the execution views: the plate area of every path, seen from `yaw`. */
-export function executionCamera(execution, radius, yaw) {
+/**
+ * The camera of the execution views, seen from `yaw`: it frames the box
+ * over every path (a radius around it, up to the top of the larger ball)
+ * on a canvas of `width` × `height`. Perspective: fitted in a few steps
+ * (scale the distance to the box's screen size, move the target under the
+ * box's screen centre).
+ */
+export function executionCamera(execution, radius, yaw, width = 4, height = 3) {
   const [minX, maxX, minY, maxY] = pathsBox(execution);
-  const half = Math.hypot(maxX - minX, maxY - minY) / 2 + 1.6 * radius;
-  return {
-    yaw,
-    pitch: PITCH,
-    distance: half / Math.sin(HALF_FOV),
-    target: [(minX + maxX) / 2, (minY + maxY) / 2, radius / 2],
-  };
+  const top = 2 * radius * (1 + Math.max(0, ...execution.runs.map((r) => r.disturbance?.radius_error ?? 0)));
+  const corners = [];
+  for (const x of [minX - radius, maxX + radius]) {
+    for (const y of [minY - radius, maxY + radius]) for (const z of [0, top]) corners.push([x, y, z]);
+  }
+  const half = Math.hypot(maxX - minX, maxY - minY) / 2 + 1.5 * radius;
+  const camera = { yaw, pitch: PITCH, distance: half / Math.sin(HALF_FOV), target: [(minX + maxX) / 2, (minY + maxY) / 2, top / 4] };
+  for (let step = 0; step < 4; step++) {
+    const view = makeView(camera, width, height);
+    let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+    for (const p of corners) {
+      const [sx, sy] = view.project(p);
+      [x0, y0, x1, y1] = [Math.min(x0, sx), Math.min(y0, sy), Math.max(x1, sx), Math.max(y1, sy)];
+    }
+    const under = view.pointOnPlane((x0 + x1) / 2, (y0 + y1) / 2, camera.target[2]);
+    if (under) camera.target = [under[0], under[1], camera.target[2]];
+    camera.distance *= Math.max((x1 - x0) / (0.94 * width), (y1 - y0) / (0.9 * height));
+  }
+  return camera;
 }
 
 const BOXES = new WeakMap();
@@ -99,6 +120,9 @@ export function createExecutionRenderer(canvas, index) {
   let width = 1;
   let height = 1;
   let dpr = 1;
+  let camera = null; // fitted once per execution, size and direction
+  let cameraFor = null;
+  let cameraKeyText = '';
 
   function resize(cssWidth, cssHeight, pixelRatio) {
     width = Math.max(1, cssWidth);
@@ -124,7 +148,13 @@ export function createExecutionRenderer(canvas, index) {
     const run = ex.runs?.[index];
     if (!run) return;
     const r = run.radius ?? state.unit;
-    const view = makeView(executionCamera(ex, r, state.camera.yaw), width, height);
+    const cameraKey = [ex.runs, state.camera.yaw, width, height].join();
+    if (cameraFor !== ex.runs || cameraKey !== cameraKeyText) {
+      cameraFor = ex.runs;
+      cameraKeyText = cameraKey;
+      camera = executionCamera(ex, r, state.camera.yaw, width, height);
+    }
+    const view = makeView(camera, width, height);
     const frame = executionFrame(ex);
     paintPlate(ctx, view, ex, r, colours);
 
@@ -157,19 +187,24 @@ export function createExecutionRenderer(canvas, index) {
     ctx.stroke();
 
     // The two balls, farther one first: the ghost on the plan, the true one.
+    // When they overlap, the ghost is only its outline, and the plan's
+    // orientation now is drawn on the true ball as dashed octant borders:
+    // how far they are from its colour borders is the rotation error.
     const mesh = state.mesh;
     const scale = 1 + (run.disturbance?.radius_error ?? 0);
-    const ghost = { centre: [frame.ghost.position[0], frame.ghost.position[1], r], m: toMatrix(frame.ghost.orientation), scale: 1 };
-    const truth = { centre: [now.position[0], now.position[1], r * scale], m: toMatrix(now.orientation), scale };
+    const ghost = { centre: [frame.ghost.position[0], frame.ghost.position[1], r], m: toMatrix(frame.ghost.orientation), scale: 1, ghost: true };
+    const truth = { centre: [now.position[0], now.position[1], r * scale], m: toMatrix(now.orientation), scale, ghost: false };
+    const overlap = Math.hypot(ghost.centre[0] - truth.centre[0], ghost.centre[1] - truth.centre[1]) < r * (1 + scale);
     const depth = (b) => view.toCamera(b.centre)[2];
-    const bodies = [
-      { ...ghost, ghost: true },
-      { ...truth, ghost: false },
-    ].sort((a, b) => depth(b) - depth(a));
+    const bodies = [ghost, truth].sort((a, b) => depth(b) - depth(a));
     for (const b of bodies) {
       shadow(ctx, view, b.centre, r * b.scale, colours);
-      if (b.ghost) paintGhost(view, mesh, b, colours);
-      else paintBody(ctx, view, mesh, b.centre, b.m, b.scale);
+      if (!b.ghost) paintBody(ctx, view, mesh, b.centre, b.m, b.scale);
+      else if (!overlap) paintGhost(view, mesh, b, colours);
+    }
+    if (overlap) {
+      ghostOutline(view, mesh, ghost, colours);
+      paintBorders(ctx, view, truth.centre, r * scale, ghost.m, colours.goal);
     }
   }
 
@@ -184,11 +219,15 @@ export function createExecutionRenderer(canvas, index) {
     ctx.globalAlpha = GHOST_ALPHA;
     ctx.drawImage(layer, 0, 0);
     ctx.restore();
+    ghostOutline(view, mesh, b, colours);
+  }
+
+  function ghostOutline(view, mesh, b, colours) {
     const [cx, cy, d] = view.project(b.centre);
     ctx.beginPath();
     ctx.arc(cx, cy, view.pixelRadius(mesh.bound * b.scale, d), 0, 2 * Math.PI);
     ctx.setLineDash([4, 3]);
-    ctx.lineWidth = 1.2;
+    ctx.lineWidth = 1.4;
     ctx.strokeStyle = colours.ghostOutline;
     ctx.stroke();
     ctx.setLineDash([]);
@@ -232,6 +271,48 @@ function executionBox(ex, r) {
   const lo = (v) => Math.floor(v / r - 2) * r;
   const hi = (v) => Math.ceil(v / r + 2) * r;
   return [lo(minX), hi(maxX), lo(minY), hi(maxY)];
+}
+
+/** Body points of the ball's three octant borders (great circles in its x = 0, y = 0, z = 0 planes). */
+const BORDERS = [0, 1, 2].map((axis) => {
+  const pts = [];
+  for (let k = 0; k <= 72; k++) {
+    const a = (2 * Math.PI * k) / 72;
+    const [c, s] = [Math.cos(a), Math.sin(a)];
+    pts.push(axis === 0 ? [0, c, s] : axis === 1 ? [c, 0, s] : [c, s, 0]);
+  }
+  return pts;
+});
+
+/**
+ * The octant borders of orientation `m` on a ball of `radius` at `centre`,
+ * dashed, on its visible side only.
+ */
+function paintBorders(ctx, view, centre, radius, m, colour) {
+  ctx.save();
+  ctx.beginPath();
+  for (const line of BORDERS) {
+    let down = false;
+    for (const p of line) {
+      const n = applyMatrix(m, p);
+      const w = [centre[0] + 1.01 * radius * n[0], centre[1] + 1.01 * radius * n[1], centre[2] + 1.01 * radius * n[2]];
+      const facing = dot3(n, sub3(view.eye, w)) > 0;
+      if (!facing) {
+        down = false;
+        continue;
+      }
+      const [sx, sy] = view.project(w);
+      if (down) ctx.lineTo(sx, sy);
+      else ctx.moveTo(sx, sy);
+      down = true;
+    }
+  }
+  ctx.setLineDash([5, 4]);
+  ctx.lineWidth = 2;
+  ctx.lineCap = 'round';
+  ctx.strokeStyle = colour;
+  ctx.stroke();
+  ctx.restore();
 }
 
 function shadow(ctx, view, centre, radius, colours) {

@@ -223,20 +223,21 @@ export function createExecutionPanel(section, host) {
       return { figure, name, error, note, canvas };
     });
     refs.verdict = h('p', { class: 'ex-verdict' });
+    refs.placeholder = h('p', { class: 'ex-placeholder' });
     refs.status = h('p', { class: 'ex-status', role: 'status' });
-    const key = h(
+    const key = (refs.key = h(
       'p',
       { class: 'ex-key' },
       'Dashed path: the plan, which the ghost ball (dashed outline) follows; solid: where the real ball went, drawn at its real size. ',
       'Dashed lines on the ball: how the plan has it turned at that moment; where the colours drift off them, the ball is turned wrong. ',
       'Both runs play on one clock.',
-    );
+    ));
     const results = h(
       'div',
       { class: 'ex-results' },
       h('div', { class: 'ex-toolbar' }, refs.run, refs.play, refs.scrub),
       refs.time,
-      h('div', { class: 'ex-views' }, ...refs.figures.map((f) => f.figure)),
+      h('div', { class: 'ex-views' }, refs.placeholder, ...refs.figures.map((f) => f.figure)),
       refs.verdict,
       key,
       refs.status,
@@ -401,8 +402,9 @@ export function createExecutionPanel(section, host) {
       write(refs.time, 'textContent', `t = ${ex.t.toFixed(1)} s of ${ex.duration.toFixed(1)} s${speed}`);
       write(refs.scrub, 'ariaValueText', `${ex.t.toFixed(1)} of ${ex.duration.toFixed(1)} seconds`);
     } else {
-      write(refs.time, 'textContent', 'Run to execute the plan on this disturbed plate.');
+      write(refs.time, 'textContent', '');
     }
+    write(refs.time, 'hidden', !has);
     if (!all) return;
     const radius = radiusOf(host.plan());
     const d = ex.settings.disturbance;
@@ -425,9 +427,18 @@ export function createExecutionPanel(section, host) {
     );
     write(refs.run, 'textContent', ex.pending ? 'Running…' : 'Run');
     const colours = RUN_COLOURS[state.theme] ?? RUN_COLOURS.light;
+    write(refs.placeholder, 'hidden', has);
+    write(refs.key, 'hidden', !has);
+    write(
+      refs.placeholder,
+      'textContent',
+      c.kind === 'open-loop'
+        ? 'Run executes the plan shown above on this plate, open loop.'
+        : `Run executes the plan shown above on this plate twice, open loop and with ${CONTROLLER_NAMES[c.kind].toLowerCase()}, side by side.`,
+    );
     refs.figures.forEach((f, i) => {
       const run = ex.runs?.[i];
-      write(f.figure, 'hidden', has ? !run : i === 1 && c.kind === 'open-loop');
+      write(f.figure, 'hidden', !run);
       f.figure.style.setProperty('--ex-run', colours[i === 0 ? 0 : 1]);
       write(f.name, 'textContent', run ? runName(run) : i === 0 ? 'Open loop' : CONTROLLER_NAMES[c.kind]);
       write(f.error, 'textContent', run ? `ends ${errorWords(run)}` : '');

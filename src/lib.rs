@@ -103,8 +103,8 @@ pub use shape::{
 };
 pub use sim::{
     resimulate, run_trial, run_trials, tick_time, trial_seed, Command, ControllerKind,
-    ControllerOptions, Disturbance, DisturbanceSpec, Draw, Motion, Plant, SimError, SimRequest,
-    Stats, Trial, DEADBAND, DEFAULT_CONTACT_RATE, DEFAULT_DWELL, DEFAULT_GAIN,
+    ControllerOptions, Disturbance, DisturbanceSpec, Draw, Motion, Plant, Recording, SimError,
+    SimRequest, Stats, Trial, DEADBAND, DEFAULT_CONTACT_RATE, DEFAULT_DWELL, DEFAULT_GAIN,
     DEFAULT_MAX_CORRECTIONS, DEFAULT_RATE, DEFAULT_SETTLE, MAX_CORRECTIONS, MAX_RATE, MAX_SECONDS,
     MAX_TICKS, MAX_TRIALS, POSITION_PROCESS, ROTATION_PROCESS,
 };

@@ -480,13 +480,16 @@ pub fn trajectory(maneuver: JsValue, options: JsValue) -> Result<JsValue, JsErro
     Ok(out)
 }
 
-/// One trial of a simulation request (the request of `plateball simulate`;
-/// `options.trial`, default 0, picks the trial): the trial line's fields,
-/// with `commands` a Float64Array of `t, u_x, u_y` triples, plus `maneuver`
-/// (the first plan, for its ghost path) and the states at each command's
-/// time: `true_position`, `estimated_position` (x, y pairs),
-/// `true_orientation`, `estimated_orientation` (w, x, y, z), one more
-/// than the commands (the last at the end).
+/// One trial of a simulation request (a request line of `plateball
+/// simulate`; `options.trial`, default 0, picks the trial): the trial
+/// line's fields (`id`, `trial`, `controller`, `disturbance`,
+/// `true_final`, `estimated_final`, `position_error`, `rotation_error`,
+/// `replans`, `duration`, `path_length`) with `commands` a Float64Array of
+/// `t, u_x, u_y` triples, plus `seed`, `corrections`, `maneuver` (the first
+/// plan) and the states at each command's time and at the end (one more
+/// than the commands): `t`; `true_position`, `estimated_position`,
+/// `planned_position` (x, y pairs); `true_orientation`,
+/// `estimated_orientation`, `planned_orientation` (w, x, y, z).
 #[wasm_bindgen]
 pub fn simulate(request: JsValue, options: JsValue) -> Result<JsValue, JsError> {
     let doc = SimRequestDoc::from_tree(&tree(&request)?)?;
@@ -494,9 +497,13 @@ pub fn simulate(request: JsValue, options: JsValue) -> Result<JsValue, JsError> 
         Some(t) => match t.get("trial") {
             Some(v) => v
                 .as_f64()
-                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= MAX_SAFE_INTEGER)
-                .ok_or_else(|| JsError::new("options.trial: expected a whole number"))?
-                as u64,
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x < doc.simulation.trials as f64)
+                .ok_or_else(|| {
+                    JsError::new(&format!(
+                        "options.trial: expected a whole number below trials ({})",
+                        doc.simulation.trials
+                    ))
+                })? as u64,
             None => 0,
         },
         None => 0,
@@ -507,10 +514,13 @@ pub fn simulate(request: JsValue, options: JsValue) -> Result<JsValue, JsError> 
         &doc.simulation.controller,
         doc.request.id.unwrap_or(Json::Null),
     );
-    let commands: Vec<f64> = line.commands.iter().flatten().copied().collect();
-    line.commands = vec![];
+    let commands: Vec<f64> = std::mem::take(&mut line.commands)
+        .into_iter()
+        .flatten()
+        .collect();
     let out = to_js(&line)?;
-    let (truth, estimate) = t.states.unwrap_or_default();
+    let times: Vec<f64> = t.commands.iter().map(|c| c.t).collect();
+    let s = t.states.unwrap_or_default();
     let positions = |s: &[Configuration]| -> Vec<f64> {
         s.iter()
             .flat_map(|c| [c.position.x, c.position.y])
@@ -523,11 +533,21 @@ pub fn simulate(request: JsValue, options: JsValue) -> Result<JsValue, JsError> 
         &out,
         &[
             ("commands", commands),
-            ("true_position", positions(&truth)),
-            ("true_orientation", orientations(&truth)),
-            ("estimated_position", positions(&estimate)),
-            ("estimated_orientation", orientations(&estimate)),
+            ("t", times),
+            ("true_position", positions(&s.truth)),
+            ("true_orientation", orientations(&s.truth)),
+            ("estimated_position", positions(&s.estimate)),
+            ("estimated_orientation", orientations(&s.estimate)),
+            ("planned_position", positions(&s.planned)),
+            ("planned_orientation", orientations(&s.planned)),
         ],
+    )?;
+    // Seeds are below 2^53: exact as a JS number.
+    set(&out, "seed", &JsValue::from_f64(t.seed as f64))?;
+    set(
+        &out,
+        "corrections",
+        &JsValue::from_f64(t.corrections as f64),
     )?;
     set(
         &out,

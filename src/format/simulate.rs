@@ -270,25 +270,20 @@ impl From<&ControllerOptions> for ControllerDoc {
     }
 }
 
-/// The line of one trial.
+/// The line of one trial: exactly the fields of docs/MATH.md §12(f).
+/// Replaying `commands` from the request's `start` on the plant of
+/// `disturbance` (and the request's `radius`) by [`crate::resimulate`]
+/// gives `true_final`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrialDoc {
     /// The request's `id` (`null` if it had none).
     pub id: Json,
     /// The trial's index within its request, from 0.
     pub trial: u64,
-    /// The trial's seed.
-    pub seed: u64,
     /// The controller and the settings it used.
     pub controller: ControllerDoc,
     /// The disturbance's values in this trial.
     pub disturbance: Disturbance,
-    /// The ball's nominal radius.
-    pub radius: f64,
-    /// The start (normalised), from which the commands replay.
-    pub start: ConfigDoc,
-    /// The goal.
-    pub goal: ConfigDoc,
     /// `[t, u_x, u_y]`: the upper-plate velocity sent at `t`, held until the
     /// next entry's `t`; the last entry is `[t_end, 0, 0]`.
     pub commands: Vec<[f64; 3]>,
@@ -302,8 +297,6 @@ pub struct TrialDoc {
     pub rotation_error: f64,
     /// Re-plans made (warm starts and corrective plans).
     pub replans: u64,
-    /// Corrective plans after the end of a plan.
-    pub corrections: u64,
     /// Seconds of commands.
     pub duration: f64,
     /// True path length of the centre, world units.
@@ -317,19 +310,14 @@ impl TrialDoc {
         Self {
             id,
             trial: trial.trial,
-            seed: trial.seed,
             controller: controller.into(),
             disturbance: trial.disturbance,
-            radius: trial.radius,
-            start: doc(&trial.start),
-            goal: doc(&trial.goal),
             commands: trial.commands.iter().map(|c| [c.t, c.u.x, c.u.y]).collect(),
             true_final: doc(&trial.true_final),
             estimated_final: doc(&trial.estimated_final),
             position_error: trial.position_error,
             rotation_error: trial.rotation_error,
             replans: trial.replans,
-            corrections: trial.corrections,
             duration: trial.duration,
             path_length: trial.path_length,
         }

@@ -55,9 +55,30 @@ pub struct Trial {
     pub path_length: f64,
     /// The first plan.
     pub plan: Plan,
-    /// The true and the estimated state at each command's time (and at the
-    /// end), when asked for.
-    pub states: Option<(Vec<Configuration>, Vec<Configuration>)>,
+    /// The states at each command's time (and at the end), when asked for.
+    pub states: Option<Recording>,
+}
+
+/// The states of a trial at each command's time and at the end: what is
+/// true, what the controller believed, and where the first plan's
+/// schedule (in the nominal model, at the same ticks, held at its end
+/// after it) put the ball.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Recording {
+    /// The true states.
+    pub truth: Vec<Configuration>,
+    /// The controller's estimates.
+    pub estimate: Vec<Configuration>,
+    /// The first plan's nominal states.
+    pub planned: Vec<Configuration>,
+}
+
+impl Recording {
+    fn push(&mut self, truth: &Configuration, estimate: &Configuration, planned: Configuration) {
+        self.truth.push(*truth);
+        self.estimate.push(*estimate);
+        self.planned.push(planned);
+    }
 }
 
 enum Phase {
@@ -221,7 +242,8 @@ fn take_readings(
 }
 
 /// Runs trial `trial` of `request` (whose settings must be valid); with
-/// `record`, keeps the true and estimated states at every tick.
+/// `record`, keeps the true, estimated and planned states at every tick
+/// ([`Recording`]).
 pub fn run_trial(request: &SimRequest, trial: u64, record: bool) -> Result<Trial, SimError> {
     validate(request)?;
     let seed = trial_seed(request.plan.options.seed, trial);
@@ -278,7 +300,9 @@ pub fn run_trial(request: &SimRequest, trial: u64, record: bool) -> Result<Trial
         &truth,
     );
     let mut commands = Vec::new();
-    let mut states = record.then(|| (vec![], vec![]));
+    let mut states = record.then(Recording::default);
+    let schedule = record.then(|| controller.course.clone());
+    let planned = |k: usize| schedule.as_ref().map_or(start, |c| c.predicted(k));
     let mut path_length = 0.0;
     let mut k = 0usize;
     while k < MAX_TICKS {
@@ -288,9 +312,8 @@ pub fn run_trial(request: &SimRequest, trial: u64, record: bool) -> Result<Trial
         let (t0, t1) = (tick_time(k, c.rate), tick_time(k + 1, c.rate));
         let motion = plant.motion(u);
         let next = motion.advance(&truth, t1 - t0);
-        if let Some((t, e)) = states.as_mut() {
-            t.push(truth);
-            e.push(est.configuration);
+        if let Some(s) = states.as_mut() {
+            s.push(&truth, &est.configuration, planned(k));
         }
         take_readings(
             &mut sensors,
@@ -313,9 +336,8 @@ pub fn run_trial(request: &SimRequest, trial: u64, record: bool) -> Result<Trial
         t: t_end,
         u: Vector2::zeros(),
     });
-    if let Some((t, e)) = states.as_mut() {
-        t.push(truth);
-        e.push(est.configuration);
+    if let Some(s) = states.as_mut() {
+        s.push(&truth, &est.configuration, planned(k));
     }
     Ok(Trial {
         trial,

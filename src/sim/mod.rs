@@ -17,7 +17,7 @@ mod plant;
 mod refine;
 mod sensors;
 
-pub use control::{run_trial, Trial, DEADBAND};
+pub use control::{run_trial, Recording, Trial, DEADBAND};
 pub use course::tick_time;
 pub use estimator::{POSITION_PROCESS, ROTATION_PROCESS};
 pub use options::{

@@ -92,6 +92,9 @@ impl Estimate {
     }
 
     /// Carries the estimate to time `t` under the command `u`.
+    // Not inlined: the 8×8 products unroll to kilobytes of code at each
+    // call site, which the wasm module would carry several times over.
+    #[inline(never)]
     pub fn predict(&mut self, u: Vector2<f64>, t: f64) {
         let dt = t - self.time;
         if dt <= 0.0 {
@@ -139,6 +142,7 @@ impl Estimate {
 
     /// The Kalman update of a reading of rows `at..at + N` of the error
     /// state, innovation `z`, noise variance `var` per component.
+    #[inline(never)]
     fn update<const N: usize>(&mut self, at: usize, z: SVector<f64, N>, var: f64) {
         let mut h = SMatrix::<f64, N, 8>::zeros();
         for i in 0..N {

@@ -2,7 +2,7 @@
 // a browser: reading the `disturbance`, `controller` and `seed` settings,
 // the simulate requests built from them, the hash entries, sampling two runs
 // and the ghost on one clock, playback, and the words of the readout. The
-// last tests run the Node build's simulate() and trajectory() through it.
+// last tests run the Node build's simulate() through it.
 
 import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';

@@ -1,7 +1,6 @@
 // Executing the shown plan on a disturbed plate: the logic of the element's
 // "Execute with disturbances" panel and of its `disturbance`, `controller`
-// and `seed` attributes. Pure: no DOM, no wasm (the core's `simulate` and
-// `trajectory` are handed in as `api`), so Node tests import it.
+// and `seed` attributes. Pure: no DOM, no wasm, so Node tests import it.
 //
 // What it holds, on the playground's one state object (`state.execution`):
 //   settings   {disturbance, controller, seed}: the simulate request's
@@ -14,6 +13,7 @@
 //
 // The plant and the controllers are the core's (docs/MATH.md §12): this
 // module only builds requests, reads answers, and says what they mean.
+// The core's `simulate` is handed in as `api.simulate`.
 
 import { normalize } from './quat.js';
 
@@ -292,10 +292,7 @@ export function radiusOf(plan) {
  * errors (position in radii, rotation in rad and degrees).
  */
 export function runOf(answer) {
-  const c = answer.commands;
-  const n = c.length / 3;
-  const times = new Float64Array(n);
-  for (let i = 0; i < n; i++) times[i] = c[3 * i];
+  const times = answer.t;
   return {
     kind: answer.controller.kind,
     controller: answer.controller,
@@ -313,32 +310,37 @@ export function runOf(answer) {
     corrections: answer.corrections,
     pathLength: answer.path_length,
     trueFinal: answer.true_final,
-    goal: answer.goal.position,
-    radius: answer.radius,
+    goal: answer.maneuver.goal.position,
+    radius: answer.maneuver.radius,
     maneuver: answer.maneuver,
   };
 }
 
-/** The ghost's track: the core's trajectory() of the planned maneuver, sampled at `rate` Hz. */
-export function ghostOf(trajectory) {
+/**
+ * The ghost's track: the first plan's nominal schedule as simulate()
+ * gives it beside the true states (`planned_*`, at the same instants; held
+ * at its end once it is over). Every run executes the same first plan (one
+ * request, one seed): the open-loop run's is taken.
+ */
+export function ghostOf(answer) {
+  const times = answer.t;
   return {
-    times: trajectory.t,
-    position: trajectory.position,
-    orientation: trajectory.orientation,
-    duration: trajectory.duration,
+    times,
+    position: answer.planned_position,
+    orientation: answer.planned_orientation,
+    duration: times[times.length - 1],
   };
 }
 
 /**
- * Execute: the core's simulate() for each request, and trajectory() of the
- * first run's plan for the ghost. Returns {runs, ghost, duration}; throws
- * the core's Error (naming the field) when it refuses the request.
+ * Execute: the core's simulate() for each request; the ghost is the plan
+ * they all start from. Returns {runs, ghost, duration}; throws the core's
+ * Error (naming the field) when it refuses the request.
  */
 export function execute(api, plan, settings) {
-  const requests = executionRequests(plan, settings);
-  const runs = requests.map((r) => runOf(api.simulate(r)));
-  const rate = settings.controller.rate ?? DEFAULT_RATE;
-  const ghost = ghostOf(api.trajectory(runs[0].maneuver, { rate }));
+  const answers = executionRequests(plan, settings).map((r) => api.simulate(r));
+  const runs = answers.map(runOf);
+  const ghost = ghostOf(answers[0]);
   const duration = Math.max(ghost.duration, ...runs.map((r) => r.duration));
   return { runs, ghost, duration };
 }

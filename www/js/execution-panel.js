@@ -110,7 +110,11 @@ export function createExecutionPanel(section, host) {
 
   const reducedMotion = () => Boolean(globalThis.matchMedia?.('(prefers-reduced-motion: reduce)').matches);
 
+  let observer = null; // the views' sizes
+
   function build() {
+    observer?.disconnect();
+    observer = null;
     section.replaceChildren();
     refs = {};
     renderers = [];
@@ -252,6 +256,12 @@ export function createExecutionPanel(section, host) {
         h('div', { class: 'ex-body' }, settings, results),
       ),
     );
+    // The views are sized by CSS: follow them (a canvas is blank until drawn again).
+    observer = new ResizeObserver(() => {
+      resize(dpr);
+      host.wake();
+    });
+    for (const f of refs.figures) observer.observe(f.canvas);
     dirty = true;
     textAt = -Infinity;
     resize(dpr);
@@ -275,7 +285,7 @@ export function createExecutionPanel(section, host) {
     if (!ex.pending) return;
     const api = host.api();
     let out;
-    if (!api?.simulate || !api?.trajectory) {
+    if (!api?.simulate) {
       ex.pending = false;
       out = { error: 'execute: this build of the planner has no simulate()' };
       ex.error = out.error;
@@ -371,7 +381,7 @@ export function createExecutionPanel(section, host) {
     return ex.playing || dirty;
   }
 
-  function resize(pixelRatio) {
+  function resize(pixelRatio = dpr) {
     dpr = pixelRatio;
     if (!refs.figures) return;
     for (let i = 0; i < refs.figures.length; i++) {
@@ -394,7 +404,7 @@ export function createExecutionPanel(section, host) {
     const has = Boolean(ex.runs);
     write(refs.play, 'disabled', !has);
     write(refs.scrub, 'disabled', !has);
-    write(refs.play, 'textContent', ex.playing ? 'Pause' : ex.runs && ex.t >= ex.duration ? 'Watch again' : 'Watch');
+    write(refs.play, 'textContent', ex.playing ? 'Pause' : 'Watch');
     if (has) {
       write(refs.scrub, 'max', String(ex.duration));
       write(refs.scrub, 'value', String(ex.t));

@@ -22,7 +22,6 @@ export const planner = Object.freeze({
   pose: wasm.pose,
   lie: wasm.lie,
   simulate: wasm.simulate,
-  trajectory: wasm.trajectory,
   version: wasm.version,
 });
 

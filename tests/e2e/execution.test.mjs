@@ -137,6 +137,11 @@ test('element: the disturbance and controller attributes execute; the panel show
   const viaMethod = await page.evaluate((sel) => document.querySelector(sel).execute(), EL);
   assert.equal(viaMethod.runs[1].controller, 'replan');
   assert.deepEqual(viaMethod.runs, (await events(page, 'plateball-execute'))[1].runs);
+  // A new goal executes again (after a pause, so that a drag is not stalled), for that goal.
+  await page.evaluate((sel) => document.querySelector(sel).setAttribute('goal', '{"position":[-1,2],"orientation":[1,0,0,0]}'), EL);
+  await page.waitForFunction(() => window.__events.filter((e) => e.type === 'plateball-execute').length === 3);
+  const moved = await page.evaluate((sel) => document.querySelector(sel).execute(), EL);
+  assert.notDeepEqual(moved.runs[0].duration, viaMethod.runs[0].duration);
   assert.deepEqual(problems, []);
   await page.close();
 });

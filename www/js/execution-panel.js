@@ -365,8 +365,12 @@ export function createExecutionPanel(section, host) {
     });
   }
 
-  /** One frame of the shared loop: advance playback and draw; returns whether more frames are wanted. */
-  function frame(now, mayDraw) {
+  /**
+   * One frame of the shared loop: advance playback and draw (when `mayDraw`:
+   * on screen, and the loop is not shedding load); returns whether more
+   * frames are wanted (none off screen: the element is woken when it shows).
+   */
+  function frame(now, mayDraw, onScreen) {
     if (!built) return false;
     if (ex.playing) {
       if (advanceExecution(ex, now)) textAt = -Infinity; // the end: the text at once
@@ -378,7 +382,7 @@ export function createExecutionPanel(section, host) {
       writeText(now - textAt >= TEXT_MS || !ex.playing);
       if (now - textAt >= TEXT_MS) textAt = now;
     }
-    return ex.playing || dirty;
+    return ex.playing || (dirty && onScreen);
   }
 
   function resize(pixelRatio = dpr) {

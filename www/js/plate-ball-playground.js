@@ -691,7 +691,8 @@ class PlateBallPlayground extends HTMLElement {
       this.#emit('plateball-pause', this.#timeDetail());
       this.#emit('plateball-end', { position: [...position], orientation: [...orientation] });
     }
-    const executing = this.#execution.frame(now, mayDraw && (this.#onScreen || this.#printing));
+    const visible = this.#onScreen || this.#printing;
+    const executing = this.#execution.frame(now, mayDraw && visible, visible);
     const more = s.playing || Boolean(s.aim) || (s.dirty && this.#onScreen) || executing;
     if (!more) this.#lastFrame = null;
     return more;

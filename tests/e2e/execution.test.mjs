@@ -84,6 +84,14 @@ test('playground: radius error 10 %, no slip, spin or noise, Run: open loop ends
   assert.equal(state.disturbance.radius_error, 0.1);
   assert.deepEqual(state.controller, { kind: 'replan', rate: 100 });
   assert.equal(await panel.locator('.ex-seed').inputValue(), String(state.seed));
+  // The controller menu and the next seed execute again.
+  const tracking = await nextEvent(page, EL, 'plateball-execute');
+  await panel.getByRole('combobox', { name: 'Compare with' }).selectOption('contact-tracking');
+  assert.deepEqual((await tracking.detail()).runs.map((r) => r.controller), ['open-loop', 'contact-tracking']);
+  const seeded = await nextEvent(page, EL, 'plateball-execute');
+  await panel.getByRole('button', { name: 'Next seed' }).click();
+  assert.equal((await seeded.detail()).seed, state.seed + 1);
+  assert.equal(await panel.locator('.ex-seed').inputValue(), String(state.seed + 1));
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -17,10 +17,14 @@ import { executionFrame } from '../disturb.js';
 import { makeView } from '../views.js';
 import { paintBody, placeBody } from './paint.js';
 
-/** Colours of the runs' true paths: open loop, then the closed loop. */
+/**
+ * Colours of the runs' true paths: open loop, then the closed loop. Red
+ * and blue, which stay apart for the common colour-vision deficiencies
+ * (red and green would not); the captions name the runs as well.
+ */
 export const RUN_COLOURS = {
-  light: ['#c92a2a', '#2b8a3e'],
-  dark: ['#ff8787', '#69db7c'],
+  light: ['#c92a2a', '#1864ab'],
+  dark: ['#ff8787', '#74c0fc'],
 };
 
 const GHOST_ALPHA = 0.4;

@@ -12,9 +12,12 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # 253 KB / 112 KB gzipped; the canonical seed tables, shipped built so that
 # the first plan is as fast as any, add 57 KB / 36 KB
 # (src/planner/canonical/seed_table.bin); the shortest, straight and
-# Li–Canny planners and the plate metrics about 130 KB / 54 KB more.
-MAX_RAW=470000
-MAX_GZIP=220000
+# Li–Canny planners and the plate metrics about 130 KB / 54 KB more; the
+# execution layer (trajectories, the disturbed plant, its filter and
+# controllers, and their formats: wasm `trajectory` and `simulate`) about
+# 105 KB / 48 KB more (measured 531 KB / 248 KB in all).
+MAX_RAW=560000
+MAX_GZIP=265000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

@@ -53,6 +53,8 @@ struct Remaining {
     segs: Vec<Segment>,
     /// Where each of `segs` starts; `knots[0]` is the re-plan's estimate.
     knots: Vec<Configuration>,
+    /// Each of `segs`' effect in the model of the last [`Remaining::tie`].
+    effects: Vec<(Vector2<f64>, UnitQuaternion<f64>)>,
     jacobian: Option<Jacobian>,
 }
 
@@ -63,18 +65,25 @@ impl Remaining {
             f0: 0.0,
             segs,
             knots: vec![start],
+            effects: vec![],
             jacobian: None,
         };
         r.tie(model);
         r
     }
 
-    /// Recomputes the knots from `knots[0]`.
+    /// Recomputes the segments' effects in `model` and the knots from
+    /// `knots[0]` by them (right invariance: one roll per segment).
     fn tie(&mut self, model: &Plant) {
+        self.effects = self.segs.iter().map(|s| Self::effect(s, model)).collect();
         self.knots.truncate(1);
         for m in 0..self.segs.len().saturating_sub(1) {
-            let next = model.roll(&self.segs[m], &self.knots[m], self.segs[m].duration);
-            self.knots.push(next);
+            let (dc, q) = self.effects[m];
+            let c = self.knots[m];
+            self.knots.push(Configuration {
+                position: c.position + dc,
+                orientation: q * c.orientation,
+            });
         }
     }
 
@@ -136,8 +145,10 @@ impl Remaining {
     fn newton(&mut self, goal: &Configuration, model: &Plant, position_only: bool) -> f64 {
         let r = model.radius;
         let rows = if position_only { 2 } else { 5 };
-        let effects: Vec<_> = self.segs.iter().map(|s| Self::effect(s, model)).collect();
-        let f = residual(goal, &self.end(&effects), r);
+        // The effects of the last tie: `rebase` and every step end with one,
+        // in this model.
+        let effects = &self.effects;
+        let f = residual(goal, &self.end(effects), r);
         let movable: Vec<bool> = self.segs.iter().map(|s| s.duration > 0.0).collect();
         let fresh = match &mut self.jacobian {
             Some(j)
@@ -152,7 +163,7 @@ impl Remaining {
             _ => true,
         };
         if fresh {
-            let matrix = self.jacobian_at(&effects, &f, model, rows, &movable);
+            let matrix = self.jacobian_at(effects, &f, model, rows, &movable);
             self.jacobian = Some(Jacobian {
                 matrix,
                 j0: self.j0,

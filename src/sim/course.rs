@@ -105,8 +105,28 @@ impl Remaining {
             return self.knots[0];
         }
         let (m, g) = self.local(p);
+        // Knots past the tied ones are rolled to on demand (a control
+        // period rarely reaches past the next knot before the next re-plan).
+        let last = m.min(self.knots.len() - 1);
+        let knot = self.segs[last..m]
+            .iter()
+            .fold(self.knots[last], |c, s| model.roll(s, &c, s.duration));
         let s = &self.segs[m];
-        model.roll(s, &self.knots[m], g * s.duration)
+        model.roll(s, &knot, g * s.duration)
+    }
+
+    /// Ties only the first segment's end after a step: the next re-plan's
+    /// `rebase` ties them all again in its model, and until then the
+    /// commands need at most the next knot. The effects are stale until a
+    /// full [`Remaining::tie`].
+    fn tie_first(&mut self, model: &Plant) {
+        self.effects.clear();
+        self.knots.truncate(1);
+        if self.segs.len() > 1 {
+            let s = &self.segs[0];
+            let next = model.roll(s, &self.knots[0], s.duration);
+            self.knots.push(next);
+        }
     }
 
     /// Starts what is left at `p`, from `base`.
@@ -145,8 +165,10 @@ impl Remaining {
     fn newton(&mut self, goal: &Configuration, model: &Plant, position_only: bool) -> f64 {
         let r = model.radius;
         let rows = if position_only { 2 } else { 5 };
-        // The effects of the last tie: `rebase` and every step end with one,
-        // in this model.
+        // The effects of the last tie: `rebase` ends with one, in this model.
+        if self.effects.len() != self.segs.len() {
+            self.tie(model);
+        }
         let effects = &self.effects;
         let f = residual(goal, &self.end(effects), r);
         let movable: Vec<bool> = self.segs.iter().map(|s| s.duration > 0.0).collect();
@@ -191,7 +213,7 @@ impl Remaining {
                 *s = shifted(s, [step[3 * m], step[3 * m + 1], step[3 * m + 2]], r);
             }
         }
-        self.tie(model);
+        self.tie_first(model);
         f.iter().take(rows).fold(0.0f64, |a, x| a.max(x.abs()))
     }
 

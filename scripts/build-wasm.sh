@@ -15,7 +15,7 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # Li–Canny planners and the plate metrics about 130 KB / 54 KB more; the
 # execution layer (trajectories, the disturbed plant, its filter and
 # controllers, and their formats: wasm `trajectory` and `simulate`) about
-# 105 KB / 48 KB more (measured 531 KB / 248 KB in all).
+# 105 KB / 48 KB more (measured 532 KB / 249 KB in all).
 MAX_RAW=560000
 MAX_GZIP=265000
 

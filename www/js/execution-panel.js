@@ -107,6 +107,7 @@ export function createExecutionPanel(section, host) {
   let textAt = -Infinity;
   let dpr = 1;
   let built = null;
+  let drawnYaw = null; // the main camera's direction the views were drawn for
 
   const reducedMotion = () => Boolean(globalThis.matchMedia?.('(prefers-reduced-motion: reduce)').matches);
 
@@ -376,9 +377,12 @@ export function createExecutionPanel(section, host) {
       if (advanceExecution(ex, now)) textAt = -Infinity; // the end: the text at once
       dirty = true;
     }
+    // The views look from the main view's direction: follow it when it is orbited.
+    if (state.camera.yaw !== drawnYaw) dirty = true;
     if (dirty && mayDraw) {
       dirty = false;
       for (const r of renderers) r.render(state);
+      drawnYaw = state.camera.yaw;
       writeText(now - textAt >= TEXT_MS || !ex.playing);
       if (now - textAt >= TEXT_MS) textAt = now;
     }

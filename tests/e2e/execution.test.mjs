@@ -256,6 +256,12 @@ for (const [label, options] of [
       for (const d of el.shadowRoot.querySelectorAll('details')) d.open = true;
     }, EL);
     await frames(page);
+    // The views' canvases follow their CSS size (a panel built before layout once left them 1 × 1 pixels).
+    const sizes = await page.evaluate((sel) => {
+      const canvases = document.querySelector(sel).shadowRoot.querySelectorAll('.ex-run:not([hidden]) canvas');
+      return [...canvases].map((c) => [c.width, Math.round(c.clientWidth * Math.min(2, devicePixelRatio))]);
+    }, EL);
+    assert.ok(sizes.length >= 1 && sizes.every(([w, css]) => w === css && w > 100), JSON.stringify(sizes));
     const violations = await axeViolations(page);
     assert.deepEqual(violations, [], JSON.stringify(violations, null, 2));
     const name = `execution-${label.replace(/[ ,]+/g, '-')}.png`;

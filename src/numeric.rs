@@ -304,6 +304,61 @@ impl SplitMix64 {
     }
 }
 
+/// Levels of [`extrapolated_step`]: midpoint rules of 2, 4, …, 12 substeps,
+/// extrapolated to order 12.
+pub const EXTRAPOLATION_LEVELS: usize = 6;
+
+/// One step of length `h` of `ẏ = f(t, y)` from `(t, y)` by Gragg–Bulirsch–
+/// Stoer extrapolation: the explicit midpoint rule with `n = 2, 4, …, 12`
+/// substeps (started by an Euler step, no smoothing) has an error expansion
+/// in even powers of `h/n` (Gragg), which Aitken–Neville extrapolation in
+/// `(h/n)²` cancels term by term to order 12, at 37 evaluations of `f`.
+/// The order and the sequence are fixed, so the result is a smooth function
+/// of `y` and `h` (a solve may difference it), and differentiating it is
+/// the same scheme applied to the variational equations.
+pub fn extrapolated_step<const D: usize>(
+    f: &mut impl FnMut(f64, &[f64; D]) -> [f64; D],
+    t: f64,
+    y: &[f64; D],
+    h: f64,
+) -> [f64; D] {
+    let f0 = f(t, y);
+    // table[k]: the k-times extrapolated value of the current level.
+    let mut table = [[0.0; D]; EXTRAPOLATION_LEVELS];
+    for level in 0..EXTRAPOLATION_LEVELS {
+        let n = 2 * (level + 1);
+        let step = h / n as f64;
+        let mut before = *y;
+        let mut now = [0.0; D];
+        for d in 0..D {
+            now[d] = y[d] + step * f0[d];
+        }
+        for m in 1..n {
+            let slope = f(t + m as f64 * step, &now);
+            for d in 0..D {
+                let next = before[d] + 2.0 * step * slope[d];
+                before[d] = now[d];
+                now[d] = next;
+            }
+        }
+        // Neville: row `level` from row `level − 1`, in place from the left
+        // (each entry needs its upper neighbour before it is overwritten).
+        let mut below = now;
+        for k in 1..=level {
+            let ratio = (n as f64) / (2 * (level + 1 - k)) as f64;
+            let denominator = ratio * ratio - 1.0;
+            let mut extrapolated = [0.0; D];
+            for d in 0..D {
+                extrapolated[d] = below[d] + (below[d] - table[k - 1][d]) / denominator;
+            }
+            table[k - 1] = below;
+            below = extrapolated;
+        }
+        table[level] = below;
+    }
+    table[EXTRAPOLATION_LEVELS - 1]
+}
+
 #[cfg(test)]
 // Reference values from the platform's own libm: a second implementation.
 #[allow(clippy::disallowed_methods)]
@@ -388,5 +443,32 @@ mod tests {
             k.add(nalgebra::Vector2::new(1e-9, 0.0));
         }
         assert!((k.sum.x - (1e8 + 1e-3)).abs() < 1e-8);
+    }
+
+    /// Order 12: a rotation at a rate that grows with t (non-autonomous),
+    /// 4 rad in 16 steps, lands within rounding, and halving the step
+    /// shrinks the error by about 2¹².
+    #[test]
+    fn extrapolated_steps_are_of_order_twelve() {
+        let mut f = |t: f64, y: &[f64; 2]| {
+            let w = 1.0 + t;
+            [-w * y[1], w * y[0]]
+        };
+        let run = |steps: usize, f: &mut dyn FnMut(f64, &[f64; 2]) -> [f64; 2]| {
+            let mut y = [1.0, 0.0];
+            let h = 2.0 / steps as f64;
+            let mut g = |t: f64, y: &[f64; 2]| f(t, y);
+            for i in 0..steps {
+                y = extrapolated_step(&mut g, i as f64 * h, &y, h);
+            }
+            y
+        };
+        // The angle is ∫(1 + t) = 4 at t = 2.
+        let exact = [4.0f64.cos(), 4.0f64.sin()];
+        let err = |y: [f64; 2]| ((y[0] - exact[0]).powi(2) + (y[1] - exact[1]).powi(2)).sqrt();
+        assert!(err(run(16, &mut f)) < 1e-14);
+        // Global order 12: 2¹² = 4096 per halving, asymptotically.
+        let (e4, e8) = (err(run(4, &mut f)), err(run(8, &mut f)));
+        assert!(e4 > 1e-10 && e8 < e4 / 2000.0, "{e4:e} {e8:e}");
     }
 }

@@ -15,9 +15,10 @@ use std::time::Instant;
 const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME [--pieces P]] [--sweep-check]
+  plateball bench [--n N] [--seed S] [--shape JSON [--check]] [--planner NAME [--pieces P]] [--sweep-check]
                                      plan a seeded goal set and print timing figures
                                      (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
+                                     --check: with --shape, the independent RK4 check of every plan;
                                      --sweep-check: straight's three-roll sweep against one 16x finer)
   plateball study segments [--threads T] [--out DIR]
                                      the segment-count study (N = 5, 6, 7, 9) on the full grid:
@@ -127,6 +128,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut emit = false;
     let mut planner = PlannerKind::Auto;
     let mut sweep_check = false;
+    let mut rk4_check = false;
     let mut pieces = None;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
@@ -136,6 +138,10 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         }
         if flag == "--sweep-check" {
             sweep_check = true;
+            continue;
+        }
+        if flag == "--check" {
+            rk4_check = true;
             continue;
         }
         let value = it
@@ -178,7 +184,10 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         return emit_requests(n, seed, shape);
     }
     if let Some(shape) = shape {
-        return bench_body(n, seed, shape);
+        return bench_body(n, seed, shape, planner, pieces, rk4_check);
+    }
+    if rk4_check {
+        return Err(io::Error::other("--check: only with --shape"));
     }
     if sweep_check {
         return bench_sweep(n, seed);
@@ -358,38 +367,89 @@ fn emit_requests(n: usize, seed: u64, shape: Option<Shape>) -> io::Result<bool> 
 /// `bench --shape`: the seeded body pairs (both orientations uniform on
 /// SO(3), goal contact uniform in [-5, 5]² body sizes), each plan checked by
 /// world-frame execution; the surface (arc-length table) is built before
-/// timing and reported apart.
-fn bench_body(n: usize, seed: u64, shape: Shape) -> io::Result<bool> {
+/// timing and reported apart. With `--planner shortest` also the ratio of
+/// lengths to the `auto` plan (a shortest plan carries it) and the range
+/// of the optimality evidence; with `--check` the independent RK4 check of
+/// every plan (untimed).
+fn bench_body(
+    n: usize,
+    seed: u64,
+    shape: Shape,
+    planner: PlannerKind,
+    pieces: Option<usize>,
+    rk4_check: bool,
+) -> io::Result<bool> {
     let started = Instant::now();
     let surface = shared_surface(&shape).map_err(|e| io::Error::other(e.to_string()))?;
     let surface_build_us = started.elapsed().as_secs_f64() * 1e6;
     let size = surface.size;
     let mut times = Vec::with_capacity(n);
     let mut lengths = Vec::with_capacity(n);
+    let mut ratios = vec![];
+    let mut longer = 0usize;
+    let mut stops = 0usize;
+    let (mut kkt, mut eigen) = ((f64::INFINITY, 0.0f64), (f64::INFINITY, f64::NEG_INFINITY));
+    let (mut worst_rk4, mut rk4_failed) = (0.0f64, 0usize);
     let mut successes = 0usize;
     for (start, goal) in body_bench_pairs(n, seed, size) {
-        let request = PlanRequest::for_shape(start, goal, shape.clone());
+        let mut request = PlanRequest::for_shape(start, goal, shape.clone());
+        request.options.planner = planner;
         let started = Instant::now();
-        let result = plan(&request);
+        let result = match pieces {
+            Some(p) => plan_shortest(&request, p),
+            None => plan(&request),
+        };
         times.push(started.elapsed().as_secs_f64() * 1e6);
-        if let Ok(p) = result {
-            let end = p.maneuver.end();
-            if end.position_distance(&goal) / size <= DEFAULT_TOLERANCE
-                && end.rotation_distance(&goal) <= DEFAULT_TOLERANCE
-            {
-                successes += 1;
-                lengths.push(p.maneuver.path_length() / size);
-            }
+        let Ok(p) = result else { continue };
+        let end = p.maneuver.end();
+        if end.position_distance(&goal) / size > DEFAULT_TOLERANCE
+            || end.rotation_distance(&goal) > DEFAULT_TOLERANCE
+        {
+            continue;
+        }
+        successes += 1;
+        let length = p.maneuver.path_length();
+        lengths.push(length / size);
+        stops += plate_stops(&p.maneuver);
+        if let Some(o) = &p.optimality {
+            ratios.push(length / o.reference_length);
+            longer += usize::from(length > o.reference_length);
+            kkt = (kkt.0.min(o.kkt_residual), kkt.1.max(o.kkt_residual));
+            let e = o.reduced_hessian_min_eigenvalue;
+            eigen = (eigen.0.min(e), eigen.1.max(e));
+        }
+        if rk4_check {
+            let report = plateball::check(&p.maneuver, &goal);
+            worst_rk4 = worst_rk4
+                .max(report.position_error)
+                .max(report.rotation_error);
+            rk4_failed += usize::from(!report.passed());
         }
     }
     times.sort_by(f64::total_cmp);
     lengths.sort_by(f64::total_cmp);
     let mut report = timing_report(n, successes, &times);
     report["shape"] = json!(shape);
+    report["planner"] = json!(planner.name());
     report["median_path_sizes"] = json!(percentile(&lengths, 0.5));
+    report["plate_stops"] = json!(stops);
     report["surface_build_us"] = json!(surface_build_us);
+    if planner == PlannerKind::Shortest {
+        ratios.sort_by(f64::total_cmp);
+        report["pieces"] = json!(pieces.unwrap_or(SHORTEST_PIECES));
+        report["median_ratio_to_auto"] = json!(percentile(&ratios, 0.5));
+        report["p90_ratio_to_auto"] = json!(percentile(&ratios, 0.9));
+        report["max_ratio_to_auto"] = json!(percentile(&ratios, 1.0));
+        report["longer_than_auto"] = json!(longer);
+        report["kkt_residual_range"] = json!([kkt.0, kkt.1]);
+        report["reduced_hessian_min_eigenvalue_range"] = json!([eigen.0, eigen.1]);
+    }
+    if rk4_check {
+        report["max_rk4_error"] = json!(worst_rk4);
+        report["rk4_failed"] = json!(rk4_failed);
+    }
     println!("{report}");
-    Ok(successes == n)
+    Ok(successes == n && rk4_failed == 0)
 }
 
 /// The figures both benches print: counts and the sorted times' percentiles.

@@ -35,6 +35,10 @@ pub enum SegmentKind {
     Line,
     /// A straight transfer roll before the alternating part.
     Transfer,
+    /// A constant-curvature arc of a body's contact point that is neither
+    /// a `g₁` nor a `g₂` flow (the shortest planner's, for a body): its
+    /// flow is integrated.
+    Curve,
 }
 
 /// A segment as JSON. `kind` and `amplitude` are informative extras.
@@ -179,6 +183,9 @@ impl ManeuverDoc {
                         Field::G2 => SegmentKind::Line,
                     };
                     (kind, p.phi / s.duration)
+                } else if plan.planner == PlannerKind::Shortest {
+                    // A body's shortest plan: its arcs are no chart flows.
+                    (SegmentKind::Curve, s.length() / m.radius() / s.duration)
                 } else if i < first_alternating {
                     (SegmentKind::Transfer, s.length() / m.radius() / s.duration)
                 } else {

@@ -98,10 +98,7 @@ pub fn plan_shortest(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanE
             options::validate(request)?;
             shortest::plan(request, pieces)
         }
-        Some(_) => Err(PlanError::BadOption {
-            option: "planner",
-            message: "\"shortest\" plans the ball only, so far".into(),
-        }),
+        Some(shape) => shortest::plan_body(request, shared_surface(shape)?, pieces),
     }
 }
 

@@ -14,14 +14,23 @@ use super::Segment;
 use crate::chart::ChartPoint;
 use crate::config::Configuration;
 use crate::flows::arc;
-use crate::numeric::{atan2, cos, hypot, sin, sin_cos, sinc, GAUSS3, GAUSS8};
+use crate::numeric::{atan2, cos, extrapolated_step, hypot, sin, sin_cos, sinc, GAUSS3, GAUSS8};
+use crate::shape::Shape;
 use crate::surface::Surface;
 use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 
 /// Relative tolerance of recognising a segment as a `g₁` arc or `g₂` line.
 const CLASSIFY_TOLERANCE: f64 = 1e-8;
-/// RK4 step (rad of body rotation) for segments that are neither.
+/// RK4 step (rad of body rotation) for segments that are neither, on a
+/// user profile (its curvature has kinks at the spline knots, where a
+/// high-order method falls to low order).
 const INTEGRATION_STEP: f64 = 5e-4;
+/// Extrapolation step (rad of body rotation) for segments that are
+/// neither, on the closed-form bodies (smooth curvature): order 12, so
+/// 0.25 rad per step is within rounding of the exact flow (0.8 rad is not:
+/// 3e-11 on a 4 rad segment; docs/MATH.md §10(b)), at 148 evaluations per
+/// rad where RK4 at 5e-4 rad needs 8,000.
+const EXTRAPOLATION_STEP: f64 = 0.25;
 
 /// What kind of chart flow a segment is, from its start state.
 enum Flow {
@@ -119,15 +128,21 @@ pub(super) fn advance_closed(
     })
 }
 
-/// The configuration after `t` of `seg` from `start`, by RK4 of
-/// `q̇ = ½ (0, ω) ⊗ q` with `ω = e_z × K_w(R) ṗ(t)`, `K_w = κ_m I + (κ_p − κ_m) a aᵀ`
+/// The configuration after `t` of `seg` from `start`, by extrapolation
+/// (RK4 on a user profile) of `q̇ = ½ (0, ω) ⊗ q` with `ω = e_z × K_w(R) ṗ(t)`, `K_w = κ_m I + (κ_p − κ_m) a aᵀ`
 /// (`κ_p`, `κ_m` the principal curvatures along the parallel and the
 /// meridian at the contact, `a = R x_o` the parallel's world direction).
 /// Near a tip `κ_p → κ_m` (an umbilic), so the direction `a`, undefined at
 /// the tip, stops mattering. The contact point moves in closed form.
 fn integrate(surface: &Surface, start: &Configuration, seg: &Segment, t: f64) -> Configuration {
     let turning = seg.velocity.norm() * t * surface.max_curvature() + (seg.turn_rate * t).abs();
-    let n = ((turning / INTEGRATION_STEP).ceil() as usize).clamp(1, 10_000_000);
+    let smooth = !matches!(surface.shape, Shape::Profile { .. });
+    let step = if smooth {
+        EXTRAPOLATION_STEP
+    } else {
+        INTEGRATION_STEP
+    };
+    let n = ((turning / step).ceil() as usize).clamp(1, 10_000_000);
     let h = t / n as f64;
     let omega = |time: f64, q: &Quaternion<f64>| {
         let r = *UnitQuaternion::new_normalize(*q)
@@ -150,7 +165,17 @@ fn integrate(surface: &Surface, start: &Configuration, seg: &Segment, t: f64) ->
     };
     let qdot = |time: f64, q: &Quaternion<f64>| omega(time, q) * *q * 0.5;
     let mut q = *start.orientation.quaternion();
-    for i in 0..n {
+    if smooth {
+        let mut f = |time: f64, y: &[f64; 4]| {
+            let d = qdot(time, &Quaternion::new(y[0], y[1], y[2], y[3]));
+            [d.w, d.i, d.j, d.k]
+        };
+        for i in 0..n {
+            let y = extrapolated_step(&mut f, i as f64 * h, &[q.w, q.i, q.j, q.k], h);
+            q = Quaternion::new(y[0], y[1], y[2], y[3]).normalize();
+        }
+    }
+    for i in (0..n).filter(|_| !smooth) {
         let s = i as f64 * h;
         let k1 = qdot(s, &q);
         let k2 = qdot(s + 0.5 * h, &(q + k1 * (0.5 * h)));
@@ -242,7 +267,6 @@ fn quadrature(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shape::Shape;
 
     /// A segment that is neither a g₁ arc nor a g₂ line is integrated; on
     /// the sphere-as-a-surface it must match the ball's closed form.
@@ -262,6 +286,48 @@ mod tests {
         let got = advance(&ball, &start, &seg, 1.5);
         assert!(exact.position_distance(&got) < 1e-11);
         assert!(exact.rotation_distance(&got) < 1e-11);
+    }
+
+    /// The extrapolated integration of a segment that is neither g₁ nor g₂
+    /// agrees with the independent rigid-body RK4 at a step fine enough to
+    /// be exact to ~1e-13 (docs/MATH.md §10(b): the executor's error per
+    /// plan is at most 1e-10; here per long, turning segment far below).
+    #[test]
+    fn extrapolated_segments_match_a_fine_rigid_body_rk4() {
+        let shapes = [
+            Shape::Spheroid {
+                equatorial: 1.0,
+                polar: 2.0,
+            },
+            Shape::Spheroid {
+                equatorial: 1.0,
+                polar: 0.5,
+            },
+            Shape::Egg {
+                equatorial: 1.0,
+                polar: 1.3,
+                taper: 0.2,
+            },
+        ];
+        for shape in shapes {
+            let s = Surface::new(&shape).unwrap();
+            let start = Configuration {
+                position: Vector2::new(0.5, -1.0),
+                orientation: UnitQuaternion::from_scaled_axis(Vector3::new(0.9, -0.4, 0.3)),
+            };
+            let seg = Segment {
+                duration: 4.0,
+                velocity: Vector2::new(0.7, 0.4),
+                turn_rate: 0.6,
+            };
+            let got = advance(&s, &start, &seg, seg.duration);
+            let reference = crate::check::integrate_body_rk4(&s, &start, &[seg], 2e-5);
+            let (dp, dr) = (
+                got.position_distance(&reference),
+                got.rotation_distance(&reference),
+            );
+            assert!(dp < 1e-11 && dr < 1e-11, "{shape:?}: {dp:e} {dr:e}");
+        }
     }
 
     #[test]

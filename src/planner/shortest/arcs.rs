@@ -57,18 +57,18 @@ pub(super) const MAX_PIECES: usize = 64;
 /// `+x`, its derivatives in `κ` and in `h`, and its rotation `exp(h[w]×)`
 /// with `w = (0, 1, −κ)`: everything an arc needs, its sines computed once.
 #[derive(Clone, Copy)]
-struct Arc {
-    chord: Vector2<f64>,
-    d_kappa: Vector2<f64>,
-    d_length: Vector2<f64>,
+pub(super) struct Arc {
+    pub chord: Vector2<f64>,
+    pub d_kappa: Vector2<f64>,
+    pub d_length: Vector2<f64>,
     turn: Matrix3<f64>,
     /// `J_l(h w)`.
     jacobian: Matrix3<f64>,
     /// `(cos x, sin x)`: the heading's turn along the arc.
-    spin: (f64, f64),
+    pub spin: (f64, f64),
 }
 
-fn arc(k: f64, h: f64) -> Arc {
+pub(super) fn arc(k: f64, h: f64) -> Arc {
     let x = k * h;
     let (s, c) = sin_cos(x);
     // (1 − cos x)/x and its derivative, by series near 0 where they cancel.
@@ -103,7 +103,7 @@ fn rz(a: f64) -> Matrix3<f64> {
 }
 
 /// `v` turned by the angle whose `(cos, sin)` is `cs`.
-fn turn2(cs: (f64, f64), v: &Vector2<f64>) -> Vector2<f64> {
+pub(super) fn turn2(cs: (f64, f64), v: &Vector2<f64>) -> Vector2<f64> {
     let (c, s) = cs;
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }

@@ -7,6 +7,8 @@
 //! (`continuation`).
 
 mod arcs;
+mod bodies;
+mod body_arcs;
 mod continuation;
 mod optimize;
 mod seeds;
@@ -19,10 +21,12 @@ use crate::config::Configuration;
 use crate::flows::Field;
 use crate::numeric::{sin_cos, wrap};
 use crate::rolling::{Maneuver, Segment};
+use crate::surface::Surface;
 use arcs::{Target, FIRST, LENGTH};
 use continuation::Homotopy;
 use nalgebra::{Rotation3, UnitQuaternion, Vector2, Vector3};
-use optimize::{Optimum, FEASIBLE};
+use optimize::{Family, Optimum, FEASIBLE};
+use std::sync::Arc;
 
 /// Arcs of the final family: doubling them to 32 changes the median length
 /// of the bench goals' plans by 0.003% (README, "Shortest plans").
@@ -33,8 +37,9 @@ const COARSE: usize = 8;
 /// A path of the family as the solve sees it: `(θ₀, L, κ₁ … κ_N)`.
 type Z = Vec<f64>;
 
-/// The shortest plan within the family of `pieces` G1 arcs (8, 16, 32 or 64).
-pub(super) fn plan(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanError> {
+/// The options the shortest planner refuses: `segments` (the pieces are
+/// its own), and piece counts other than the levels.
+fn refuse(request: &PlanRequest, pieces: usize) -> Result<(), PlanError> {
     if request.options.segments.is_some() {
         return Err(PlanError::BadOption {
             option: "segments",
@@ -47,6 +52,26 @@ pub(super) fn plan(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanErr
             message: format!("must be 8, 16, 32 or 64 (the coarsest level doubled), got {pieces}"),
         });
     }
+    Ok(())
+}
+
+/// The shortest plan of a body of revolution within the family of
+/// `pieces` G1 arcs (`bodies`).
+pub(super) fn plan_body(
+    request: &PlanRequest,
+    surface: Arc<Surface>,
+    pieces: usize,
+) -> Result<Plan, PlanError> {
+    refuse(request, pieces)?;
+    let mut auto = request.clone();
+    auto.options.planner = PlannerKind::Auto;
+    let reference = super::plan_on_surface(&auto, surface.clone())?;
+    bodies::plan(request, surface, &reference, pieces)
+}
+
+/// The shortest plan within the family of `pieces` G1 arcs (8, 16, 32 or 64).
+pub(super) fn plan(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanError> {
+    refuse(request, pieces)?;
     let mut auto = request.clone();
     auto.options.planner = PlannerKind::Auto;
     let reference = ball::plan(&auto)?;
@@ -70,7 +95,8 @@ pub(super) fn plan(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanErr
     let found = Homotopy::for_target(&target).and_then(|homotopy| {
         let easy = homotopy.at(0.0);
         let easy_plan = ball::plan(&toward(request, &easy)).ok()?;
-        let start = direct(&easy, &easy_plan.maneuver, r, pieces, Some)?;
+        let seeds = seeds::seeds(&easy_plan.maneuver, &easy, r);
+        let start = direct(seeds, &easy, pieces, Some)?;
         finish(
             request,
             &target,
@@ -94,7 +120,7 @@ pub(super) fn plan(request: &PlanRequest, pieces: usize) -> Result<Plan, PlanErr
     // The direct search: the shortest accepted plan no longer than the
     // alternating one, else the shortest accepted plan.
     let mut fallback: Option<Plan> = None;
-    let best = direct(&target, &local, r, pieces, |o| {
+    let best = direct(seeds::seeds(&local, &target, r), &target, pieces, |o| {
         let plan = finish(request, &target, &o, reference_length)?;
         if plan.maneuver.path_length() <= reference_length {
             return Some(plan);
@@ -162,13 +188,12 @@ fn straight(target: &Target, pieces: usize) -> Option<Optimum> {
 /// the arcs moves a minimum by ~0.02% at the median), so the first is
 /// usually the one.
 fn direct<T>(
-    target: &Target,
-    reference: &Maneuver,
-    r: f64,
+    seeds: Vec<Z>,
+    target: &impl Family,
     pieces: usize,
     mut take: impl FnMut(Optimum) -> Option<T>,
 ) -> Option<T> {
-    let mut coarse: Vec<Optimum> = seeds::seeds(reference, target, r)
+    let mut coarse: Vec<Optimum> = seeds
         .into_iter()
         .filter_map(|seed| coarsest(seed, target))
         .collect();
@@ -198,7 +223,7 @@ fn same_minimum(a: &Optimum, b: &Optimum) -> bool {
 }
 
 /// Feasibility, then a local minimum, at the coarsest level.
-fn coarsest(seed: Z, target: &Target) -> Option<Optimum> {
+fn coarsest(seed: Z, target: &impl Family) -> Option<Optimum> {
     let mut z = seed;
     if !optimize::restore(&mut z, target, 60) {
         return None;
@@ -209,7 +234,7 @@ fn coarsest(seed: Z, target: &Target) -> Option<Optimum> {
 
 /// Newton at each finer level, the arcs split in two between levels (the
 /// same path, so still feasible).
-fn finest(mut found: Optimum, target: &Target, pieces: usize) -> Option<Optimum> {
+fn finest(mut found: Optimum, target: &impl Family, pieces: usize) -> Option<Optimum> {
     loop {
         let now = found.z.len() - FIRST;
         if now >= pieces && now == COARSE {

@@ -7,6 +7,23 @@
 use super::arcs::{end, Target, FIRST, LENGTH};
 use nalgebra::{DMatrix, DVector, Matrix5, SymmetricEigen, Vector5};
 
+/// A family of paths as the solve sees it: the five boundary residuals
+/// at `z` (position, then rotation) and, if asked, their Jacobian
+/// (5 × len(z)). The ball's arcs (`arcs`) and a body's (`body_arcs`).
+pub(super) trait Family {
+    fn end(&self, z: &[f64], jacobian: bool) -> (Vector5<f64>, DMatrix<f64>);
+    /// Largest step of the feasibility iteration, in the scaled unknowns.
+    fn max_restore_step(&self) -> f64 {
+        MAX_RESTORE_STEP
+    }
+}
+
+impl Family for Target {
+    fn end(&self, z: &[f64], jacobian: bool) -> (Vector5<f64>, DMatrix<f64>) {
+        end(z, self, jacobian)
+    }
+}
+
 /// How well a point must meet the five boundary equations (radii, rad)
 /// before it counts as feasible: far below the acceptance test, so that
 /// world-frame execution, not the solve, sets the end error.
@@ -78,12 +95,12 @@ fn step_scaled(z: &[f64], d: &[f64]) -> Vec<f64> {
 /// more unknowns: the step changes the path's shape and size as little as
 /// it can; `D` the diagonal of `J̃J̃ᵀ`, so that rows of different sizes are
 /// damped alike). Returns whether it got there.
-pub(super) fn restore(z: &mut [f64], target: &Target, max_iterations: usize) -> bool {
+pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize) -> bool {
     if z[LENGTH].is_nan() || z[LENGTH] <= 0.0 {
         return false;
     }
     let mut mu = 1e-6;
-    let (mut c, jac) = end(z, target, true);
+    let (mut c, jac) = target.end(z, true);
     let mut jac = scaled(&jac, z);
     let mut cost = c.norm_squared();
     for _ in 0..max_iterations {
@@ -108,11 +125,12 @@ pub(super) fn restore(z: &mut [f64], target: &Target, max_iterations: usize) -> 
         if !norm.is_finite() {
             return false;
         }
-        if norm > MAX_RESTORE_STEP {
-            step.iter_mut().for_each(|s| *s *= MAX_RESTORE_STEP / norm);
+        let cap = target.max_restore_step();
+        if norm > cap {
+            step.iter_mut().for_each(|s| *s *= cap / norm);
         }
         let trial = step_scaled(z, &step);
-        let (tc, tj) = end(&trial, target, true);
+        let (tc, tj) = target.end(&trial, true);
         let tcost = tc.norm_squared();
         if tcost < cost {
             z.copy_from_slice(&trial);
@@ -241,8 +259,8 @@ enum Differences {
 }
 
 /// The gradient in `ζ` of the Lagrangian `L + λ·c` at `p`.
-fn lagrangian_gradient(p: &[f64], target: &Target, lambda: &DVector<f64>) -> DVector<f64> {
-    let (_, jac) = end(p, target, true);
+fn lagrangian_gradient(p: &[f64], target: &impl Family, lambda: &DVector<f64>) -> DVector<f64> {
+    let (_, jac) = target.end(p, true);
     scaled(&jac, p).transpose() * lambda + objective(p.len())
 }
 
@@ -254,7 +272,7 @@ fn lagrangian_gradient(p: &[f64], target: &Target, lambda: &DVector<f64>) -> DVe
 /// eigenvalues do not depend on the coordinates: a congruence.)
 fn reduced(
     z: &[f64],
-    target: &Target,
+    target: &impl Family,
     jac: &DMatrix<f64>,
     lambda: &Vector5<f64>,
     differences: Differences,
@@ -324,15 +342,16 @@ fn smallest(eigen: &SymmetricEigen<f64, nalgebra::Dyn>) -> f64 {
 /// descends.
 pub(super) fn minimise(
     z: &[f64],
-    target: &Target,
+    target: &impl Family,
     max_iterations: usize,
     kkt_tolerance: f64,
 ) -> Option<Optimum> {
     let mut z = z.to_vec();
     let mut iterations = 0;
     loop {
-        let (c, jac) = end(&z, target, true);
-        if c.amax() > feasible(z[LENGTH]) * 10.0 {
+        let (c, jac) = target.end(&z, true);
+        // A residual of NaN (a path too long to roll) is not feasible.
+        if c.amax().is_nan() || c.amax() > feasible(z[LENGTH]) * 10.0 {
             return None;
         }
         let js = scaled(&jac, &z);
@@ -378,7 +397,7 @@ pub(super) fn minimise(
             // predicted decrease, and Armijo alone would stall.
             let armijo = trial[LENGTH] <= z[LENGTH] * crate::numeric::exp(1e-4 * alpha * descent);
             let polish = alpha == 1.0 && trial[LENGTH] <= z[LENGTH] * (1.0 + FLAT) && {
-                let (_, tj) = end(&trial, target, true);
+                let (_, tj) = target.end(&trial, true);
                 multipliers(&scaled(&tj, &trial), &g).1 <= 0.5 * kkt
             };
             if armijo || polish {
@@ -397,8 +416,8 @@ pub(super) fn minimise(
 /// The evidence at a final point, in the scaled unknowns `ζ` with the
 /// objective `ln L`: the KKT residual and the smallest eigenvalue of the
 /// reduced Hessian (central differences).
-pub(super) fn evidence(z: &[f64], target: &Target) -> (f64, f64) {
-    let (_, jac) = end(z, target, true);
+pub(super) fn evidence(z: &[f64], target: &impl Family) -> (f64, f64) {
+    let (_, jac) = target.end(z, true);
     let js = scaled(&jac, z);
     let (lambda, kkt) = multipliers(&js, &objective(z.len()));
     let (_, eigen) = reduced(z, target, &js, &lambda, Differences::Central);

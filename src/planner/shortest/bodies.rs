@@ -1,0 +1,265 @@
+//! The shortest planner for a body of revolution (docs/MATH.md §10(b)):
+//! the shortest contact path within the family of G1 arcs of the ball's
+//! planner, found by the same direct method over the body's family
+//! (`body_arcs`: its arcs are no `g₁`/`g₂` flows, so they are integrated,
+//! with the variational equations for the Jacobian), seeded by the body's
+//! alternating plan and the ball's deterministic alternatives, and accepted
+//! by executing the plan in the world frame: the executor integrates these
+//! segments too (`rolling`), to within rounding of the exact flow.
+
+use super::super::assemble::{accept, exhausted};
+use super::super::options::{PlanError, PlanRequest, PlannerKind, Timing};
+use super::super::plan::{ChartKind, ChartName, Optimality, Plan};
+use super::arcs::{self, Target, FIRST, LENGTH};
+use super::body_arcs::{BodyTarget, Curvature, STEP};
+use super::optimize::{self, Optimum, FEASIBLE};
+use super::{refine, same_minimum, seeds, Z};
+use crate::flows::Field;
+use crate::numeric::sin_cos;
+use crate::rolling::{Maneuver, Segment};
+use crate::surface::Surface;
+use nalgebra::{Matrix3, Vector2, Vector3};
+use std::sync::Arc;
+
+/// Goals farther than this (body sizes) from the start are refused: the
+/// arcs, integrated, would turn the body through hundreds of radians, and
+/// the far plans of the ball (a straight lead) have no closed form for a
+/// body.
+pub const SHORTEST_BODY_REACH: f64 = 20.0;
+
+/// The shortest plan for `surface` within the family of `pieces` G1 arcs;
+/// `request` is validated, its radius the body's size, and `reference` is
+/// the body's `auto` plan.
+pub(super) fn plan(
+    request: &PlanRequest,
+    surface: Arc<Surface>,
+    reference: &Plan,
+    pieces: usize,
+) -> Result<Plan, PlanError> {
+    let size = surface.size;
+    let Some(curvature) = Curvature::of(&surface) else {
+        return Err(PlanError::BadOption {
+            option: "planner",
+            message: "\"shortest\" plans the ball, spheroids and eggs: a profile's curvature \
+                      has kinks at its spline knots, which its integrated arcs cannot cross \
+                      to the accuracy of a plan"
+                .into(),
+        });
+    };
+    let offset = (request.goal.position - request.start.position) / size;
+    let distance = offset.norm();
+    if distance > SHORTEST_BODY_REACH {
+        return Err(PlanError::BadOption {
+            option: "planner",
+            message: format!(
+                "\"shortest\" plans a body's goals within {SHORTEST_BODY_REACH} body sizes \
+                 of the start, this one is {} away; \"auto\" plans it",
+                crate::numeric::Short(distance)
+            ),
+        });
+    }
+    let reference_length = reference.maneuver.path_length();
+    let goal = *request.goal.orientation.to_rotation_matrix().matrix();
+    let target = BodyTarget {
+        offset,
+        start: request.start.orientation,
+        goal,
+        curvature,
+        bound: surface.max_curvature() * size,
+        step: STEP,
+    };
+    if offset.amax() <= FEASIBLE && request.start.rotation_distance(&request.goal) <= FEASIBLE {
+        // Already there (to far below any tolerance): no path at all.
+        return assemble(request, &surface, vec![], None, 0).ok_or_else(|| exhausted(request));
+    }
+    // The ball's seeds read only the offset of a target.
+    let flat = Target::new(offset, Matrix3::identity());
+    let seeds = seeds::seeds(&reference.maneuver, &flat, size);
+    let mut fallback: Option<Plan> = None;
+    let best = search(seeds, &target, pieces, |o| {
+        let plan = finish(request, &surface, &target, &o, reference_length)?;
+        if plan.maneuver.path_length() <= reference_length {
+            return Some(plan);
+        }
+        if fallback
+            .as_ref()
+            .is_none_or(|f| plan.maneuver.path_length() < f.maneuver.path_length())
+        {
+            fallback = Some(plan);
+        }
+        None
+    });
+    best.or(fallback).ok_or_else(|| exhausted(request))
+}
+
+/// Coarse search step (rad of turn): a model good to ~1e-9, enough to rank
+/// minima; the final family is solved with [`STEP`].
+const COARSE_STEP: f64 = 1.5;
+/// A restored seed longer than this times the shortest coarse minimum so
+/// far is not minimised: a minimum is rarely that much shorter than the
+/// feasible point it came from.
+const PRUNE: f64 = 1.3;
+
+/// The direct search of the ball's planner (`direct`), made cheaper: every
+/// seed is made feasible in a coarse model, the shortest first brought to
+/// a coarse minimum, the long ones pruned; then, shortest first, each
+/// distinct minimum is refined to the final family (restored in the final
+/// model, then minimised) until `take` accepts one.
+fn search<T>(
+    seeds: Vec<Z>,
+    target: &BodyTarget,
+    pieces: usize,
+    mut take: impl FnMut(Optimum) -> Option<T>,
+) -> Option<T> {
+    let coarse_model = BodyTarget {
+        step: COARSE_STEP,
+        ..target.clone()
+    };
+    let mut restored: Vec<Z> = seeds
+        .into_iter()
+        .filter_map(|mut z| optimize::restore(&mut z, &coarse_model, 60).then_some(z))
+        .collect();
+    restored.sort_by(|a, b| a[LENGTH].total_cmp(&b[LENGTH]));
+    let mut coarse: Vec<Optimum> = vec![];
+    let mut shortest = f64::INFINITY;
+    for z in restored {
+        if z[LENGTH] > PRUNE * shortest {
+            continue;
+        }
+        if let Some(o) = optimize::minimise(&z, &coarse_model, 25, 1e-3) {
+            shortest = shortest.min(o.z[LENGTH]);
+            coarse.push(o);
+        }
+    }
+    coarse.sort_by(|a, b| a.z[LENGTH].total_cmp(&b.z[LENGTH]));
+    let mut tried: Vec<&Optimum> = vec![];
+    for c in &coarse {
+        if tried.iter().any(|k| same_minimum(k, c)) {
+            continue;
+        }
+        tried.push(c);
+        if let Some(t) = finest(c, target, pieces).and_then(&mut take) {
+            return Some(t);
+        }
+    }
+    None
+}
+
+/// A coarse minimum refined level by level to `pieces` arcs (each arc
+/// split in two: the same path) in the final model: each level restored
+/// (the models differ by ~1e-9), then minimised.
+fn finest(found: &Optimum, target: &BodyTarget, pieces: usize) -> Option<Optimum> {
+    let mut z = found.z.clone();
+    let mut iterations = found.iterations;
+    loop {
+        if z.len() - FIRST < pieces {
+            z = refine(&z);
+        }
+        let last = z.len() - FIRST >= pieces;
+        if !optimize::restore(&mut z, target, 30) {
+            return None;
+        }
+        let o = if last {
+            optimize::minimise(&z, target, 40, 1e-9)?
+        } else {
+            optimize::minimise(&z, target, 25, 1e-6)?
+        };
+        iterations += o.iterations;
+        if last {
+            return Some(Optimum { iterations, ..o });
+        }
+        z = o.z;
+    }
+}
+
+/// The world-frame maneuver of an optimum, accepted by executing it. Runs
+/// of arcs of one curvature are one segment.
+fn finish(
+    request: &PlanRequest,
+    surface: &Arc<Surface>,
+    target: &BodyTarget,
+    optimum: &Optimum,
+    reference_length: f64,
+) -> Option<Plan> {
+    let size = surface.size;
+    let timing = request.options.timing.unwrap_or(Timing::Length);
+    let flat = Target::new(target.offset, Matrix3::identity());
+    let mut merged: Vec<(f64, f64, f64)> = vec![];
+    for (heading, h, k) in arcs::arcs(&optimum.z, &flat) {
+        match merged.last_mut() {
+            Some(last) if last.2 == k => last.1 += h,
+            _ => merged.push((heading, h, k)),
+        }
+    }
+    let segments: Vec<Segment> = merged
+        .into_iter()
+        .map(|(heading, h, k)| {
+            let (s, c) = sin_cos(heading);
+            // Unit speed (sizes per time unit), or one time unit per arc.
+            let duration = match timing {
+                Timing::Length => h,
+                Timing::Equal => 1.0,
+            };
+            Segment {
+                duration,
+                velocity: Vector2::new(c, s) * (size * h / duration),
+                turn_rate: k * h / duration,
+            }
+        })
+        .collect();
+    let (kkt, min_eigenvalue) = optimize::evidence(&optimum.z, target);
+    let optimality = Optimality {
+        family: "g1-arcs",
+        pieces: optimum.z.len() - FIRST,
+        kkt_residual: kkt,
+        reduced_hessian_min_eigenvalue: min_eigenvalue,
+        reference_length,
+    };
+    assemble(
+        request,
+        surface,
+        segments,
+        Some(optimality),
+        optimum.iterations,
+    )
+}
+
+/// The plan of `segments`, if executing them reaches the goal. The
+/// executor integrates the segments that are no `g₁` arc or `g₂` line
+/// (`Maneuver::end`, not the closed forms only of `end_closed`): the one
+/// exception to "closed forms only" (docs/ARCHITECTURE.md).
+fn assemble(
+    request: &PlanRequest,
+    surface: &Arc<Surface>,
+    segments: Vec<Segment>,
+    optimality: Option<Optimality>,
+    iterations: usize,
+) -> Option<Plan> {
+    let size = surface.size;
+    let maneuver = Maneuver::body(surface.clone(), request.start, segments);
+    let end = maneuver.end();
+    let (position_error, rotation_error) =
+        accept(&end, &request.goal, size, request.options.tolerance)?;
+    let n = maneuver.segments.len();
+    Some(Plan {
+        goal: request.goal,
+        planner: PlannerKind::Shortest,
+        chart: ChartKind {
+            name: ChartName::None,
+            pole: Vector3::z(),
+        },
+        alternating_segments: 0,
+        solved: 0..n,
+        transfer: false,
+        amplitudes: vec![],
+        first_field: Field::G1,
+        pieces: vec![],
+        limits: request.options.limits,
+        optimality,
+        iterations,
+        attempts: 1,
+        position_error,
+        rotation_error,
+        maneuver,
+    })
+}

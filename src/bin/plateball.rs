@@ -390,6 +390,7 @@ fn bench_body(
     let mut stops = 0usize;
     let (mut kkt, mut eigen) = ((f64::INFINITY, 0.0f64), (f64::INFINITY, f64::NEG_INFINITY));
     let (mut worst_rk4, mut rk4_failed) = (0.0f64, 0usize);
+    let (mut fallbacks, mut execute_us) = (0usize, vec![]);
     let mut successes = 0usize;
     for (start, goal) in body_bench_pairs(n, seed, size) {
         let mut request = PlanRequest::for_shape(start, goal, shape.clone());
@@ -412,6 +413,11 @@ fn bench_body(
         lengths.push(length / size);
         stops += plate_stops(&p.maneuver);
         if let Some(o) = &p.optimality {
+            fallbacks += usize::from(o.family == "auto");
+            // The integration a plan costs: executing it once more.
+            let started = Instant::now();
+            std::hint::black_box(p.maneuver.end());
+            execute_us.push(started.elapsed().as_secs_f64() * 1e6);
             ratios.push(length / o.reference_length);
             longer += usize::from(length > o.reference_length);
             kkt = (kkt.0.min(o.kkt_residual), kkt.1.max(o.kkt_residual));
@@ -436,6 +442,10 @@ fn bench_body(
     report["surface_build_us"] = json!(surface_build_us);
     if planner == PlannerKind::Shortest {
         ratios.sort_by(f64::total_cmp);
+        execute_us.sort_by(f64::total_cmp);
+        report["auto_fallbacks"] = json!(fallbacks);
+        report["median_execute_us"] = json!(percentile(&execute_us, 0.5));
+        report["p95_execute_us"] = json!(percentile(&execute_us, 0.95));
         report["pieces"] = json!(pieces.unwrap_or(SHORTEST_PIECES));
         report["median_ratio_to_auto"] = json!(percentile(&ratios, 0.5));
         report["p90_ratio_to_auto"] = json!(percentile(&ratios, 0.9));

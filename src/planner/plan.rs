@@ -11,7 +11,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Optimality {
     /// The family the plan is optimal in: `"g1-arcs"`, paths of equal-length
-    /// arcs with a continuous heading.
+    /// arcs with a continuous heading; or `"auto"` when a body's shortest
+    /// planner returns the `auto` plan itself (no G1 plan of its family no
+    /// longer than it found, a goal too far, or a user profile): then
+    /// `pieces` is 0 and the residual and eigenvalue are NaN (`null`).
     pub family: &'static str,
     /// Arcs in the family.
     pub pieces: usize,

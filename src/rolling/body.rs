@@ -28,7 +28,7 @@ const INTEGRATION_STEP: f64 = 5e-4;
 /// Extrapolation step (rad of body rotation) for segments that are
 /// neither, on the closed-form bodies (smooth curvature): order 12, so
 /// 0.25 rad per step is within rounding of the exact flow (0.8 rad is not:
-/// 3e-11 on a 4 rad segment; docs/MATH.md §10(b)), at 148 evaluations per
+/// 3e-11 on a 4 rad segment; docs/MATH.md §10(g)), at 148 evaluations per
 /// rad where RK4 at 5e-4 rad needs 8,000.
 const EXTRAPOLATION_STEP: f64 = 0.25;
 
@@ -290,7 +290,7 @@ mod tests {
 
     /// The extrapolated integration of a segment that is neither g₁ nor g₂
     /// agrees with the independent rigid-body RK4 at a step fine enough to
-    /// be exact to ~1e-13 (docs/MATH.md §10(b): the executor's error per
+    /// be exact to ~1e-13 (docs/MATH.md §10(g): the executor's error per
     /// plan is at most 1e-10; here per long, turning segment far below).
     #[test]
     fn extrapolated_segments_match_a_fine_rigid_body_rk4() {

@@ -1,4 +1,4 @@
-//! The shortest planner for a body of revolution (docs/MATH.md §10(b)):
+//! The shortest planner for a body of revolution (docs/MATH.md §10(g)):
 //! the shortest contact path within the family of G1 arcs of the ball's
 //! planner, found by the same direct method over the body's family
 //! (`body_arcs`: its arcs are no `g₁`/`g₂` flows, so they are integrated,
@@ -21,10 +21,10 @@ use crate::surface::Surface;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use std::sync::Arc;
 
-/// Goals farther than this (body sizes) from the start are refused: the
-/// arcs, integrated, would turn the body through hundreds of radians, and
-/// the far plans of the ball (a straight lead) have no closed form for a
-/// body.
+/// Goals farther than this (body sizes) from the start get the `auto`
+/// plan ([`fallback`]): the arcs, integrated, would turn the body through
+/// hundreds of radians, and the far plans of the ball (a straight lead)
+/// have no closed form for a body.
 pub const SHORTEST_BODY_REACH: f64 = 20.0;
 
 /// The shortest plan for `surface` within the family of `pieces` G1 arcs;
@@ -38,25 +38,13 @@ pub(super) fn plan(
 ) -> Result<Plan, PlanError> {
     let size = surface.size;
     let Some(curvature) = Curvature::of(&surface) else {
-        return Err(PlanError::BadOption {
-            option: "planner",
-            message: "\"shortest\" plans the ball, spheroids and eggs: a profile's curvature \
-                      has kinks at its spline knots, which its integrated arcs cannot cross \
-                      to the accuracy of a plan"
-                .into(),
-        });
+        // A profile's curvature has kinks at its spline knots, which the
+        // integrated arcs cannot cross to the accuracy of a plan.
+        return Ok(fallback(reference));
     };
     let offset = (request.goal.position - request.start.position) / size;
-    let distance = offset.norm();
-    if distance > SHORTEST_BODY_REACH {
-        return Err(PlanError::BadOption {
-            option: "planner",
-            message: format!(
-                "\"shortest\" plans a body's goals within {SHORTEST_BODY_REACH} body sizes \
-                 of the start, this one is {} away; \"auto\" plans it",
-                crate::numeric::Short(distance)
-            ),
-        });
+    if offset.norm() > SHORTEST_BODY_REACH {
+        return Ok(fallback(reference));
     }
     let reference_length = reference.maneuver.path_length();
     let goal = *request.goal.orientation.to_rotation_matrix().matrix();
@@ -75,21 +63,31 @@ pub(super) fn plan(
     // The ball's seeds read only the offset of a target.
     let flat = Target::new(offset, Matrix3::identity());
     let seeds = seeds::seeds(&reference.maneuver, &flat, size);
-    let mut fallback: Option<Plan> = None;
+    // The shortest accepted plan of the family no longer than the `auto`
+    // one; if there is none, the `auto` plan itself, flagged.
     let best = search(seeds, &target, pieces, |o| {
         let plan = finish(request, &surface, &target, &o, reference_length)?;
-        if plan.maneuver.path_length() <= reference_length {
-            return Some(plan);
-        }
-        if fallback
-            .as_ref()
-            .is_none_or(|f| plan.maneuver.path_length() < f.maneuver.path_length())
-        {
-            fallback = Some(plan);
-        }
-        None
+        (plan.maneuver.path_length() <= reference_length).then_some(plan)
     });
-    best.or(fallback).ok_or_else(|| exhausted(request))
+    Ok(best.unwrap_or_else(|| fallback(reference)))
+}
+
+/// The `auto` plan, returned by the shortest planner when it finds no G1
+/// plan of its family no longer than it, for a goal beyond
+/// [`SHORTEST_BODY_REACH`], or for a user profile: its evidence says so,
+/// with family `"auto"`, no pieces, and no KKT residual or eigenvalue
+/// (NaN, `null` in JSON). Its planner stays the alternating one, its
+/// segments `g₁` arcs and `g₂` lines with corners (not smooth).
+fn fallback(reference: &Plan) -> Plan {
+    let mut plan = reference.clone();
+    plan.optimality = Some(Optimality {
+        family: "auto",
+        pieces: 0,
+        kkt_residual: f64::NAN,
+        reduced_hessian_min_eigenvalue: f64::NAN,
+        reference_length: reference.maneuver.path_length(),
+    });
+    plan
 }
 
 /// Coarse search step (rad of turn): a model good to ~1e-9, enough to rank

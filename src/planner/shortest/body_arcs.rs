@@ -1,6 +1,6 @@
 //! Paths of `N` equal G1 arcs of a body's contact point (the family of
 //! `arcs`), and where the body ends after rolling along one, with the
-//! Jacobian from the variational equations (docs/MATH.md §10(b)).
+//! Jacobian from the variational equations (docs/MATH.md §10(g)).
 //!
 //! The contact point moves on the plate as the ball's centre does in
 //! `arcs` (the same chords), but only a body's `g₁` latitude arcs and `g₂`
@@ -49,7 +49,7 @@ const TABLE_NODES: usize = 12;
 pub(super) enum Curvature {
     /// A spheroid of semi-axes `a` (equatorial) and `c` (polar), in sizes:
     /// with `D = √(a² + (c² − a²) n_z²)`, `κ_m = D³/(a²c²)` and
-    /// `μ = (c² − a²) D/(a²c²)` (docs/MATH.md §10(b)).
+    /// `μ = (c² − a²) D/(a²c²)` (docs/MATH.md §10(g)).
     Spheroid { a: f64, c: f64 },
     /// Chebyshev series of `κ_m` and `μ` (smooth functions of the normal
     /// on a smooth strictly convex body) on each of [`TABLE_PIECES`] equal

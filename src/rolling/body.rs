@@ -27,9 +27,8 @@ const CLASSIFY_TOLERANCE: f64 = 1e-8;
 const INTEGRATION_STEP: f64 = 5e-4;
 /// Extrapolation step (rad of body rotation) for segments that are
 /// neither, on the closed-form bodies (smooth curvature): order 12, so
-/// 0.25 rad per step is within rounding of the exact flow (0.8 rad is not:
-/// 3e-11 on a 4 rad segment; docs/MATH.md §10(g)), at 148 evaluations per
-/// rad where RK4 at 5e-4 rad needs 8,000.
+/// 0.25 rad per step is within rounding of the exact flow (docs/MATH.md
+/// §10(g)), at 148 evaluations per rad where RK4 at 5e-4 rad needs 8,000.
 const EXTRAPOLATION_STEP: f64 = 0.25;
 
 /// What kind of chart flow a segment is, from its start state.

@@ -12,8 +12,11 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # 253 KB / 112 KB gzipped; the canonical seed tables, shipped built so that
 # the first plan is as fast as any, add 57 KB / 36 KB
 # (src/planner/canonical/seed_table.bin); the shortest, straight and
-# Li–Canny planners and the plate metrics about 130 KB / 54 KB more.
-MAX_RAW=470000
+# Li–Canny planners and the plate metrics about 130 KB / 54 KB more; the
+# shortest planner for bodies (integrated arcs with their variational
+# equations, curvature tables) about 31 KB / 5 KB more (measured 471 KB /
+# 209 KB after wasm-opt -Oz).
+MAX_RAW=500000
 MAX_GZIP=220000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"

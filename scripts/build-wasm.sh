@@ -13,11 +13,13 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # the first plan is as fast as any, add 57 KB / 36 KB
 # (src/planner/canonical/seed_table.bin); the shortest, straight and
 # Li–Canny planners and the plate metrics about 130 KB / 54 KB more; the
-# shortest planner for bodies (integrated arcs with their variational
-# equations, curvature tables) about 31 KB / 5 KB more (measured 471 KB /
-# 209 KB after wasm-opt -Oz).
-MAX_RAW=500000
-MAX_GZIP=220000
+# execution layer (trajectories, the disturbed plant, its filter and
+# controllers, and their formats: wasm `trajectory` and `simulate`) about
+# 105 KB / 48 KB more (measured 532 KB / 249 KB in all); the shortest
+# planner for bodies (integrated arcs with their variational equations,
+# curvature tables) about 31 KB / 5 KB more.
+MAX_RAW=600000
+MAX_GZIP=270000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

@@ -17,7 +17,8 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # controllers, and their formats: wasm `trajectory` and `simulate`) about
 # 105 KB / 48 KB more (measured 532 KB / 249 KB in all); the shortest
 # planner for bodies (integrated arcs with their variational equations,
-# curvature tables) about 31 KB / 5 KB more.
+# curvature tables) about 45 KB / 9 KB more (measured 577 KB / 258 KB in
+# all after wasm-opt -Oz).
 MAX_RAW=600000
 MAX_GZIP=270000
 

@@ -1,8 +1,8 @@
 //! Straight rolls of the unit ball (docs/MATH.md §9): the boundary
 //! equations of a sequence of rolls with their exact Jacobian, the
 //! closed-form rotation of three rolls of given lengths, the two-roll
-//! re-orientation family, and the projected descent that shortens a
-//! solution along its family. Shared by the straight and Li–Canny planners.
+//! re-orientation family, and the descents that shorten a solution along
+//! its family. Used by the straight planner.
 //!
 //! A roll is `(ℓ, θ)`: a rotation by `ℓ` (radii of path) about the
 //! horizontal axis `a = (cos θ, sin θ, 0)`, i.e. the unit quaternion
@@ -10,11 +10,15 @@
 //! `ℓ a × e_z = ℓ (sin θ, −cos θ)` (docs/MATH.md §1, §5: `ω = e_z × v / r`).
 //! Rolls compose on the left, `G = h_N ⋯ h_1`; the centre's displacement
 //! `Δ` is `Σ ℓ_k a_k × e_z`, i.e. `Σ ℓ_k e^{iθ_k} = iΔ` as complex numbers.
+//!
+//! Everything here works on fixed-size arrays: a plan evaluates the
+//! Jacobian a few hundred times, and neither allocation nor a general
+//! factorisation belongs in that loop.
 
 use crate::numeric::{atan2, sin_cos};
 #[cfg(test)]
 use nalgebra::Quaternion;
-use nalgebra::{Matrix5, UnitQuaternion, Vector2, Vector5};
+use nalgebra::{UnitQuaternion, Vector2};
 
 /// Most rolls of one sequence.
 pub(super) const MAX_ROLLS: usize = 4;
@@ -22,6 +26,12 @@ const MAX_UNKNOWNS: usize = 2 * MAX_ROLLS;
 
 /// A quaternion `[w, x, y, z]`.
 pub(super) type Quat = [f64; 4];
+
+/// Unknowns `(ℓ₁ … ℓ_n, θ₁ … θ_n)`.
+pub(super) type Unknowns = [f64; MAX_UNKNOWNS];
+
+/// The five boundary residuals: rotation (vector part of `Ḡ q`), position.
+type Residual = [f64; 5];
 
 fn qmul(a: &Quat, b: &Quat) -> Quat {
     [
@@ -32,15 +42,25 @@ fn qmul(a: &Quat, b: &Quat) -> Quat {
     ]
 }
 
-/// The quaternion of a roll and its derivatives in `ℓ` and `θ`.
-fn roll(l: f64, theta: f64) -> (Quat, Quat, Quat) {
+/// The quaternion of a roll and its derivatives in `ℓ` and `θ`, and
+/// `(cos θ, sin θ)`.
+fn roll(l: f64, theta: f64) -> (Quat, Quat, Quat, [f64; 2]) {
     let (s, c) = sin_cos(0.5 * l);
     let (st, ct) = sin_cos(theta);
     (
         [c, s * ct, s * st, 0.0],
         [-0.5 * s, 0.5 * c * ct, 0.5 * c * st, 0.0],
         [0.0, -s * st, s * ct, 0.0],
+        [ct, st],
     )
+}
+
+fn dot(a: &Unknowns, b: &Unknowns, m: usize) -> f64 {
+    (0..m).map(|k| a[k] * b[k]).sum()
+}
+
+fn norm(a: &Unknowns, m: usize) -> f64 {
+    dot(a, a, m).sqrt()
 }
 
 /// The boundary-value problem of `n` rolls from the identity at the origin
@@ -52,8 +72,70 @@ pub(super) struct Rolls {
     pub target: Vector2<f64>,
 }
 
-/// Unknowns `(ℓ₁ … ℓ_n, θ₁ … θ_n)`.
-pub(super) type Unknowns = [f64; MAX_UNKNOWNS];
+/// The equations linearised at a point: residual, exact Jacobian
+/// (5 × 2n) and the Cholesky factor of `J Jᵀ`, lightly damped: where the
+/// goal has a symmetry (a spin in place can be turned about the vertical)
+/// the equations are dependent and `J Jᵀ` is singular; the damped steps
+/// are still the min-norm ones to rounding.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Local {
+    pub f: Residual,
+    jac: [[f64; MAX_UNKNOWNS]; 5],
+    m: usize,
+    chol: [[f64; 5]; 5],
+}
+
+impl Local {
+    /// `(J Jᵀ)⁻¹ r`.
+    fn solve(&self, r: &Residual) -> Residual {
+        let l = &self.chol;
+        let mut y = *r;
+        for i in 0..5 {
+            for k in 0..i {
+                y[i] -= l[i][k] * y[k];
+            }
+            y[i] /= l[i][i];
+        }
+        for i in (0..5).rev() {
+            for k in i + 1..5 {
+                y[i] -= l[k][i] * y[k];
+            }
+            y[i] /= l[i][i];
+        }
+        y
+    }
+
+    fn transpose_times(&self, y: &Residual) -> Unknowns {
+        let mut d = [0.0; MAX_UNKNOWNS];
+        for (k, dk) in d[..self.m].iter_mut().enumerate() {
+            *dk = (0..5).map(|r| self.jac[r][k] * y[r]).sum();
+        }
+        d
+    }
+
+    /// The Gauss–Newton step of least norm, `−Jᵀ (J Jᵀ)⁻¹ f`.
+    pub fn newton_step(&self) -> Unknowns {
+        let d = self.transpose_times(&self.solve(&self.f));
+        d.map(|v| -v)
+    }
+
+    /// `v` projected on the null space of `J`: the tangent space of the
+    /// solutions (for three rolls, the family's tangent line).
+    pub fn tangential(&self, v: &Unknowns) -> Unknowns {
+        let jv: Residual = std::array::from_fn(|r| dot(&self.jac[r], v, self.m));
+        let back = self.transpose_times(&self.solve(&jv));
+        let mut t = *v;
+        for k in 0..self.m {
+            t[k] -= back[k];
+        }
+        t
+    }
+
+    /// Largest residual.
+    pub fn error(&self) -> f64 {
+        self.f.iter().fold(0.0, |a, v| a.max(v.abs()))
+    }
+}
 
 impl Rolls {
     /// The problem for a relative rotation and a displacement in radii.
@@ -67,82 +149,89 @@ impl Rolls {
     }
 
     /// Residual (rotation error as the vector part of `Ḡ q`, sign-aligned;
-    /// position error) and its exact Jacobian (5 × 2n).
-    pub fn evaluate(&self, x: &Unknowns) -> (Vector5<f64>, [[f64; MAX_UNKNOWNS]; 5]) {
+    /// position error), its exact Jacobian and the factor of `J Jᵀ`.
+    /// Column `ℓ_k` of the rotation rows is the vector part of
+    /// `Ḡ h_n ⋯ h_{k+1} · ∂h_k · h_{k−1} ⋯ h_1`; the left and right
+    /// products are accumulated once.
+    pub fn linearize(&self, x: &Unknowns) -> Local {
         let n = self.n;
+        let m = 2 * n;
         let mut h = [[0.0; 4]; MAX_ROLLS];
         let mut dl = [[0.0; 4]; MAX_ROLLS];
         let mut dt = [[0.0; 4]; MAX_ROLLS];
+        let mut dir = [[0.0; 2]; MAX_ROLLS];
         for k in 0..n {
-            (h[k], dl[k], dt[k]) = roll(x[k], x[n + k]);
+            (h[k], dl[k], dt[k], dir[k]) = roll(x[k], x[n + k]);
         }
-        // prefix[k] = h_k ⋯ h_1 (prefix[0] = 1), suffix[k] = h_n ⋯ h_{k+1}.
-        let mut prefix = [[1.0, 0.0, 0.0, 0.0]; MAX_ROLLS + 1];
-        for k in 0..n {
-            prefix[k + 1] = qmul(&h[k], &prefix[k]);
+        // Counting rolls from 0: right[k] = h_{k−1} ⋯ h_0 and
+        // left[k] = Ḡ h_{n−1} ⋯ h_{k+1}, the factors either side of roll k.
+        let mut right = [[1.0, 0.0, 0.0, 0.0]; MAX_ROLLS];
+        for k in 1..n {
+            right[k] = qmul(&h[k - 1], &right[k - 1]);
         }
-        let mut suffix = [[1.0, 0.0, 0.0, 0.0]; MAX_ROLLS + 1];
-        for k in (0..n).rev() {
-            suffix[k] = qmul(&suffix[k + 1], &h[k]);
+        let mut left = [[0.0; 4]; MAX_ROLLS];
+        left[n - 1] = [self.goal[0], -self.goal[1], -self.goal[2], -self.goal[3]];
+        for k in (0..n - 1).rev() {
+            left[k] = qmul(&left[k + 1], &h[k + 1]);
         }
-        let gbar = [self.goal[0], -self.goal[1], -self.goal[2], -self.goal[3]];
-        let e = qmul(&gbar, &prefix[n]);
+        let e = qmul(&left[0], &h[0]);
         let sign = if e[0] < 0.0 { -1.0 } else { 1.0 };
-        let mut f = Vector5::new(sign * e[1], sign * e[2], sign * e[3], 0.0, 0.0);
+        let mut f = [sign * e[1], sign * e[2], sign * e[3], 0.0, 0.0];
         let mut jac = [[0.0; MAX_UNKNOWNS]; 5];
         let mut p = -self.target;
         for k in 0..n {
-            let (st, ct) = sin_cos(x[n + k]);
-            p += Vector2::new(ct, st) * x[k];
+            p += Vector2::new(dir[k][0], dir[k][1]) * x[k];
             for (col, d) in [(k, &dl[k]), (n + k, &dt[k])] {
-                let dq = qmul(&gbar, &qmul(&suffix[k + 1], &qmul(d, &prefix[k])));
+                let dq = qmul(&qmul(&left[k], d), &right[k]);
                 for r in 0..3 {
                     jac[r][col] = sign * dq[r + 1];
                 }
             }
-            jac[3][k] = ct;
-            jac[4][k] = st;
-            jac[3][n + k] = -x[k] * st;
-            jac[4][n + k] = x[k] * ct;
+            jac[3][k] = dir[k][0];
+            jac[4][k] = dir[k][1];
+            jac[3][n + k] = -x[k] * dir[k][1];
+            jac[4][n + k] = x[k] * dir[k][0];
         }
         f[3] = p.x;
         f[4] = p.y;
-        (f, jac)
+        Local {
+            f,
+            jac,
+            m,
+            chol: damped_cholesky(&jac, m),
+        }
     }
 
     /// Min-norm Gauss–Newton from `x` onto the solution set (steps capped
-    /// at 0.5), until every residual is below `tolerance`; `None` if it
-    /// does not get there in `max_iterations`.
+    /// at 0.5), until every residual is below `tolerance`: the point and
+    /// the equations linearised there, or `None` if it does not get there
+    /// in `max_iterations`. `effort` counts the Jacobians evaluated.
     pub fn project(
         &self,
         mut x: Unknowns,
         tolerance: f64,
         max_iterations: usize,
-        iterations: &mut usize,
-    ) -> Option<Unknowns> {
+        effort: &mut usize,
+    ) -> Option<(Unknowns, Local)> {
         let m = 2 * self.n;
-        for _ in 0..max_iterations {
-            *iterations += 1;
-            let (f, jac) = self.evaluate(&x);
-            if f.amax() <= tolerance {
-                return Some(x);
+        for _ in 0..=max_iterations {
+            *effort += 1;
+            let local = self.linearize(&x);
+            let error = local.error();
+            if error <= tolerance {
+                return Some((x, local));
             }
-            let y = damped(&jac, m).lu().solve(&f)?;
-            let mut step = [0.0; MAX_UNKNOWNS];
-            for (k, s) in step[..m].iter_mut().enumerate() {
-                *s = -(0..5).map(|r| jac[r][k] * y[r]).sum::<f64>();
-            }
-            let norm = step.iter().map(|s| s * s).sum::<f64>().sqrt();
-            if !norm.is_finite() {
+            let step = local.newton_step();
+            let length = norm(&step, m);
+            if !length.is_finite() || !error.is_finite() {
                 return None;
             }
-            let scale = if norm > 0.5 { 0.5 / norm } else { 1.0 };
+            let scale = if length > 0.5 { 0.5 / length } else { 1.0 };
             for k in 0..m {
                 x[k] += step[k] * scale;
             }
         }
-        let (f, _) = self.evaluate(&x);
-        (f.amax() <= tolerance).then_some(x)
+        None
     }
 
     /// Path length `Σ|ℓ_k|` (radii).
@@ -150,112 +239,129 @@ impl Rolls {
         x[..self.n].iter().map(|l| l.abs()).sum()
     }
 
-    /// The projection of `−∇L` on the null space of the Jacobian at `x`
-    /// (for three rolls a multiple of the family's tangent).
-    fn downhill(&self, x: &Unknowns) -> Option<Unknowns> {
-        let m = 2 * self.n;
-        let (_, jac) = self.evaluate(x);
+    /// `∇L`: the signs of the lengths (the headings do not count).
+    fn gradient(&self, x: &Unknowns) -> Unknowns {
         let mut g = [0.0; MAX_UNKNOWNS];
         for k in 0..self.n {
             g[k] = if x[k] < 0.0 { -1.0 } else { 1.0 };
         }
-        let jg = Vector5::from_fn(|r, _| (0..m).map(|k| jac[r][k] * g[k]).sum::<f64>());
-        let y = damped(&jac, m).lu().solve(&jg)?;
-        let mut d = [0.0; MAX_UNKNOWNS];
-        for k in 0..m {
-            d[k] = -(g[k] - (0..5).map(|r| jac[r][k] * y[r]).sum::<f64>());
-        }
-        Some(d)
+        g
     }
 
-    /// Shortens a three-roll solution along its one-parameter family
-    /// (docs/MATH.md §9): the length's derivative along the family is
-    /// `D = −|P∇L|` downhill; the step is chosen by the secant rule on `D`
-    /// (doubled while `D` keeps its sign), each trial point projected back
-    /// onto the family by Gauss–Newton. Stops when `|D|` < 1e-9, the step is
-    /// below 1e-12, or after `max_steps`.
+    /// A unit tangent of the family at a solution: `v` projected on the
+    /// null space and normalised (`None` where the projection vanishes).
+    fn unit_tangent(&self, local: &Local, v: &Unknowns) -> Option<Unknowns> {
+        let t = local.tangential(v);
+        let size = norm(&t, 2 * self.n);
+        (size > 1e-300 && size.is_finite()).then(|| t.map(|c| c / size))
+    }
+
+    /// Shortens a three-roll solution near `x` to a local minimum of the
+    /// length along its one-parameter family (docs/MATH.md §9(b)): a 1-D
+    /// minimisation along the curve. Each step moves along the unit
+    /// tangent `t` (oriented downhill, `D = ∇L·t < 0`) and projects back by
+    /// Gauss–Newton; a step that passes the minimum (`D` changes sign)
+    /// is followed by the secant step back, one that lengthens the plan
+    /// by the minimum of the quadratic through `L` and `D`. Stops where
+    /// `|D|` < 1e-9, the step is below 1e-10, after `max_steps`, or on
+    /// coming within 0.02 (ℓ and θ) of one of the minima in `known`,
+    /// which is then returned: the rest of the way is known.
     pub fn descend_curve(
         &self,
-        mut x: Unknowns,
+        x: Unknowns,
+        known: &[Unknowns],
         max_steps: usize,
-        iterations: &mut usize,
-    ) -> Unknowns {
+        effort: &mut usize,
+    ) -> Option<Unknowns> {
         let m = 2 * self.n;
-        let Some(mut d) = self.downhill(&x) else {
-            return x;
-        };
-        let mut step = 0.25;
+        let (mut x, local) = self.project(x, 1e-11, 12, effort)?;
+        let mut t = self.unit_tangent(&local, &self.gradient(&x))?.map(|v| -v);
+        let mut slope = dot(&self.gradient(&x), &t, m);
+        let mut length = self.length(&x);
+        let mut step: f64 = 0.5;
         for _ in 0..max_steps {
-            let norm = d.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if norm.is_nan() || norm <= 1e-9 || step < 1e-12 {
+            if let Some(k) = known.iter().find(|k| near(k, &x, self.n, 0.02)) {
+                return Some(*k);
+            }
+            if slope > -1e-9 || step < 1e-10 {
                 break;
             }
-            let mut trial = x;
+            let mut y = x;
             for k in 0..m {
-                trial[k] += step * d[k] / norm;
+                y[k] += step * t[k];
             }
-            let Some(p) = self.project(trial, 1e-13, 8, iterations) else {
+            let Some((y, local)) = self.project(y, 1e-11, 6, effort) else {
                 step *= 0.25;
                 continue;
             };
-            let Some(d1) = self.downhill(&p) else { break };
-            // Derivative along the old direction: −|d| before, ±|d₁| after.
-            let along: f64 = (0..m).map(|k| d1[k] * d[k]).sum::<f64>() / norm;
-            let improved = self.length(&p) < self.length(&x);
-            if along > 0.0 && improved {
-                // Still downhill: accept and go further.
-                (x, d) = (p, d1);
-                step *= 2.0;
-            } else if improved {
-                // Past the minimum: accept, secant step back next time.
-                let d1n = d1.iter().map(|v| v * v).sum::<f64>().sqrt();
-                (x, d) = (p, d1);
-                step *= d1n / (norm + d1n);
-            } else {
-                step *= norm / (norm + along.abs()).max(norm) * 0.5;
+            let Some(ty) = self.unit_tangent(&local, &t) else {
+                step *= 0.25;
+                continue;
+            };
+            let slope_y = dot(&self.gradient(&y), &ty, m);
+            let length_y = self.length(&y);
+            if length_y >= length {
+                // Too far: the minimum of the quadratic with this length,
+                // slope and end value.
+                let curvature = 2.0 * (length_y - length - slope * step);
+                let q = if curvature > 0.0 {
+                    -slope * step * step / curvature
+                } else {
+                    0.25 * step
+                };
+                step = q.clamp(0.1 * step, 0.5 * step);
+                continue;
             }
+            if slope_y >= 0.0 {
+                // Past the minimum but shorter: turn round, secant step back.
+                let back = step * slope_y / (slope_y - slope);
+                (x, length) = (y, length_y);
+                t = ty.map(|v| -v);
+                slope = -slope_y;
+                step = back.clamp(1e-12, 0.9 * step);
+                continue;
+            }
+            // Still downhill: on, by the secant estimate of the minimum.
+            let next = if slope_y > slope {
+                (1.1 * step * slope_y / (slope - slope_y)).clamp(0.3 * step, 3.0 * step)
+            } else {
+                2.0 * step
+            };
+            (x, length, t, slope) = (y, length_y, ty, slope_y);
+            step = next.min(1.0);
         }
-        x
+        Some(x)
     }
 
-    /// Shortens a solution along its family (docs/MATH.md §9): steps along
-    /// the projection of `−∇L` on the null space of the Jacobian, each
-    /// followed by a Gauss–Newton projection back onto the solutions, with
-    /// the step doubled after a success and halved after a failure; stops
-    /// at a KKT point (projected gradient below 1e-10), a step below 1e-10
-    /// or `max_steps`.
-    pub fn descend(&self, mut x: Unknowns, max_steps: usize, iterations: &mut usize) -> Unknowns {
+    /// Shortens a solution along its family of any dimension
+    /// (docs/MATH.md §9(c)): steps along the projection of `−∇L` on the
+    /// null space of the Jacobian, each followed by a Gauss–Newton
+    /// projection back onto the solutions, the step doubled after a
+    /// success and halved after a failure; stops at a KKT point (projected
+    /// gradient below 1e-10), a step below 1e-10 or after `max_steps`.
+    /// A length may pass through zero (lengths are unsigned; the plan has
+    /// then lost a roll, which the planner prunes).
+    pub fn descend(&self, x: Unknowns, max_steps: usize, effort: &mut usize) -> Option<Unknowns> {
         let m = 2 * self.n;
-        let mut step = 0.25;
+        let (mut x, mut local) = self.project(x, 1e-11, 20, effort)?;
+        let mut step: f64 = 0.25;
         let mut length = self.length(&x);
         for _ in 0..max_steps {
-            let (_, jac) = self.evaluate(&x);
-            let mut g = [0.0; MAX_UNKNOWNS];
-            for k in 0..self.n {
-                g[k] = if x[k] < 0.0 { -1.0 } else { 1.0 };
-            }
-            let jg = Vector5::from_fn(|r, _| (0..m).map(|k| jac[r][k] * g[k]).sum::<f64>());
-            let Some(y) = damped(&jac, m).lu().solve(&jg) else {
-                break;
-            };
-            let mut d = [0.0; MAX_UNKNOWNS];
-            for k in 0..m {
-                d[k] = -(g[k] - (0..5).map(|r| jac[r][k] * y[r]).sum::<f64>());
-            }
-            let norm = d.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if norm.is_nan() || norm <= 1e-10 {
+            let d = local.tangential(&self.gradient(&x)).map(|v| -v);
+            let size = norm(&d, m);
+            if size.is_nan() || size <= 1e-10 {
                 break;
             }
             let mut moved = false;
             while step > 1e-10 {
-                let mut trial = x;
+                let mut y = x;
                 for k in 0..m {
-                    trial[k] += step * d[k] / norm;
+                    y[k] += step * d[k] / size;
                 }
-                if let Some(p) = self.project(trial, 1e-13, 8, iterations) {
+                if let Some((p, lp)) = self.project(y, 1e-13, 8, effort) {
                     let l = self.length(&p);
                     if l < length - 1e-15 * length.max(1.0) {
-                        (x, length, moved) = (p, l, true);
+                        (x, local, length, moved) = (p, lp, l, true);
                         step *= 2.0;
                         break;
                     }
@@ -266,21 +372,40 @@ impl Rolls {
                 break;
             }
         }
-        x
+        Some(x)
     }
 }
 
-/// `J Jᵀ` with a damping of 1e-14 of its mean diagonal: where the goal has
-/// a symmetry (a spin in place can be turned about the vertical) the
-/// equations are dependent and `J Jᵀ` is singular; the damped step is still
-/// the min-norm one to rounding.
-fn damped(jac: &[[f64; MAX_UNKNOWNS]; 5], m: usize) -> Matrix5<f64> {
-    let mut a = Matrix5::from_fn(|r, c| (0..m).map(|k| jac[r][k] * jac[c][k]).sum::<f64>());
-    let mu = 1e-14 * (a.trace() / 5.0).max(1e-300);
-    for d in 0..5 {
-        a[(d, d)] += mu;
+/// Whether two solutions are within `r` in every length and heading.
+fn near(a: &Unknowns, b: &Unknowns, n: usize, r: f64) -> bool {
+    (0..n).all(|k| (a[k] - b[k]).abs() < r)
+        && (n..2 * n).all(|k| crate::numeric::wrap(a[k] - b[k]).abs() < r)
+}
+
+/// The Cholesky factor of `J Jᵀ + μI`, `μ` 1e-14 of its mean diagonal; a
+/// pivot that rounding leaves below `μ` (dependent equations) is `√μ`.
+fn damped_cholesky(jac: &[[f64; MAX_UNKNOWNS]; 5], m: usize) -> [[f64; 5]; 5] {
+    let mut a = [[0.0; 5]; 5];
+    for r in 0..5 {
+        for c in 0..=r {
+            a[r][c] = dot(&jac[r], &jac[c], m);
+        }
     }
-    a
+    let trace: f64 = (0..5).map(|d| a[d][d]).sum();
+    let mu = 1e-14 * (trace / 5.0).max(1e-300);
+    let mut l = [[0.0; 5]; 5];
+    for j in 0..5 {
+        let d = l[j][..j].iter().fold(a[j][j] + mu, |d, v| d - v * v);
+        l[j][j] = if d > mu { d.sqrt() } else { mu.sqrt() };
+        for i in j + 1..5 {
+            let v = l[i][..j]
+                .iter()
+                .zip(&l[j][..j])
+                .fold(a[i][j], |v, (p, q)| v - p * q);
+            l[i][j] = v / l[j][j];
+        }
+    }
+    l
 }
 
 /// `|z|` by the crate's own `hypot` (num-complex's `norm` calls the
@@ -290,17 +415,18 @@ fn modulus(z: nalgebra::Complex<f64>) -> f64 {
 }
 
 /// The rotation of three rolls of lengths `l` is `goal` for the headings
-/// returned, one set per branch (`root` 0 or 1, `goal` taken with either
-/// sign): the closed form of docs/MATH.md §9. `None` where the lengths
-/// cannot make that rotation. Also returns the complex end point
-/// `Σ ℓ_k e^{iθ_k}`.
-pub(super) fn three_roll_headings(
+/// `e^{iθ_k}` returned, one set per branch (`root` 0 or 1, `goal` taken
+/// with either sign): the closed form of docs/MATH.md §9(a). `None` where
+/// the lengths cannot make that rotation. Moduli by `sqrt`, correctly
+/// rounded on every target like `hypot`, and cheaper: the search calls
+/// this a few thousand times per plan.
+fn three_roll_phases(
     half: [(f64, f64); 3],
-    l: [f64; 3],
     goal: &Quat,
     root: usize,
-) -> Option<([f64; 3], Vector2<f64>)> {
+) -> Option<[nalgebra::Complex<f64>; 3]> {
     type C = nalgebra::Complex<f64>;
+    let modulus = |z: C| (z.re * z.re + z.im * z.im).sqrt();
     let [(s1, c1), (s2, c2), (s3, c3)] = half;
     let g1 = C::new(goal[0], goal[3]);
     let g2 = C::new(goal[1], goal[2]);
@@ -332,16 +458,29 @@ pub(super) fn three_roll_headings(
     } else {
         C::new(1.0, 0.0)
     };
-    let (h1, h3) = (h2 * e1.conj(), h2 * e2 / modulus(e2));
+    Some([h2 * e1.conj(), h2, h2 * e2 / modulus(e2)])
+}
+
+/// The complex end point `Σ ℓ_k e^{iθ_k}` of three rolls of lengths `l`
+/// whose rotation is `goal` on branch `root` (docs/MATH.md §9(a)), with
+/// `half[k] = (sin ℓ_k/2, cos ℓ_k/2)`; `None` where there is none.
+pub(super) fn three_roll_end(
+    half: [(f64, f64); 3],
+    l: [f64; 3],
+    goal: &Quat,
+    root: usize,
+) -> Option<Vector2<f64>> {
+    let [h1, h2, h3] = three_roll_phases(half, goal, root)?;
     let end = h1 * l[0] + h2 * l[1] + h3 * l[2];
-    Some((
-        [
-            atan2(h1.im, h1.re),
-            atan2(h2.im, h2.re),
-            atan2(h3.im, h3.re),
-        ],
-        Vector2::new(end.re, end.im),
-    ))
+    Some(Vector2::new(end.re, end.im))
+}
+
+/// The headings `θ_k` of three rolls of lengths `l` whose rotation is
+/// `goal` on branch `root` (docs/MATH.md §9(a)).
+pub(super) fn three_roll_headings(l: [f64; 3], goal: &Quat, root: usize) -> Option<[f64; 3]> {
+    let half = l.map(|l| sin_cos(0.5 * l));
+    let h = three_roll_phases(half, goal, root)?;
+    Some(h.map(|h| atan2(h.im, h.re)))
 }
 
 /// The two-roll re-orientations of `goal` (docs/MATH.md §9): with
@@ -420,16 +559,41 @@ mod tests {
             // Away from the solution, where the sign of Ḡq is stable.
             let mut y = x;
             y[0] += 0.2;
-            let (_, jac) = rolls.evaluate(&y);
+            let jac = rolls.linearize(&y).jac;
             for k in 0..2 * n {
                 let mut p = y;
                 let mut m = y;
                 p[k] += 1e-6;
                 m[k] -= 1e-6;
-                let fd = (rolls.evaluate(&p).0 - rolls.evaluate(&m).0) / 2e-6;
+                let (fp, fm) = (rolls.linearize(&p).f, rolls.linearize(&m).f);
                 for r in 0..5 {
-                    assert!((fd[r] - jac[r][k]).abs() < 1e-8, "n {n} row {r} col {k}");
+                    let fd = (fp[r] - fm[r]) / 2e-6;
+                    assert!((fd - jac[r][k]).abs() < 1e-8, "n {n} row {r} col {k}");
                 }
+            }
+        }
+    }
+
+    /// The factor solves `J Jᵀ y = r`, and the tangential part of a vector
+    /// is in the null space of `J`.
+    #[test]
+    fn the_factor_solves_and_the_tangent_is_in_the_null_space() {
+        let mut rng = SplitMix64(5);
+        for n in [3, 4] {
+            let x = random(&mut rng, n);
+            let local = Rolls::new(n, &product(&random(&mut rng, n), n), Vector2::new(1.0, 2.0))
+                .linearize(&x);
+            let r = [0.3, -1.0, 0.2, 0.7, -0.4];
+            let y = local.solve(&r);
+            for (i, ri) in r.iter().enumerate() {
+                let jjt: f64 = (0..5)
+                    .map(|j| dot(&local.jac[i], &local.jac[j], 2 * n) * y[j])
+                    .sum();
+                assert!((jjt - ri).abs() < 1e-9, "n {n} row {i}");
+            }
+            let t = local.tangential(&random(&mut rng, n));
+            for row in &local.jac {
+                assert!(dot(row, &t, 2 * n).abs() < 1e-9);
             }
         }
     }
@@ -442,12 +606,11 @@ mod tests {
             let g = product(&x, 3);
             let q = g.quaternion();
             let l = [x[0], x[1], x[2]];
-            let half = l.map(|l| sin_cos(0.5 * l));
             let mut found = 0;
             for sign in [1.0, -1.0] {
                 let goal = [sign * q.w, sign * q.i, sign * q.j, sign * q.k];
                 for root in 0..2 {
-                    if let Some((t, _)) = three_roll_headings(half, l, &goal, root) {
+                    if let Some(t) = three_roll_headings(l, &goal, root) {
                         let y = [l[0], l[1], l[2], t[0], t[1], t[2], 0.0, 0.0];
                         assert!(product(&y, 3).angle_to(&g) < 1e-12);
                         found += 1;

@@ -299,14 +299,16 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
 /// four, and the three-roll alternative's length where four won.
 fn roll_counts(n: usize, seed: u64) -> Value {
     let (mut three, mut four, mut none) = (0usize, 0usize, 0usize);
-    let mut alternatives = vec![];
+    let (mut ratios, mut threes, mut fours) = (vec![], vec![], vec![]);
     for goal in bench_goals(n, seed) {
         let s = straight_search(&PlanRequest::new(Configuration::identity(), goal, 1.0), 1);
         match (s.three, s.four) {
             (Some(t), Some(f)) if t <= f => three += 1,
             (Some(t), Some(f)) => {
                 four += 1;
-                alternatives.push(json!({"three": t, "four": f}));
+                ratios.push(t / f);
+                threes.push(t);
+                fours.push(f);
             }
             (Some(_), None) => three += 1,
             (None, _) => {
@@ -315,8 +317,22 @@ fn roll_counts(n: usize, seed: u64) -> Value {
             }
         }
     }
+    for v in [&mut ratios, &mut threes, &mut fours] {
+        v.sort_by(f64::total_cmp);
+    }
+    // Where four rolls won: how much longer the three-roll plan would be.
+    let won = if ratios.is_empty() {
+        Value::Null
+    } else {
+        json!({"goals": ratios.len(),
+               "median_ratio_three_to_four": percentile(&ratios, 0.5),
+               "p95_ratio_three_to_four": percentile(&ratios, 0.95),
+               "max_ratio_three_to_four": percentile(&ratios, 1.0),
+               "median_three_radii": percentile(&threes, 0.5),
+               "median_four_radii": percentile(&fours, 0.5)})
+    };
     json!({"three": three, "four": four, "no_three_roll_found": none,
-           "three_roll_alternative_where_four_won": alternatives})
+           "three_roll_alternative_where_four_won": won})
 }
 
 /// `bench --sweep-check`: the straight planner's three-roll sweep at its

@@ -45,6 +45,7 @@ mod lie;
 mod numeric; // 0: shared numerics
 mod planner;
 mod rolling; // 4: the world-frame executor
+mod scene; // 2: workspace limits and obstacles (geometry)
 mod shape;
 mod so3;
 mod surface; // 2: surfaces of revolution
@@ -62,12 +63,13 @@ pub use config::{
 };
 pub use flows::{Field, State};
 pub use format::{
-    check_record, error_line, plan_record, CellDoc, ChartDoc, ConfigDoc, EndErrorDoc, FormatError,
-    Fractions, Json, LimitsDoc, LimitsRequest, ManeuverDoc, ManeuverInput, PoseDoc, Record,
-    Records, RequestDoc, SampleDoc, SegmentDoc, SegmentKind, SegmentMotion, ShapeInfo, StudyDoc,
-    MANEUVER_FORMAT, MAX_ENTRIES, MAX_ID_BYTES, MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES,
-    MAX_SAFE_INTEGER, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES,
-    REQUEST_FIELDS, STUDY_FORMAT,
+    check_record, error_line, plan_record, refusal_line, refusal_of, CellDoc, ChartDoc, ConfigDoc,
+    EndErrorDoc, FormatError, Fractions, Json, LimitsDoc, LimitsRequest, ManeuverDoc,
+    ManeuverInput, PoseDoc, ProbeDoc, Record, Records, RequestDoc, SampleDoc, SceneInfo,
+    SegmentDoc, SegmentKind, SegmentMotion, ShapeInfo, StudyDoc, MANEUVER_FORMAT, MAX_ENTRIES,
+    MAX_ID_BYTES, MAX_ID_NESTING, MAX_NESTING, MAX_RECORD_BYTES, MAX_SAFE_INTEGER,
+    MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN, MAX_VALUES, MERIDIAN_SAMPLES, REQUEST_FIELDS,
+    STUDY_FORMAT,
 };
 pub use goals::{bench_goals, body_bench_pairs, random_orientation};
 pub use jet::{Jet, Real};
@@ -78,16 +80,22 @@ pub use lie::{
     TIP_OFFSET,
 };
 pub use planner::{
-    plan, plan_on_surface, plan_shortest, straight_search, study_segments, Axis, ChartKind,
-    ChartName, Continuation, GoalResult, Optimality, Piece, Plan, PlanError, PlanOptions,
-    PlanRequest, PlannerKind, SegmentStudy, StraightSearch, StudyGrid, Tally, Timing,
-    DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT,
-    MAX_POSITION_RADII, MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
-    SHORTEST_PIECES, STUDY_TOLERANCE,
+    bench_scenes, plan, plan_on_surface, plan_shortest, planar_bound, scene_margin,
+    straight_search, study_segments, Axis, ChartKind, ChartName, Continuation, GoalResult,
+    Optimality, Piece, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Refusal, SceneCase,
+    SceneFamily, SegmentStudy, StraightSearch, StudyGrid, Tally, Timing, DEFAULT_MAX_ITERATIONS,
+    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
+    MAX_TOLERANCE, MIN_ITERATIONS, MIN_MARGIN, MIN_TOLERANCE, PASSAGE_WIDTH,
+    RELATIVE_POSITION_FLOOR, SHORTEST_PIECES, STUDY_TOLERANCE,
 };
 pub use rolling::{
     execution_time, plate_stops, trapezoid_time, Limits, Maneuver, Roller, RollingState, Segment,
     CORNER_ANGLE, DEFAULT_ACCELERATION, DEFAULT_SPEED,
+};
+pub use scene::{
+    check_path, piece_of, point_segment, segment_segment, shortest_path, Arc, Clearance, FreeSpace,
+    Limit, Obstacle, PathCheck, Piece as PathPiece, PlanarPath, Scene, SceneError, Stroke,
+    Workspace, CLEARANCE_TOLERANCE, MAX_SCENE_CORNERS,
 };
 pub use shape::{
     Shape, ShapeError, ShapeKind, MAX_ASPECT, MAX_PROFILE_SAMPLES, MAX_TAPER,

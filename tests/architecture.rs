@@ -18,6 +18,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("chart", 2),
     ("shape", 2),
     ("goals", 2),
+    ("scene", 2),
     ("surface", 3),
     ("flows", 4),
     ("rolling", 5),

@@ -1,6 +1,9 @@
 //! `plateball`: plan, check and benchmark rolling maneuvers from the command
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
+#[path = "plateball/scenes.rs"]
+mod scenes;
+
 use plateball::{
     analyse, bench_goals, body_bench_pairs, check_record, error_line, execution_time, plan,
     plan_record, plan_shortest, plate_stops, shared_surface, straight_search, unit_quaternion,
@@ -17,6 +20,9 @@ const USAGE: &str = "usage:
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
   plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME [--pieces P]] [--sweep-check]
                                      plan a seeded goal set and print timing figures
+  plateball bench --scenes [--n N] [--seed S] [--emit-requests]
+                                     plan seeded scenes (workspaces, posts, corridors, pockets;
+                                     feasible and not) and print success, refusals, timing, length
                                      (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
                                      --sweep-check: straight's three-roll sweep against one 16x finer)
   plateball study segments [--threads T] [--out DIR]
@@ -128,8 +134,13 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut planner = PlannerKind::Auto;
     let mut sweep_check = false;
     let mut pieces = None;
+    let mut scenes = false;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
+        if flag == "--scenes" {
+            scenes = true;
+            continue;
+        }
         if flag == "--emit-requests" {
             emit = true;
             continue;
@@ -173,6 +184,9 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         return Err(io::Error::other(format!(
             "--n: must be in [1, {MAX_BENCH_GOALS}], got {n}"
         )));
+    }
+    if scenes {
+        return scenes::bench(n, seed, emit);
     }
     if emit {
         return emit_requests(n, seed, shape);
@@ -405,7 +419,7 @@ fn timing_report(n: usize, successes: usize, times: &[f64]) -> Value {
 }
 
 /// The sample at `round((len − 1)·q)` of a sorted list (NaN if empty).
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         f64::NAN
     } else {

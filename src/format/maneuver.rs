@@ -9,8 +9,9 @@ use super::FormatError;
 use crate::config::validate_radius;
 use crate::flows::Field;
 use crate::numeric::Short;
-use crate::planner::{ChartName, Optimality, Plan, PlannerKind};
+use crate::planner::{scene_margin, ChartName, Optimality, Plan, PlanRequest, PlannerKind};
 use crate::rolling::{execution_time, plate_stops, Limits, Maneuver, Roller, Segment};
+use crate::scene::Scene;
 use crate::shape::Shape;
 use crate::surface::shared_surface;
 use nalgebra::Vector2;
@@ -109,6 +110,10 @@ pub struct ManeuverDoc {
     /// Goal configuration (optional on input).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal: Option<ConfigDoc>,
+    /// The request's scene (`workspace`, `obstacles`, and the `margin` in
+    /// force), which `plateball check` verifies the path against.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<Scene>,
     /// The segments, executed in order.
     pub segments: Vec<SegmentDoc>,
     /// Planner that made it.
@@ -162,6 +167,17 @@ pub struct ManeuverDoc {
 }
 
 impl ManeuverDoc {
+    /// The document of a plan for `request`: [`ManeuverDoc::from_plan`]
+    /// with the request's scene echoed, its margin resolved.
+    pub fn of_request(plan: &Plan, request: &PlanRequest, id: Option<Json>) -> Self {
+        let mut doc = Self::from_plan(plan, id);
+        doc.scene = request.scene.as_ref().map(|s| match scene_margin(request) {
+            Ok(Some(m)) => s.with_margin(m).unwrap_or_else(|_| s.clone()),
+            _ => s.clone(),
+        });
+        doc
+    }
+
     /// The document of a plan.
     pub fn from_plan(plan: &Plan, id: Option<Json>) -> Self {
         let m = &plan.maneuver;
@@ -205,6 +221,7 @@ impl ManeuverDoc {
             shape: m.roller.surface().map(|b| b.shape.clone()),
             start: (&m.start).into(),
             goal: Some((&plan.goal).into()),
+            scene: None,
             segments,
             planner: Some(plan.planner),
             chart: Some(ChartDoc {

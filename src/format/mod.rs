@@ -16,6 +16,7 @@ mod maneuver;
 mod read;
 mod records;
 mod request;
+mod scene;
 mod study;
 mod views;
 
@@ -25,16 +26,20 @@ pub use maneuver::{
     SegmentMotion, MANEUVER_FORMAT, MAX_SEGMENT_LENGTH, MAX_SEGMENT_TURN,
 };
 pub use read::MAX_SAFE_INTEGER;
-pub use records::{check_record, error_line, plan_record, Record, Records};
+pub use records::{
+    check_record, error_line, plan_record, refusal_line, refusal_of, Record, Records,
+};
 #[cfg(target_arch = "wasm32")]
 pub(crate) use request::{quaternion_from_tree, shape_from_tree};
 pub use request::{
     ConfigDoc, LimitsRequest, RequestDoc, MAX_ID_BYTES, MAX_ID_NESTING, REQUEST_FIELDS,
 };
+pub use scene::{ProbeDoc, SceneInfo};
 pub use study::{CellDoc, Fractions, StudyDoc, STUDY_FORMAT};
 pub use views::{PoseDoc, SampleDoc, ShapeInfo, MERIDIAN_SAMPLES};
 
 use crate::config::InputError;
+use crate::scene::SceneError;
 use crate::shape::ShapeError;
 use thiserror::Error;
 
@@ -53,6 +58,9 @@ pub enum FormatError {
     /// The shape is invalid or cannot be planned for.
     #[error(transparent)]
     Shape(#[from] ShapeError),
+    /// The workspace, an obstacle or the margin is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
     /// A field is missing, unknown, of the wrong type or out of its range;
     /// `field` names it.
     #[error("{field}: {message}")]

@@ -13,10 +13,13 @@ use super::json::Json;
 use super::json::{self, MAX_RECORD_BYTES};
 use super::maneuver::{ManeuverDoc, ManeuverInput};
 use super::read::field_error;
+use super::read::Object;
 use super::request::{request_id, RequestDoc};
+use super::scene::{limit_name, scene_of};
 use super::FormatError;
 use crate::check::check;
-use crate::planner::plan;
+use crate::planner::{plan, scene_margin, PlanError, PlanRequest, Refusal};
+use crate::scene::{check_path, FreeSpace, Stroke, CLEARANCE_TOLERANCE};
 use serde::Serialize;
 
 /// One record of the input, numbered by the line where it starts (from 1).
@@ -199,18 +202,46 @@ fn not_utf8(e: std::str::Utf8Error) -> FormatError {
 
 /// An error line: `{"error","line","id"}`, in that order.
 pub fn error_line(message: &str, line: usize, id: Json) -> String {
+    refusal_line(message, line, id, None)
+}
+
+/// An error line with, for a request refused in its scene, the reason a
+/// program reads: `{"error","line","id","reason","obstacle"}` (`reason`
+/// and `obstacle` only when there is one).
+pub fn refusal_line(
+    message: &str,
+    line: usize,
+    id: Json,
+    refusal: Option<(Refusal, Option<usize>)>,
+) -> String {
     #[derive(Serialize)]
     struct ErrorLine<'a> {
         error: &'a str,
         line: usize,
         id: Json,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        reason: Option<&'static str>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        obstacle: Option<usize>,
     }
     serde_json::to_string(&ErrorLine {
         error: message,
         line,
         id,
+        reason: refusal.map(|r| r.0.name()),
+        obstacle: refusal.and_then(|r| r.1),
     })
     .unwrap_or_else(|_| format!("{{\"error\":\"unprintable error\",\"line\":{line},\"id\":null}}"))
+}
+
+/// The refusal a plan error carries, if it is one.
+pub fn refusal_of(e: &PlanError) -> Option<(Refusal, Option<usize>)> {
+    match e {
+        PlanError::Refused {
+            reason, obstacle, ..
+        } => Some((*reason, *obstacle)),
+        _ => None,
+    }
 }
 
 /// The output line of one plan request: the maneuver, or an error line
@@ -224,30 +255,41 @@ pub fn plan_record(text: &str, line: usize, clock: &dyn Fn() -> f64) -> (String,
     };
     let answer = RequestDoc::from_tree(&tree)
         .and_then(|doc| Ok((doc.to_request()?, doc)))
-        .map_err(|e| e.to_string())
+        .map_err(|e| (e.to_string(), None))
         .and_then(|(request, doc)| {
             let started = clock();
-            let p = plan(&request).map_err(|e| e.to_string())?;
-            let mut m = ManeuverDoc::from_plan(&p, doc.id);
+            let p = plan(&request).map_err(|e| (e.to_string(), refusal_of(&e)))?;
+            let mut m = ManeuverDoc::of_request(&p, &request, doc.id);
             m.solve_time_us = Some(clock() - started);
-            serde_json::to_string(&m).map_err(|e| e.to_string())
+            serde_json::to_string(&m).map_err(|e| (e.to_string(), None))
         });
     match answer {
         Ok(out) => (out, true),
-        Err(message) => (error_line(&message, line, request_id(&tree)), false),
+        Err((message, refusal)) => (
+            refusal_line(&message, line, request_id(&tree), refusal),
+            false,
+        ),
     }
 }
 
 /// The output line of one maneuver to check:
 /// `{"id","position_error","rotation_error"}` from the independent
-/// integration ([`crate::check()`]), or an error line. Returns whether the
-/// maneuver reached its goal within the check's tolerance.
+/// integration ([`crate::check()`]), or an error line; a maneuver with a
+/// scene adds `clearance` (radii: the least over its path of the distance
+/// to an obstacle less the margin, or to the workspace boundary from
+/// inside, in closed form) and `limit` (what it comes from). Returns
+/// whether the maneuver reached its goal within the check's tolerance and
+/// kept its scene to [`CLEARANCE_TOLERANCE`].
 pub fn check_record(text: &str, line: usize) -> (String, bool) {
     #[derive(Serialize)]
     struct CheckLine {
         id: Json,
         position_error: f64,
         rotation_error: f64,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        clearance: Option<f64>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        limit: Option<String>,
     }
     let tree = match json::parse(text) {
         Ok(t) => t,
@@ -268,17 +310,44 @@ pub fn check_record(text: &str, line: usize) -> (String, bool) {
             .goal
             .ok_or_else(|| field_error("goal", "missing; check needs the maneuver's goal"))?
             .to_configuration("goal")?;
-        Ok(check(&maneuver, &goal))
+        let report = check(&maneuver, &goal);
+        let scene = match scene_of(&Object::of(&tree, "")?)? {
+            Some(scene) => {
+                let mut request = PlanRequest::new(maneuver.start, goal, doc.radius);
+                request.shape = doc.shape.clone();
+                request.scene = Some(scene.clone());
+                let margin = scene_margin(&request)
+                    .map_err(|e| field_error("shape", e.to_string()))?
+                    .unwrap_or(doc.radius);
+                let strokes: Vec<Stroke> = maneuver
+                    .segments
+                    .iter()
+                    .map(|s| Stroke {
+                        velocity: s.velocity,
+                        turn_rate: s.turn_rate,
+                        duration: s.duration,
+                    })
+                    .collect();
+                let free = FreeSpace::new(&scene, margin);
+                Some(check_path(&free, maneuver.start.position, &strokes))
+            }
+            None => None,
+        };
+        Ok((report, scene, maneuver.roller.unit()))
     })();
     match answer {
-        Ok(report) => {
+        Ok((report, scene, unit)) => {
+            let clearance = scene.map(|c| c.clearance / unit).filter(|c| c.is_finite());
             let out = CheckLine {
                 id: id.clone(),
                 position_error: report.position_error,
                 rotation_error: report.rotation_error,
+                clearance,
+                limit: scene.and_then(|c| limit_name(c.limit)),
             };
+            let kept = clearance.is_none_or(|c| c >= -CLEARANCE_TOLERANCE);
             match serde_json::to_string(&out) {
-                Ok(text) => (text, report.passed()),
+                Ok(text) => (text, report.passed() && kept),
                 Err(e) => (error_line(&e.to_string(), line, id), false),
             }
         }

@@ -9,6 +9,7 @@ use crate::config::{validate_radius, Configuration, InputError};
 use crate::numeric::Short;
 use crate::planner::{PlanOptions, PlanRequest, PlannerKind, Timing};
 use crate::rolling::Limits;
+use crate::scene::Scene;
 use crate::shape::{Shape, ShapeKind};
 use serde::Serialize;
 
@@ -18,7 +19,7 @@ pub const MAX_ID_BYTES: usize = 4096;
 pub const MAX_ID_NESTING: usize = 16;
 
 /// The fields of a request, in the order they are checked.
-pub const REQUEST_FIELDS: [&str; 12] = [
+pub const REQUEST_FIELDS: [&str; 15] = [
     "start",
     "goal",
     "radius",
@@ -30,6 +31,9 @@ pub const REQUEST_FIELDS: [&str; 12] = [
     "max_iterations",
     "timing",
     "limits",
+    "workspace",
+    "obstacles",
+    "margin",
     "id",
 ];
 
@@ -115,6 +119,10 @@ pub struct RequestDoc {
     /// (default 1 and 1).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub limits: Option<LimitsRequest>,
+    /// Where the contact point may go: `workspace`, `obstacles`, `margin`
+    /// (default: anywhere).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<Scene>,
     /// Any JSON value of at most [`MAX_ID_BYTES`], copied to the output.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub id: Option<Json>,
@@ -164,6 +172,7 @@ impl RequestDoc {
                 .map(|v| choice(v, "timing", &timings))
                 .transpose()?,
             limits: o.get("limits").map(limits_of).transpose()?,
+            scene: super::scene::scene_of(&o)?,
             id: o.get("id").map(id_of).transpose()?,
         })
     }
@@ -213,6 +222,7 @@ impl RequestDoc {
             goal: self.goal.to_configuration("goal")?,
             radius,
             shape: self.shape.clone(),
+            scene: self.scene.clone(),
             options,
         })
     }

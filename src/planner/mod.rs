@@ -23,16 +23,20 @@ mod local;
 mod options;
 mod plan;
 mod rolls;
+mod scene;
 mod shortest;
 mod straight;
 mod study;
 
 pub use options::{
-    PlanError, PlanOptions, PlanRequest, PlannerKind, Timing, DEFAULT_MAX_ITERATIONS,
+    PlanError, PlanOptions, PlanRequest, PlannerKind, Refusal, Timing, DEFAULT_MAX_ITERATIONS,
     DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
     MAX_TOLERANCE, MIN_ITERATIONS, MIN_TOLERANCE, RELATIVE_POSITION_FLOOR,
 };
 pub use plan::{ChartKind, ChartName, Optimality, Piece, Plan};
+pub use scene::{
+    bench_scenes, planar_bound, scene_margin, SceneCase, SceneFamily, MIN_MARGIN, PASSAGE_WIDTH,
+};
 pub use shortest::SHORTEST_PIECES;
 pub use straight::{straight_search, StraightSearch};
 pub use study::{
@@ -64,6 +68,14 @@ use std::sync::Arc;
 /// assert!(end.rotation_distance(&goal) < 1e-9);
 /// ```
 pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
+    match &request.scene {
+        Some(scene) => scene::plan(request, scene, unconstrained),
+        None => unconstrained(request),
+    }
+}
+
+/// [`plan`] without looking at the scene.
+fn unconstrained(request: &PlanRequest) -> Result<Plan, PlanError> {
     match request.options.planner {
         PlannerKind::Auto | PlannerKind::Alternating => {}
         PlannerKind::Shortest => return plan_shortest(request, SHORTEST_PIECES),
@@ -74,6 +86,13 @@ pub fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
         PlannerKind::LiCanny => {
             options::validate(request)?;
             return li_canny::plan(request);
+        }
+        PlannerKind::Scene => {
+            return Err(PlanError::BadOption {
+                option: "planner",
+                message: "\"scene\" names the plans the scene planner makes; ask for \"auto\""
+                    .into(),
+            })
         }
     }
     match &request.shape {

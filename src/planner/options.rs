@@ -4,6 +4,7 @@
 use crate::config::{validate_radius, Configuration, InputError};
 use crate::numeric::Short;
 use crate::rolling::Limits;
+use crate::scene::Scene;
 use crate::shape::{Shape, ShapeError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -51,10 +52,16 @@ pub enum PlannerKind {
     /// Li and Canny's three-step method.
     #[serde(rename = "li-canny")]
     LiCanny,
+    /// Made by the scene planner (docs/MATH.md §11): the contact point's
+    /// free path rolled exactly, with orientation corrections where there
+    /// is room. `auto` chooses it for a request with a scene whose plain
+    /// plan breaks a constraint; a request cannot name it.
+    Scene,
 }
 
 impl PlannerKind {
-    /// Every planner, in the order the documentation lists them.
+    /// Every planner a request may name, in the order the documentation
+    /// lists them.
     pub const ALL: [PlannerKind; 5] = [
         PlannerKind::Auto,
         PlannerKind::Alternating,
@@ -71,6 +78,7 @@ impl PlannerKind {
             PlannerKind::Shortest => "shortest",
             PlannerKind::Straight => "straight",
             PlannerKind::LiCanny => "li-canny",
+            PlannerKind::Scene => "scene",
         }
     }
 }
@@ -153,6 +161,9 @@ pub struct PlanRequest {
     pub radius: f64,
     /// The rolling body; `None` is the ball of `radius`.
     pub shape: Option<Shape>,
+    /// Where the contact point may go (workspace, obstacles, margin);
+    /// `None`: anywhere.
+    pub scene: Option<Scene>,
     /// Options.
     pub options: PlanOptions,
 }
@@ -165,6 +176,7 @@ impl PlanRequest {
             goal,
             radius,
             shape: None,
+            scene: None,
             options: PlanOptions::default(),
         }
     }
@@ -180,6 +192,7 @@ impl PlanRequest {
             goal,
             radius,
             shape: Some(shape),
+            scene: None,
             options: PlanOptions::default(),
         }
     }
@@ -203,6 +216,18 @@ pub enum PlanError {
         /// What is wrong with it.
         message: String,
     },
+    /// No maneuver exists that keeps the scene's constraints (or none the
+    /// planner may look for: a passage narrower than it guarantees);
+    /// `reason` says why in a word a program can read.
+    #[error("{message}")]
+    Refused {
+        /// Why, machine-readable.
+        reason: Refusal,
+        /// The obstacle concerned (its index in `obstacles`), if one is.
+        obstacle: Option<usize>,
+        /// Why, in words that name the field.
+        message: String,
+    },
     /// The solver found no maneuver within its bounded effort. On a valid
     /// goal this is a bug: please report it with the goal printed here.
     #[error(
@@ -219,6 +244,41 @@ pub enum PlanError {
         /// Ball radius.
         radius: f64,
     },
+}
+
+/// Why a request with a scene has no plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Refusal {
+    /// The start's contact point is inside an obstacle or closer to it
+    /// than the margin.
+    StartInObstacle,
+    /// The goal's contact point is inside an obstacle or closer to it than
+    /// the margin.
+    GoalInObstacle,
+    /// The start's contact point is outside the workspace.
+    StartOutsideWorkspace,
+    /// The goal's contact point is outside the workspace.
+    GoalOutsideWorkspace,
+    /// No free path joins start and goal (a wall, or no passage wide
+    /// enough for the body plus the margin).
+    Disconnected,
+    /// The only passages are narrower than the planner guarantees to pass.
+    TooNarrow,
+}
+
+impl Refusal {
+    /// The JSON name (`"start_in_obstacle"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Refusal::StartInObstacle => "start_in_obstacle",
+            Refusal::GoalInObstacle => "goal_in_obstacle",
+            Refusal::StartOutsideWorkspace => "start_outside_workspace",
+            Refusal::GoalOutsideWorkspace => "goal_outside_workspace",
+            Refusal::Disconnected => "disconnected",
+            Refusal::TooNarrow => "too_narrow",
+        }
+    }
 }
 
 /// `[a, b, …]` exactly (shortest round-trip digits, `{:e}`), so that a

@@ -11,48 +11,65 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { serveStatic } from './server.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 export const WWW = path.resolve(here, '../../www');
 export const OUT = path.join(here, 'out');
+export const PAGES = path.join(here, 'pages');
 
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 
+/** Chromium's command line for the tests and benches (headless, software rendering). */
+export const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+  '--disable-quic',
+];
+
+/**
+ * Debian's Chromium with a fresh profile (runs stay independent of each
+ * other). Resolves to {context, close()}; `args` are added to CHROMIUM_ARGS.
+ */
+export async function launchChromium({ args = [], viewport = { width: 1280, height: 900 } } = {}) {
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'plateball-e2e-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport,
+    args: [...CHROMIUM_ARGS, ...args],
+  });
+  return {
+    context,
+    async close() {
+      await context.close();
+      fs.rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
 /**
  * Start the server and the browser. Returns {baseUrl, context, close()}.
- * A fresh user-data dir per run keeps runs independent of each other.
+ * www/ is served at /, the test pages (tests/e2e/pages/) at /pages/.
  */
 export async function startBrowser() {
   if (!fs.existsSync(path.join(WWW, 'pkg', 'plateball.js'))) {
     throw new Error('www/pkg/plateball.js is missing: run scripts/build-wasm.sh first');
   }
   fs.mkdirSync(OUT, { recursive: true });
-  const server = await startServer({ root: WWW, port: 0, quiet: true });
-  const baseUrl = `http://127.0.0.1:${server.address().port}/`;
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'plateball-e2e-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    viewport: { width: 1280, height: 900 },
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--no-first-run',
-      '--disable-quic',
-    ],
-  });
+  const server = await serveStatic({ '/': WWW, '/pages/': PAGES });
+  const browser = await launchChromium();
   return {
-    baseUrl,
-    context,
+    baseUrl: server.url('/'),
+    context: browser.context,
     async close() {
-      await context.close();
-      await new Promise((resolve) => server.close(resolve));
-      fs.rmSync(profile, { recursive: true, force: true });
+      await browser.close();
+      await server.close();
     },
   };
 }
@@ -133,7 +150,15 @@ export async function goalOnScreen(page, selector) {
     const el = document.querySelector(sel);
     const canvas = el.shadowRoot.querySelector('canvas.view');
     const box = canvas.getBoundingClientRect();
-    const view = makeView(el.camera, canvas.clientWidth, canvas.clientHeight);
+    // The element's camera is in degrees and body sizes (an older element's,
+    // which has no getState, in radians and world units); views.js works in radians.
+    const c = el.camera;
+    const unit = el.maneuver.radius;
+    const camera =
+      typeof el.getState === 'function'
+        ? { yaw: (c.yaw * Math.PI) / 180, pitch: (c.pitch * Math.PI) / 180, distance: c.distance * unit, target: c.target }
+        : c;
+    const view = makeView(camera, canvas.clientWidth, canvas.clientHeight);
     const [x, y] = view.project([el.goal.position[0], el.goal.position[1], el.maneuver.radius]);
     return { x: box.left + x, y: box.top + y };
   }, selector);
@@ -225,4 +250,32 @@ export async function dragInCircle(page, from, { ms, radius = 60, turnMs = 2000 
   }
   await page.mouse.up();
   return moves;
+}
+
+// ---- accessibility ----------------------------------------------------------
+
+const AXE = path.resolve(here, '../../node_modules/axe-core/axe.min.js');
+
+/**
+ * Run axe-core (its default rule set, best-practice rules included) on the
+ * page, shadow roots included. Resolves to its violations, each as
+ * {id, impact, help, nodes: [target selectors and failure summaries]}.
+ */
+export async function axeViolations(page, context = null) {
+  if (!(await page.evaluate(() => Boolean(window.axe)))) await page.addScriptTag({ path: AXE });
+  const violations = await page.evaluate(async (ctx) => {
+    const result = await window.axe.run(ctx ?? document, { resultTypes: ['violations'] });
+    return result.violations.map((v) => ({
+      id: v.id,
+      impact: v.impact,
+      help: v.help,
+      nodes: v.nodes.slice(0, 5).map((n) => `${JSON.stringify(n.target)}: ${n.failureSummary?.split('\n').slice(0, 3).join(' ')}`),
+    }));
+  }, context);
+  return violations;
+}
+
+/** The axe-core version that runs (pinned by package-lock.json). */
+export async function axeVersion(page) {
+  return page.evaluate(() => window.axe?.version ?? null);
 }

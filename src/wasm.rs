@@ -6,6 +6,7 @@
 //! recurses deeper than the tree's nesting limit, so no input can break
 //! the instance for the calls after it.
 
+use crate::format::refusal_of;
 #[cfg(feature = "wasm-text")]
 use crate::format::{error_line, plan_record, Record, Records};
 use crate::format::{
@@ -14,7 +15,7 @@ use crate::format::{
     MAX_RECORD_BYTES, MAX_SAFE_INTEGER, MAX_VALUES,
 };
 use crate::lie::{analyse, LieOptions};
-use crate::planner::plan as plan_core;
+use crate::planner::{plan as plan_core, PlanError};
 use crate::rolling::Maneuver;
 use crate::shape::Shape;
 use crate::surface::Surface;
@@ -198,17 +199,33 @@ fn shape_of(value: &JsValue) -> Result<Shape, JsError> {
     Ok(shape_from_tree(&tree(value)?, "shape")?)
 }
 
-/// Plans a maneuver for a request object (the CLI's request JSON) and returns
-/// a `plateball-maneuver/1` object.
+/// Plans a maneuver for a request object (the CLI's request JSON, scene
+/// fields included) and returns a `plateball-maneuver/1` object, which
+/// echoes `workspace`, `obstacles` and `margin`. A request refused in its
+/// scene throws an `Error` that also carries `reason` (and `obstacle`, the
+/// index, where one is concerned), as the CLI's error line does.
 #[wasm_bindgen]
-pub fn plan(request: JsValue) -> Result<JsValue, JsError> {
-    let doc = RequestDoc::from_tree(&tree(&request)?)?;
-    let request = doc.to_request()?;
+pub fn plan(request: JsValue) -> Result<JsValue, JsValue> {
+    let doc = RequestDoc::from_tree(&tree(&request).map_err(js_error)?).map_err(js_error)?;
+    let request = doc.to_request().map_err(js_error)?;
     let started = micros();
-    let p = plan_core(&request).map_err(js_error)?;
-    let mut out = ManeuverDoc::from_plan(&p, doc.id);
+    let p = plan_core(&request).map_err(refused)?;
+    let mut out = ManeuverDoc::of_request(&p, &request, doc.id);
     out.solve_time_us = Some(micros() - started);
-    to_js(&out)
+    Ok(to_js(&out)?)
+}
+
+/// A plan error as a JS `Error`, with `reason` and `obstacle` when the
+/// scene refused the request.
+fn refused(e: PlanError) -> JsValue {
+    let error: JsValue = js_sys::Error::new(&e.to_string()).into();
+    if let Some((reason, obstacle)) = refusal_of(&e) {
+        let _ = js_sys::Reflect::set(&error, &"reason".into(), &reason.name().into());
+        if let Some(i) = obstacle {
+            let _ = js_sys::Reflect::set(&error, &"obstacle".into(), &JsValue::from(i as f64));
+        }
+    }
+    error
 }
 
 /// Plans one request given as JSON text and returns the line `plateball

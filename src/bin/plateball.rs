@@ -20,11 +20,11 @@ const USAGE: &str = "usage:
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
   plateball bench [--n N] [--seed S] [--shape JSON] [--planner NAME [--pieces P]] [--sweep-check]
                                      plan a seeded goal set and print timing figures
+                                     (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
+                                     --sweep-check: straight's three-roll sweep against one 16x finer)
   plateball bench --scenes [--n N] [--seed S] [--emit-requests]
                                      plan seeded scenes (workspaces, posts, corridors, pockets;
                                      feasible and not) and print success, refusals, timing, length
-                                     (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
-                                     --sweep-check: straight's three-roll sweep against one 16x finer)
   plateball study segments [--threads T] [--out DIR]
                                      the segment-count study (N = 5, 6, 7, 9) on the full grid:
                                      DIR/segments.json and DIR/segments.svg (DIR: docs)

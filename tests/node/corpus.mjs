@@ -51,6 +51,14 @@ export function corpus() {
       good.push(enc({ ...base, goal, planner, id: `${planner}-${i}` }));
     }
   }
+  // Scenes: the same plans, refusals and echoes native and in wasm.
+  const posts = { workspace: { kind: 'box', min: [-5, -4], max: [5, 4] }, obstacles: [{ kind: 'disc', center: [1, 0.5], radius: 0.4 }, { kind: 'polygon', points: [[-2, 1], [-1, 1], [-1, 3]] }] };
+  for (let i = 0; i < 6; i++) {
+    const goal = { position: [3 + rand(), 2 * rand() - 1], orientation: quaternion(rand) };
+    good.push(enc({ ...base, start: { position: [-3, -1], orientation: I }, goal, ...posts, id: `scene-${i}` }));
+  }
+  good.push(enc({ ...base, workspace: { kind: 'disc', center: [0, 0], radius: 3 }, margin: 0.5, planner: 'shortest' }));
+  good.push(enc({ ...base, goal: { position: [0, 0], orientation: Q }, workspace: { kind: 'box', min: [-1.2, -1.2], max: [1.2, 1.2] } }));
   good.push(enc({ ...base, goal: { position: [120, -40], orientation: Q }, planner: 'shortest' }));
   good.push(enc({ ...base, goal: { position: [3e-7, 1e-7], orientation: I }, planner: 'shortest' }));
   good.push(enc(raw(base, `"id":${nest(15)}`)));
@@ -106,6 +114,12 @@ export function corpus() {
     '{"a":01}', '{"a":1.}', '{"a":.5}', '{"a":+1}', '{"a":"\\x41"}', '{"a":"tab\there"}', '{"a":tru}', '\u0000',
   ];
   for (const c of cases) bad.push(enc(c));
+  // Scenes refused (with a reason) or invalid (naming the field).
+  bad.push(enc({ ...base, obstacles: [{ kind: 'disc', center: [2, 1], radius: 0.3 }] }));
+  bad.push(enc({ ...base, obstacles: [{ kind: 'polygon', points: [[-1, -9], [-0.8, -9], [-0.8, 9], [-1, 9]] }], workspace: { kind: 'box', min: [-4, -4], max: [4, 4] } }));
+  bad.push(enc({ ...base, obstacles: [{ kind: 'polygon', points: [[5, 5], [6, 6], [6, 5], [5, 6]] }] }));
+  bad.push(enc({ ...base, workspace: { kind: 'box', min: [0, 0], max: [0, 1] } }));
+  bad.push(enc({ ...base, obstacles: [], segments: 7 }));
   // Bytes that are not UTF-8, and a lone surrogate written raw (CESU-8).
   bad.push(Buffer.from([0x7b, 0xff, 0x7d]));
   bad.push(Buffer.concat([enc(raw(base, '"id":"')), Buffer.from([0xed, 0xa0, 0x80]), enc('"}')]));

@@ -2,8 +2,9 @@
 
 use super::percentile;
 use plateball::{
-    bench_scenes, check_path, plan, planar_bound, scene_margin, ConfigDoc, FreeSpace, PlanError,
-    RequestDoc, Stroke, DEFAULT_TOLERANCE,
+    bench_scenes, check_path, plan, planar_bound, random_orientation, scene_margin, ConfigDoc,
+    Configuration, FreeSpace, Obstacle, PlanError, PlanRequest, RequestDoc, Scene, Stroke,
+    Workspace, DEFAULT_TOLERANCE,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufWriter, Write};
@@ -162,8 +163,89 @@ pub(crate) fn bench(n: usize, seed: u64, emit: bool) -> io::Result<bool> {
         "max_end_error": worst_error,
         "min_clearance_radii": least_clearance,
         "by_family": by_family,
+        "correction_by_width": correction_by_width(seed)?,
         "failures": failures,
     });
     println!("{report}");
     Ok(solved == feasible && refused == infeasible)
+}
+
+/// Free widths (radii, for the centre) of the corridors in which the cost
+/// of an orientation correction is measured.
+const CORRECTION_WIDTHS: [f64; 8] = [4.0, 2.0, 1.0, 0.5, 0.2, 0.1, 0.05, 0.02];
+/// Orientations corrected in each corridor.
+const CORRECTION_GOALS: usize = 8;
+
+/// How the cost of an orientation correction grows as the free width
+/// shrinks: in a straight corridor 12 radii long (ball of radius 1,
+/// default margin), goals in place at seeded orientations; per width the
+/// median and largest path (radii), segment count and time.
+fn correction_by_width(seed: u64) -> io::Result<Value> {
+    let mut rows = vec![];
+    let mut rng = plateball_rng(seed);
+    let goals: Vec<_> = (0..CORRECTION_GOALS)
+        .map(|_| random_orientation(rng(), rng(), rng()))
+        .collect();
+    for w in CORRECTION_WIDTHS {
+        let y = w / 2.0 + 1.0;
+        let rect = |y0: f64, y1: f64| Obstacle::Polygon {
+            points: vec![[-6.5, y0], [6.5, y0], [6.5, y1], [-6.5, y1]],
+        };
+        let scene = Scene::new(
+            Some(Workspace::Box {
+                min: [-6.0, -y - 0.5],
+                max: [6.0, y + 0.5],
+            }),
+            vec![rect(y, y + 1.0), rect(-y - 1.0, -y)],
+            None,
+        )
+        .map_err(io::Error::other)?;
+        let (mut lengths, mut segments, mut ms) = (vec![], vec![], vec![]);
+        let mut failed = 0usize;
+        for q in &goals {
+            let start = Configuration::identity();
+            let goal = Configuration {
+                orientation: *q,
+                ..start
+            };
+            let mut request = PlanRequest::new(start, goal, 1.0);
+            request.scene = Some(scene.clone());
+            let started = Instant::now();
+            let result = plan(&request);
+            ms.push(started.elapsed().as_secs_f64() * 1e3);
+            match result {
+                Ok(p) => {
+                    lengths.push(p.maneuver.path_length());
+                    segments.push(p.maneuver.segments.len() as f64);
+                }
+                Err(_) => failed += 1,
+            }
+        }
+        for v in [&mut lengths, &mut segments, &mut ms] {
+            v.sort_by(f64::total_cmp);
+        }
+        rows.push(json!({
+            "free_width": w,
+            "solved": lengths.len(),
+            "failed": failed,
+            "median_path_radii": percentile(&lengths, 0.5),
+            "max_path_radii": percentile(&lengths, 1.0),
+            "median_segments": percentile(&segments, 0.5),
+            "median_ms": percentile(&ms, 0.5),
+            "max_ms": percentile(&ms, 1.0),
+        }));
+    }
+    Ok(Value::Array(rows))
+}
+
+/// A seeded stream of uniform numbers in [0, 1) (SplitMix64).
+fn plateball_rng(seed: u64) -> impl FnMut() -> f64 {
+    let mut x = seed ^ 0xC0_44EC_7104;
+    move || {
+        x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = x;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
 }

@@ -34,11 +34,52 @@ fn point_at(course: &[PathPiece], mut s: f64) -> Vector2<f64> {
     course.last().map_or(Vector2::zeros(), |p| p.end())
 }
 
+/// How the orientation goes from the start's to the goal's over the legs.
+#[derive(Debug, Clone, Copy)]
+enum Schedule {
+    /// Slerp in proportion to arc length.
+    Even,
+    /// The start's orientation kept up to the arc-length fraction given
+    /// (the roomiest point of the free path), the goal's from there on:
+    /// the whole turn is made where there is most room.
+    At(f64),
+}
+
+/// Points of the free path sampled for the roomiest one.
+const ROOM_SAMPLES: usize = 64;
+
 pub(super) fn plan(
     request: &PlanRequest,
     free: &FreeSpace,
     course: &[PathPiece],
     surface: Arc<Surface>,
+) -> Result<Plan, PlanError> {
+    let total: f64 = course.iter().map(|p| p.length()).sum();
+    let roomiest = (0..=ROOM_SAMPLES)
+        .map(|i| i as f64 / ROOM_SAMPLES as f64)
+        .max_by(|a, b| {
+            let c = |f: f64| free.point(&point_at(course, f * total)).value;
+            c(*a).total_cmp(&c(*b))
+        })
+        .unwrap_or(0.0);
+    let mut last = None;
+    for schedule in [Schedule::Even, Schedule::At(roomiest)] {
+        match legs(request, free, course, surface.clone(), schedule) {
+            Ok(p) => return Ok(p),
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(last.unwrap_or_else(|| unsolved(request, "no schedule")))
+}
+
+/// The legs of the body planner through the free path, its orientation
+/// following `schedule`.
+fn legs(
+    request: &PlanRequest,
+    free: &FreeSpace,
+    course: &[PathPiece],
+    surface: Arc<Surface>,
+    schedule: Schedule,
 ) -> Result<Plan, PlanError> {
     let size = surface.size;
     let total: f64 = course.iter().map(|p| p.length()).sum();
@@ -49,7 +90,18 @@ pub(super) fn plan(
     let roller = Roller::Body(surface.clone());
     // Waypoints as arc-length fractions; a failing leg gets a midpoint.
     let mut marks: Vec<f64> = (1..=legs).map(|i| i as f64 / legs as f64).collect();
+    if let Schedule::At(f) = schedule {
+        if f > 0.0 && f < 1.0 {
+            // Reached with the start's orientation, then turned in place.
+            let k = marks.partition_point(|m| *m < f);
+            marks.insert(k, f);
+            if marks.get(k + 1) != Some(&f) {
+                marks.insert(k, f);
+            }
+        }
+    }
     let mut from = 0.0;
+    let mut turned = false;
     let mut depth = vec![0usize; marks.len()];
     while let Some(&to) = marks.first() {
         let last = marks.len() == 1;
@@ -58,10 +110,14 @@ pub(super) fn plan(
         } else {
             Configuration {
                 position: point_at(course, to * total),
-                orientation: request
-                    .start
-                    .orientation
-                    .slerp(&request.goal.orientation, to),
+                orientation: match schedule {
+                    Schedule::Even => request
+                        .start
+                        .orientation
+                        .slerp(&request.goal.orientation, to),
+                    Schedule::At(f) if to < f || (to == f && !turned) => request.start.orientation,
+                    Schedule::At(_) => request.goal.orientation,
+                },
             }
         };
         let mut leg = request.clone();
@@ -104,6 +160,7 @@ pub(super) fn plan(
                 at = m.end_closed().unwrap_or(goal);
                 marks.remove(0);
                 depth.remove(0);
+                turned |= matches!(schedule, Schedule::At(f) if to == f);
                 from = to;
             }
             None if depth[0] < HALVINGS => {

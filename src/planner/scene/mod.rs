@@ -6,7 +6,9 @@
 //!    reason; so is a pair the free space does not connect (`path`).
 //! 2. **The plain plan.** The planner the request names plans without the
 //!    scene; a plan whose path keeps every constraint is returned as it is,
-//!    so an open scene costs a plan and one exact check.
+//!    so an open scene costs a plan and one exact check. For `"shortest"`
+//!    that is the shortest plan itself; when it leaves the free space the
+//!    scene plan of step 3 is returned instead (`planner: "scene"`).
 //! 3. **The ball: a free path rolled exactly, then corrected** (`path`,
 //!    `correct`, `train`). The shortest planar path of the contact point
 //!    (kept [`PATH_CLEARANCE`] off the grown obstacles) is rolled along: it
@@ -58,6 +60,9 @@ const ROUNDING: f64 = 1e-12;
 /// and the plan is returned without looking for a shorter one round the
 /// obstacles.
 const OPEN: f64 = 1.0;
+/// Clearances (body sizes) of the courses a body's legs are tried along,
+/// roomiest first; the tightest course is the last resort.
+const BODY_CLEARANCES: [f64; 3] = [0.5, 0.2, 0.05];
 /// Most segments a scene plan may have.
 const MAX_SEGMENTS: usize = 20_000;
 
@@ -234,16 +239,9 @@ pub(super) fn plan(
     locate(&free, &request.goal, false, unit)?;
     let straight = request.start.position_distance(&request.goal);
     let plain = match plain_plan.ok().filter(|p| fits(&free, &p.maneuver)) {
-        // The shortest plan is the shortest only as it is.
+        // The shortest plan, when it keeps the scene, is returned as it is;
+        // otherwise the scene plan below answers (its `planner` says so).
         Some(p) if kind == PlannerKind::Shortest => return Ok(p),
-        None if kind == PlannerKind::Shortest => {
-            return Err(PlanError::BadOption {
-                option: "planner",
-                message: "the shortest plan for this goal leaves the free space; \"auto\" \
-                          plans round the obstacles"
-                    .into(),
-            })
-        }
         // An open scene (the plain plan stays a body size clear of every
         // constraint), or a plain plan near the straight distance: as it is.
         Some(p)
@@ -261,7 +259,27 @@ pub(super) fn plan(
     };
     let planned = match roller {
         Roller::Ball(_) => correct::plan_ball(request, &free, &course),
-        Roller::Body(surface) => body::plan(request, &free, &course, surface),
+        Roller::Body(surface) => {
+            // A body's legs wander off the path: a course with room round
+            // it first, the tightest last.
+            let mut result = None;
+            for clear in BODY_CLEARANCES {
+                let Ok(c) = path::course_clear_by(&free, request, unit, clear * unit) else {
+                    continue;
+                };
+                match body::plan(request, &free, &c, surface.clone()) {
+                    Ok(p) => {
+                        result = Some(Ok(p));
+                        break;
+                    }
+                    Err(e) => result = Some(Err(e)),
+                }
+            }
+            match result {
+                Some(r) => r,
+                None => body::plan(request, &free, &course, surface),
+            }
+        }
     };
     match (planned, plain) {
         (Ok(s), Some(p)) if p.maneuver.path_length() <= s.maneuver.path_length() => Ok(p),

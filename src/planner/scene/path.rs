@@ -20,9 +20,23 @@ pub(super) fn course(
     request: &PlanRequest,
     unit: f64,
 ) -> Result<Vec<Piece>, PlanError> {
+    course_clear_by(free, request, unit, PATH_CLEARANCE * unit)
+}
+
+/// [`course`] keeping `clearance` (world units, at least
+/// [`PATH_CLEARANCE`]) from the grown obstacles: bodies, whose legs wander
+/// off the path, ask for more where there is room.
+pub(super) fn course_clear_by(
+    free: &FreeSpace,
+    request: &PlanRequest,
+    unit: f64,
+    clearance: f64,
+) -> Result<Vec<Piece>, PlanError> {
     let (a, b) = (request.start.position, request.goal.position);
     // The clearance must stand clear of the roadmap's rounding too.
-    let need = (PATH_CLEARANCE * unit).max(1e-10 * free.scale());
+    let need = clearance
+        .max(PATH_CLEARANCE * unit)
+        .max(1e-10 * free.scale());
     let first = escape(free, a, need, unit);
     let last = escape(free, b, need, unit);
     let (Some(first), Some(last)) = (first, last) else {

@@ -13,8 +13,11 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # the first plan is as fast as any, add 57 KB / 36 KB
 # (src/planner/canonical/seed_table.bin); the shortest, straight and
 # Li–Canny planners and the plate metrics about 130 KB / 54 KB more.
-MAX_RAW=470000
-MAX_GZIP=220000
+# The scene planner (free space, exact path checks, the tangent roadmap,
+# corrections and trains of loops) about 94 KB /
+# 37 KB more: measured 534 KB / 241 KB.
+MAX_RAW=560000
+MAX_GZIP=255000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

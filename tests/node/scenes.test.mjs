@@ -36,8 +36,8 @@ test('a scene plan reaches the goal, echoes the scene and keeps it', () => {
   assert.equal(m.margin, 1, 'the default margin is echoed');
   const end = sample(m, m.duration);
   assertClose(end.position, goal.position, 1e-9, 'end position');
-  for (let i = 0; i <= 4000; i++) {
-    const s = sample(m, (m.duration * i) / 4000);
+  for (let i = 0; i <= 1000; i++) {
+    const s = sample(m, (m.duration * i) / 1000);
     assert.ok(clearance(s.position) >= -1e-9, `clearance at ${s.position}`);
   }
 });

@@ -1,7 +1,9 @@
 //! Planning in a scene (docs/MATH.md §11): refusals with their reasons,
 //! confined workspaces, seeded post fields, the closed-form constraint
 //! check against dense sampling, the JSON boundary, and no panic on any
-//! bounded scene.
+//! bounded scene. Native only: proptest does not build for wasm32 by
+//! default.
+#![cfg(not(target_arch = "wasm32"))]
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{

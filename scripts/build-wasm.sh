@@ -18,9 +18,10 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # 105 KB / 48 KB more (measured 532 KB / 249 KB);
 # the scene planner (free space, exact path checks, the tangent roadmap,
 # corrections and trains of loops) about 94 KB / 37 KB more (measured
-# 534 KB / 241 KB without the execution layer).
-MAX_RAW=560000
-MAX_GZIP=265000
+# 534 KB / 241 KB without the execution layer); both: measured 641 KB /
+# 292 KB.
+MAX_RAW=670000
+MAX_GZIP=305000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

@@ -15,13 +15,15 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # Li–Canny planners and the plate metrics about 130 KB / 54 KB more; the
 # execution layer (trajectories, the disturbed plant, its filter and
 # controllers, and their formats: wasm `trajectory` and `simulate`) about
-# 105 KB / 48 KB more (measured 532 KB / 249 KB);
-# the scene planner (free space, exact path checks, the tangent roadmap,
-# corrections and trains of loops) about 94 KB / 37 KB more (measured
-# 534 KB / 241 KB without the execution layer); both: measured 641 KB /
-# 292 KB.
-MAX_RAW=670000
-MAX_GZIP=305000
+# 105 KB / 48 KB more (measured 532 KB / 249 KB in all); the shortest
+# planner for bodies (integrated arcs with their variational equations,
+# curvature tables) about 45 KB / 9 KB more (measured 577 KB / 258 KB in
+# all after wasm-opt -Oz); the scene planner (free space, exact path
+# checks, the tangent roadmap, corrections and trains of loops) about 94 KB /
+# 37 KB more (measured 641 KB / 292 KB with the execution layer, before the
+# shortest planner for bodies).
+MAX_RAW=700000
+MAX_GZIP=320000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

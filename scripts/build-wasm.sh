@@ -20,8 +20,7 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # curvature tables) about 45 KB / 9 KB more (measured 577 KB / 258 KB in
 # all after wasm-opt -Oz); the scene planner (free space, exact path
 # checks, the tangent roadmap, corrections and trains of loops) about 94 KB /
-# 37 KB more (measured 641 KB / 292 KB with the execution layer, before the
-# shortest planner for bodies).
+# 37 KB more (measured 688 KB / 305 KB in all).
 MAX_RAW=700000
 MAX_GZIP=320000
 

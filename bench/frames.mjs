@@ -19,12 +19,22 @@
 //   idle-3       the same, nothing playing
 //   drag         index.html, the ghost dragged in a circle, one move per
 //                display frame (every move re-plans)
+//   drag-shortest  the same with planner="shortest": the element re-plans
+//                in its worker (www/js/plan-worker.js), the frames go on
+//   drag-shortest-main  the same with the page's Worker removed, so the
+//                element re-plans on the main thread (its fallback): what
+//                the worker saves
 // For each of play-1, play-3, idle-3, drag over `seconds`: frames,
 // p50/p95/max gap between requestAnimationFrame callbacks, busy_s_per_s,
 // the main thread's busy time per second (the DevTools protocol's
 // Performance.getMetrics TaskDuration), and draws_per_s_per_instance, how
 // often each view was redrawn (the element sheds load by letting instances
-// take turns when frames are missed, see www/js/loop.js). Headless Chromium paces frames at
+// take turns when frames are missed, see www/js/loop.js). The drag-shortest
+// scenarios also report the re-plan times: replan_core_ms, the shortest
+// planner's own solve time (the core's solve_time_us) of each plan made
+// during the drag, and main_thread_replan_ms, the same goals planned again
+// by plan() on the page's main thread, timed there (JS↔wasm conversion
+// included): p50, p95 and max. Headless Chromium paces frames at
 // 60 Hz, so 16.7 ms is the best a gap can be.
 
 import path from 'node:path';
@@ -58,8 +68,9 @@ async function busy(cdp) {
   return metrics.find((m) => m.name === 'TaskDuration').value;
 }
 
-async function open(context, url, viewport) {
+async function open(context, url, viewport, { noWorker = false } = {}) {
   const page = await context.newPage();
+  if (noWorker) await page.addInitScript(() => delete window.Worker);
   if (viewport) await page.setViewportSize(viewport);
   // Count the view's redraws: a full clear (or, in older code, a full fill)
   // of a canvas of class "view" starts one.
@@ -181,7 +192,62 @@ const SCENARIOS = {
     await page.close();
     return { ...result, replans_per_s: round(plans / seconds), pointer_moves: moves, problems };
   },
+  'drag-shortest': (context, base) => dragShortest(context, base, {}),
+  'drag-shortest-main': (context, base) => dragShortest(context, base, { noWorker: true }),
 };
+
+const stats = (xs) =>
+  xs.length ? { n: xs.length, p50: round(percentile(xs, 50)), p95: round(percentile(xs, 95)), max: round(Math.max(...xs)) } : null;
+
+/**
+ * Drag the ghost with the shortest planner. The worker (when there is one)
+ * gets a second of dragging to load its module first; then `seconds` are
+ * measured. The goals planned during the drag are planned again on the
+ * main thread afterwards, to time what a re-plan there would cost.
+ */
+async function dragShortest(context, base, { noWorker }) {
+  const { page, cdp, problems } = await open(context, `${base}index.html`, null, { noWorker });
+  await page.evaluate((sel) => {
+    const el = document.querySelector(sel);
+    el.setAttribute('planner', 'shortest');
+    window.shortest = [];
+    el.addEventListener('plateball-plan', (e) => {
+      if (e.detail.planner === 'shortest') window.shortest.push({ goal: e.detail.goal, us: e.detail.solve_time_us });
+    });
+  }, EL);
+  let from = await goalOnScreen(page, EL);
+  await dragInCircle(page, from, { ms: 1000 }); // the worker loads its module meanwhile
+  await page.evaluate(() => (window.shortest = []));
+  from = await goalOnScreen(page, EL);
+  let moves = 0;
+  const result = await measure(page, cdp, async () => {
+    moves = await dragInCircle(page, from, { ms: 1000 * seconds });
+  });
+  const plans = await page.evaluate(() => window.shortest);
+  // The same goals, planned on the main thread one by one.
+  const main = await page.evaluate(async (goals) => {
+    const { loadPlanner } = await import('/js/planner.js');
+    const { plan } = await loadPlanner();
+    const start = { position: [0, 0], orientation: [1, 0, 0, 0] };
+    const times = [];
+    for (const goal of goals) {
+      const t0 = performance.now();
+      plan({ start, goal, planner: 'shortest' });
+      times.push(performance.now() - t0);
+    }
+    return times;
+  }, plans.map((p) => p.goal));
+  await page.close();
+  return {
+    ...result,
+    worker: !noWorker,
+    replans_per_s: round(plans.length / seconds),
+    pointer_moves: moves,
+    replan_core_ms: stats(plans.map((p) => p.us / 1000)),
+    main_thread_replan_ms: stats(main),
+    problems,
+  };
+}
 
 const versions = [['this', path.join(repo, 'www')]];
 if (args.compare) versions.unshift(['compare', path.join(path.resolve(args.compare), 'www')]);

@@ -5,6 +5,7 @@
 // request reader does, so that the element reports it by plateball-error
 // and keeps its last good state. Pure: no DOM, no wasm.
 
+import { parseCompare } from './plans.js';
 import { clampCamera } from './views.js';
 
 const DEG = Math.PI / 180;
@@ -15,7 +16,7 @@ export const THEMES = ['light', 'dark', 'auto'];
 export const MAX_SPEED = 64;
 
 const CAMERA_FIELDS = ['yaw', 'pitch', 'distance', 'target'];
-export const STATE_KEYS = ['start', 'goal', 'shape', 'planner', 'segments', 'camera', 't'];
+export const STATE_KEYS = ['start', 'goal', 'shape', 'planner', 'segments', 'compare', 'camera', 't'];
 
 const shown = (value) => (typeof value === 'string' ? JSON.stringify(value) : String(value));
 
@@ -206,6 +207,7 @@ export function splitState(partial) {
   for (const key of ['start', 'goal', 'shape', 'planner', 'segments']) {
     if (key in partial) request[key] = partial[key];
   }
+  if ('compare' in partial) request.compare = parseCompare(partial.compare);
   if ('planner' in request && (request.planner === null || request.planner === '')) request.planner = 'auto';
   if ('segments' in request && request.segments !== null && typeof request.segments !== 'number') {
     throw new Error(`segments: expected a whole number or null, got ${shown(request.segments)}`);

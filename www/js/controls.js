@@ -5,13 +5,16 @@
 //
 // Modes: "full" (everything, with the shape editor and the controllability
 // panel), "minimal" (playback, timeline and one line of readouts), "none"
-// (only the status line, which reports errors).
+// (only the status line, which reports errors). A compare view adds the
+// table of its plans' metrics (full and minimal; in minimal it replaces the
+// line of readouts).
 
-import { segmentColour } from './palette.js';
+import { planColour, planStyle, segmentColour } from './palette.js';
+import { COMPARABLE, limitsText, metricRows, PLANNER_LABELS, plannerMenu, plannerNote, referenceText, SEGMENTED } from './plans.js';
 import { PRESETS } from './presets.js';
 import { fromAxisAngle, toAxisAngle } from './quat.js';
 import { presetIdOf, SHAPE_PARAMS, SHAPE_PRESETS } from './shapes.js';
-import { PLANNERS, SEGMENT_COUNTS, segmentAt } from './state.js';
+import { SEGMENT_COUNTS, segmentAt } from './state.js';
 import { countNote, fixed, prettyCoreText, roundNumbers, verdictWords } from './words.js';
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4];
@@ -44,7 +47,8 @@ function builder(doc) {
  * `headingLevel` is the level of the panel's headings (the host page's
  * outline decides it), its sub-headings one deeper.
  * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoalPosition(x, y, {frame}),
- *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), presetGoal(id), randomGoal(),
+ *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), setCompare(names),
+ *           presetGoal(id), randomGoal(),
  *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r)}.
  * Returns {goalBall, profileEditor, meridian: canvases or null, wantsLie: whether
  * the controllability analysis is shown, update(state)}.
@@ -71,12 +75,13 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
         controllabilitySection(h, refs),
         goalSection(h, refs, actions),
         plannerSection(h, refs, actions),
+        compareSection(h, refs, mode),
         readoutSection(h, refs),
       ),
     );
   } else if (mode === 'minimal') {
     refs.summary = h('p', { class: 'summary' });
-    container.append(refs.summary);
+    container.append(refs.summary, compareSection(h, refs, mode));
   }
   refs.status = h('p', { class: 'status', role: 'status', hidden: '' });
   container.append(refs.status);
@@ -89,6 +94,9 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
   // The maneuver the timeline blocks and amplitude list were built for.
   let timelineFor = null;
   let amplitudesFor = null;
+  // What the compare table and the planner menu were built for.
+  let tableFor = null;
+  let menuFor = null;
 
   // What the shape fields and the growth sparkline were built for.
   let fieldsFor = null;
@@ -130,6 +138,7 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
       }
     }
     if (refs.goalFields) write(refs.goalFields, 'disabled', state.locked);
+    updatePlans(state);
     if (refs.readoutSection) write(refs.readoutSection, 'hidden', !m);
     const note = countNote(state);
     if (refs.countNote) {
@@ -147,17 +156,21 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
       write(refs.playLabel, 'textContent', state.playing ? 'Pause' : 'Play');
       write(refs.playIcon, 'hidden', state.playing);
       write(refs.pauseIcon, 'hidden', !state.playing);
-      if (timelineFor !== m) {
-        buildTimeline(h, refs.blocks, m);
+      const timeline = state.plans.length ? [state.theme, ...state.plans.map((p) => p.maneuver)] : [m];
+      if (!timelineFor || timeline.length !== timelineFor.length || !timeline.every((x, i) => x === timelineFor[i])) {
+        if (state.plans.length) buildCompareTimeline(h, refs.blocks, state);
+        else buildTimeline(h, refs.blocks, m);
         refs.scrub.max = String(state.duration);
-        timelineFor = m;
+        timelineFor = timeline;
       }
       write(refs.scrub, 'value', String(state.t));
       const seg = segmentAt(state, state.t);
       write(
         refs.time,
         'textContent',
-        `t = ${state.t.toFixed(2)} / ${state.duration.toFixed(2)} · segment ${seg + 1} of ${m.segments.length} (${m.segments[seg].kind})`,
+        state.plans.length
+          ? `t = ${state.t.toFixed(2)} / ${state.duration.toFixed(2)} · ${state.plans.length} plans at one speed: time is the distance rolled`
+          : `t = ${state.t.toFixed(2)} / ${state.duration.toFixed(2)} · segment ${seg + 1} of ${m.segments.length} (${m.segments[seg].kind})`,
       );
       write(refs.scrub, 'ariaValueText', `${state.t.toFixed(2)} of ${state.duration.toFixed(2)}, segment ${seg + 1}`);
     }
@@ -166,6 +179,8 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
     if (refs.summary) {
       const parts = [];
       if (Number.isFinite(m.path_length)) parts.push(`path ${m.path_length.toFixed(2)}`);
+      const versus = referenceText(m, state.reference);
+      if (versus) parts.push(versus);
       if (Number.isFinite(m.plate_travel)) parts.push(`plate ${m.plate_travel.toFixed(2)}`);
       if (m.end_error) parts.push(`end error ${errorText(m)}`);
       parts.push(state.solveMs === null ? 'given maneuver' : `${state.solveMs.toFixed(2)} ms`);
@@ -173,10 +188,17 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
     }
 
     if (refs.readouts) {
+      write(refs.planHeading, 'textContent', state.plans.length ? `Plan 1: ${PLANNER_LABELS[state.plans[0].planner]}` : 'This plan');
       const unit = state.shape.kind === 'sphere' ? 'radii' : 'body sizes';
       const num = (x, d) => (Number.isFinite(x) ? x.toFixed(d) : '—');
       write(refs.pathLength, 'textContent', Number.isFinite(m.path_length) ? `${m.path_length.toFixed(3)} (${unit}: ${(m.path_length / state.unit).toFixed(2)})` : '—');
       write(refs.plateTravel, 'textContent', num(m.plate_travel, 3));
+      const versus = state.reference ? `${state.reference.maneuver.path_length.toFixed(3)}: the shortest is ${Math.round(100 * (1 - m.path_length / state.reference.maneuver.path_length))}% shorter` : '';
+      write(refs.referenceLength, 'textContent', versus);
+      write(refs.referenceTerm, 'hidden', !versus);
+      write(refs.referenceLength, 'hidden', !versus);
+      write(refs.stops, 'textContent', Number.isFinite(m.plate_stops) ? String(m.plate_stops) : '—');
+      write(refs.executionTime, 'textContent', Number.isFinite(m.execution_time) ? `${m.execution_time.toFixed(2)} s` : '—');
       write(refs.endError, 'textContent', m.end_error ? errorText(m) : '—');
       const core = m.solve_time_us > 0 ? ` (core ${m.solve_time_us.toFixed(0)} µs)` : '';
       write(refs.solveTime, 'textContent', state.solveMs === null ? 'given, not planned here' : `${state.solveMs.toFixed(2)} ms${core}`);
@@ -208,8 +230,53 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
         [refs.angle, (angle / DEG).toFixed(1)],
       ];
       for (const [input, value] of values) if (input !== focused) write(input, 'value', value);
-      write(refs.planner, 'value', state.planner);
-      write(refs.segments, 'value', state.segments === null ? '' : String(state.segments));
+    }
+  }
+
+  /**
+   * The planner options and the compare table: what is wanted (the menu
+   * shows a choice at once, while a worker plans it), which planners this
+   * body can use, and the compared plans' metrics.
+   */
+  function updatePlans(state) {
+    const w = state.wanted;
+    if (refs.planner) {
+      const menuKey = `${w.shape?.kind}`;
+      if (menuFor !== menuKey) {
+        menuFor = menuKey;
+        for (const item of plannerMenu(w.shape)) {
+          const option = refs.plannerOptions.get(item.name);
+          option.disabled = item.disabled;
+          option.textContent = item.label;
+        }
+        for (const [name, box] of refs.compareBoxes) {
+          const item = plannerMenu(w.shape).find((p) => p.name === name);
+          box.disabled = item.disabled;
+          box.closest('label').classList.toggle('disabled', item.disabled);
+        }
+        const note = plannerNote(w.shape);
+        write(refs.plannerNote, 'textContent', note ?? '');
+        write(refs.plannerNote, 'hidden', !note);
+      }
+      const comparing = Boolean(w.compare);
+      write(refs.planner, 'value', w.planner);
+      write(refs.planner, 'disabled', comparing);
+      write(refs.segments, 'value', w.segments === null || w.segments === undefined ? '' : String(w.segments));
+      write(refs.segments, 'disabled', !comparing && !SEGMENTED.includes(w.planner));
+      write(refs.segmentsNote, 'hidden', comparing || SEGMENTED.includes(w.planner));
+      for (const [name, box] of refs.compareBoxes) write(box, 'checked', Boolean(w.compare?.includes(name)));
+      write(refs.compareNote, 'textContent', comparing ? 'Comparing: the Planner menu is back when fewer than two are ticked.' : 'Tick two or more: their plans share the plate and play at the same speed.');
+    }
+    if (refs.compare) {
+      const plans = state.plans;
+      write(refs.compare, 'hidden', !plans.length);
+      if (refs.summary) write(refs.summary, 'hidden', Boolean(plans.length));
+      const key = plans.length ? [state.theme, ...plans.map((p) => p.maneuver)] : null;
+      if (plans.length && !(tableFor && key.length === tableFor.length && key.every((x, i) => x === tableFor[i]))) {
+        tableFor = key;
+        buildCompareTable(h, refs, state);
+      }
+      if (!plans.length) tableFor = null;
     }
   }
 
@@ -306,6 +373,7 @@ function icon(h, name) {
 }
 
 function buildTimeline(h, blocks, m) {
+  blocks.classList.remove('stacked');
   blocks.replaceChildren(
     ...m.segments.map((s, i) =>
       h('span', {
@@ -592,21 +660,101 @@ function sparkline(growth) {
 }
 
 function plannerSection(h, refs, actions) {
+  refs.plannerOptions = new Map();
   refs.planner = h(
     'select',
     { class: 'planner', onchange: (e) => actions.setPlanner(e.target.value) },
-    ...PLANNERS.map((p) => h('option', { value: p }, p)),
+    ...plannerMenu(null).map((p) => {
+      const option = h('option', { value: p.name }, p.label);
+      refs.plannerOptions.set(p.name, option);
+      return option;
+    }),
   );
   refs.segments = h(
     'select',
     { class: 'segments', onchange: (e) => actions.setSegments(e.target.value ? Number(e.target.value) : null) },
     ...SEGMENT_COUNTS.map((n) => h('option', { value: n === null ? '' : String(n) }, n === null ? 'auto' : String(n))),
   );
+  refs.segmentsNote = h('span', { class: 'option-note' }, 'auto and alternating only');
+  refs.plannerNote = h('p', { class: 'planner-note hint', hidden: '' });
+  refs.compareBoxes = new Map();
+  const picked = () => COMPARABLE.filter((name) => refs.compareBoxes.get(name).checked);
+  const boxes = COMPARABLE.map((name) => {
+    const box = h('input', { type: 'checkbox', value: name, onchange: () => actions.setCompare(picked()) });
+    refs.compareBoxes.set(name, box);
+    return h('label', { class: 'compare-pick' }, box, ` ${PLANNER_LABELS[name]}`);
+  });
+  refs.compareNote = h('p', { class: 'hint compare-note' });
   return h(
     'div',
     { class: 'planner-options', role: 'group', 'aria-label': 'Planner options' },
     h('label', {}, 'Planner', refs.planner),
-    h('label', {}, 'Alternating segments', refs.segments),
+    h('label', {}, 'Alternating segments', refs.segments, refs.segmentsNote),
+    refs.plannerNote,
+    h('fieldset', { class: 'compare-picker' }, h('legend', {}, 'Compare planners on one plate'), h('div', { class: 'picks' }, ...boxes), refs.compareNote),
+  );
+}
+
+/**
+ * The compare view's table (hidden without one): a row per plan, numbered
+ * as on the plate, its line drawn as on the plate (colour and dash).
+ */
+function compareSection(h, refs, mode) {
+  refs.compareCaption = h('caption', {});
+  refs.compareBody = h('tbody');
+  const th = (text) => h('th', { scope: 'col' }, text);
+  refs.compareTable = h(
+    'table',
+    { class: 'compare-table' },
+    refs.compareCaption,
+    h('thead', {}, h('tr', {}, th('Plan'), th('Path'), th('Segments'), th('Stops'), th('Time'))),
+    refs.compareBody,
+  );
+  const children = mode === 'full' ? [h('h3', { id: 'compare-heading' }, 'Compared plans'), refs.compareTable] : [refs.compareTable];
+  refs.compare = h('div', { class: 'compare', role: 'group', 'aria-label': 'Compared plans', hidden: '' }, ...children);
+  return refs.compare;
+}
+
+/** A plan's line as in the view: its colour and dash, on a short SVG stroke. */
+function planLine(h, planner, theme) {
+  const span = h('span', { class: 'plan-line', 'aria-hidden': 'true' });
+  const dash = planStyle(planner).dash;
+  span.innerHTML = `<svg viewBox="0 0 22 8" width="22" height="8"><path d="M2 4h18" stroke="${planColour(planner, theme)}" stroke-width="3" stroke-linecap="round" fill="none"${
+    dash.length ? ` stroke-dasharray="${dash.map((d) => d * 0.8).join(' ')}"` : ''
+  }/></svg>`;
+  return span;
+}
+
+function buildCompareTable(h, refs, state) {
+  const unit = state.shape.kind === 'sphere' ? 'radii' : 'body sizes';
+  const limits = limitsText(state.plans);
+  refs.compareCaption.textContent = `The same goal by ${state.plans.length} planners. Path: its length in ${unit}; stops: where the plate must stop and turn; time: the execution time with the ${limits}.`;
+  refs.compareBody.replaceChildren(
+    ...metricRows(state.plans).map((row) =>
+      h(
+        'tr',
+        { class: row.shortest ? 'least' : '', 'data-planner': row.planner },
+        h('th', { scope: 'row' }, planLine(h, row.planner, state.theme), h('span', { class: 'plan-number' }, String(row.index)), ` ${row.label}`),
+        h('td', {}, row.length),
+        h('td', {}, row.segments),
+        h('td', {}, row.stops),
+        h('td', {}, row.time),
+      ),
+    ),
+  );
+}
+
+/** The compare view's timeline: a bar per plan, as long as its plan (they share one clock). */
+function buildCompareTimeline(h, blocks, state) {
+  blocks.classList.add('stacked');
+  blocks.replaceChildren(
+    ...state.plans.map((p, i) =>
+      h('span', {
+        class: 'bar',
+        style: `width:${(100 * p.duration) / state.duration}%;background:${planColour(p.planner, state.theme)}`,
+        title: `${i + 1}. ${PLANNER_LABELS[p.planner] ?? p.planner}`,
+      }),
+    ),
   );
 }
 
@@ -620,6 +768,12 @@ function readoutSection(h, refs) {
     dd('pathLength'),
     h('dt', {}, 'Plate travel'),
     dd('plateTravel'),
+    (refs.referenceTerm = h('dt', { hidden: '' }, 'Alternating plan (faint)')),
+    dd('referenceLength'),
+    h('dt', {}, 'Plate stops'),
+    dd('stops'),
+    h('dt', {}, 'Execution time'),
+    dd('executionTime'),
     h('dt', {}, 'End error'),
     dd('endError'),
     h('dt', {}, 'Solve time'),
@@ -630,7 +784,7 @@ function readoutSection(h, refs) {
   refs.readoutSection = h(
     'div',
     { class: 'readout', role: 'group', 'aria-labelledby': 'plan-heading' },
-    h('h3', { id: 'plan-heading' }, 'This plan'),
+    (refs.planHeading = h('h3', { id: 'plan-heading' }, 'This plan')),
     refs.readouts,
     h('h4', {}, 'Segment amplitudes'),
     refs.amplitudes,

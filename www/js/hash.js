@@ -2,14 +2,15 @@
 // page's options as short, readable text. Example:
 //
 //   embed.html#goal=2,1,0.707107,0,0,0.707107&start=0,0,1,0,0,0&planner=auto
-//             &segments=5&camera=-60,32,12,1,0.5,1&t=2.5&shape=spheroid,1,1.6
+//             &segments=5&compare=straight,shortest&camera=-60,32,12,1,0.5,1&t=2.5&shape=spheroid,1,1.6
 //             &controls=minimal&autoplay&share=0&theme=dark
 //
 // goal, start: x,y,w,qx,qy,qz (position, then the quaternion [w,x,y,z]);
 // camera: yaw°,pitch°,distance (body sizes),targetX,targetY,targetZ;
 // shape: the kind, then its numbers in the order of the element's shape JSON:
 //   sphere,r  spheroid,a,c  egg,a,c,e  cylinder,r,h  cone,r,h  profile,r0,r1,…,rN
-// (absent: the ball of radius 1); t: the maneuver time shown.
+// (absent: the ball of radius 1); compare: planner names joined by commas
+// (the compare view); t: the maneuver time shown.
 // Page options: controls (full | minimal | none), autoplay, share=0 (no
 // share row), theme (light | dark | auto), locked.
 // Numbers are written with 6 significant digits: only links are rounded,
@@ -73,6 +74,7 @@ export function stateToHash(state, options = {}) {
   if (shape && !(shape.kind === 'sphere' && shape.radius === 1)) put('shape', shapeToText(shape));
   if (state.planner && state.planner !== 'auto') put('planner', encodeURIComponent(state.planner));
   if (state.segments !== null && state.segments !== undefined) put('segments', num(state.segments));
+  if (state.compare?.length) put('compare', state.compare.map(encodeURIComponent).join(','));
   const c = state.camera;
   if (c) put('camera', [c.yaw, c.pitch, c.distance, ...c.target].map((x) => num(x)).join(','));
   if (state.t) put('t', num(state.t));
@@ -109,6 +111,11 @@ export function hashToState(hash) {
     const n = text === '' ? null : Number(text);
     if (n === null || Number.isFinite(n)) state.segments = n;
     else problems.push('segments');
+  }
+  // The names are the element's to check (setState names a bad one).
+  if (params.has('compare')) {
+    const names = params.get('compare').split(',').filter(Boolean);
+    state.compare = names.length ? names : null;
   }
   if (params.has('camera')) {
     const v = numbers(params.get('camera'), 6);

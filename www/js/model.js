@@ -18,6 +18,7 @@
 // (The shape editor's draft is the exception: it shows what was asked for,
 // accepted or not, so that it can be fixed from there.)
 
+import { compareError, isBall, parseCompare, plannerRefusal, SEGMENTED, SLOW } from './plans.js';
 import { fromAxisAngle, multiply } from './quat.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
 import {
@@ -34,8 +35,10 @@ import {
 import {
   acceptedRequest,
   aimAtManeuver,
+  clearPlans,
   PLAYBACK_RATE,
   setManeuver,
+  setPlans,
   setShape,
   setTime,
   setUnplannable,
@@ -125,6 +128,8 @@ export function attributeChanges(name, value) {
       return { planner: parsePlanner(value) };
     case 'segments':
       return { segments: parseSegments(value) };
+    case 'compare':
+      return { compare: parseCompare(value) };
     default:
       return null;
   }
@@ -152,16 +157,46 @@ export function sphereRadius(shape) {
 /**
  * The plan() request for `wanted`. A ball is sent as `radius` (omitted for
  * 1), the core's own fast path; any other body as `shape`. Options are sent
- * as given when set (null: the planner's default).
+ * as given when set (null: the planner's default); `extra` fields are added.
  */
-export function requestOf(wanted) {
+export function requestOf(wanted, extra = {}) {
   const req = { start: wanted.start, goal: wanted.goal };
   if (wanted.planner !== null && wanted.planner !== undefined) req.planner = wanted.planner;
   if (wanted.segments !== null && wanted.segments !== undefined) req.segments = wanted.segments;
   const r = sphereRadius(wanted.shape);
   if (r === null) req.shape = wanted.shape;
   else if (r !== 1) req.radius = r;
-  return req;
+  return Object.assign(req, extra);
+}
+
+/**
+ * The plans `wanted` needs, in order: [{role, planner, request}]. One plan
+ * ('main'); under the shortest planner also the auto plan for the same
+ * request ('reference', drawn faintly behind it; its length is the core's
+ * optimality.reference_length); in a compare view one plan per planner of
+ * the list ('compare'), each timed at unit speed (`timing: "length"`), so
+ * that they play on one clock at one speed, and with `segments` only for
+ * the planners that take it.
+ */
+export function planRequests(wanted) {
+  if (wanted.compare) {
+    return wanted.compare.map((planner) => ({
+      role: 'compare',
+      planner,
+      request: requestOf({ ...wanted, planner, segments: SEGMENTED.includes(planner) ? wanted.segments : null }, { timing: 'length' }),
+    }));
+  }
+  const main = { role: 'main', planner: wanted.planner, request: requestOf(wanted) };
+  if (wanted.planner !== 'shortest') return [main];
+  return [main, { role: 'reference', planner: 'auto', request: requestOf({ ...wanted, planner: 'auto', segments: null }) }];
+}
+
+/**
+ * Whether `wanted` needs a planner slow enough (plans.js SLOW) that a
+ * re-plan asked for by the user is better made off the main thread.
+ */
+export function plansSlowly(wanted) {
+  return planRequests(wanted).some((r) => SLOW.includes(r.planner));
 }
 
 // shape_info answers per planner, per shape JSON: a session sees few shapes,
@@ -218,22 +253,28 @@ function checkRequest(api, wanted) {
 
 /**
  * Plan what is wanted (state.wanted), as one transaction. On success the
- * state adopts the request, the body, the maneuver, its trace and timing,
- * and the result is {maneuver}. A body that can never be steered (an open
- * patch: cylinder, cone) is adopted without a plan: {unplannable: reason}.
- * On failure the last good plan and body stay, `wanted` is reset to them,
- * the state records the error, and the result is {error: {message, kind}}.
+ * state adopts the request, the body, the maneuver (the first of
+ * planRequests), its trace and timing, and the other plans (setPlans), and
+ * the result is {maneuver, plans: every maneuver made, in order}. A body
+ * that can never be steered (an open patch: cylinder, cone) is adopted
+ * without a plan: {unplannable: reason}. On failure the last good plan and
+ * body stay, `wanted` is reset to them, the state records the error, and
+ * the result is {error: {message, kind}}.
  * `frame`: glide the camera to frame the new plan (the body changing always does);
- * `now`: the wall time (ms), from which playback goes on if it is on.
+ * `now`: the wall time (ms), from which playback goes on if it is on;
+ * `wanted`: what to plan (default state.wanted);
+ * `answers`: the plans already made elsewhere (a worker), one per
+ * planRequests(wanted) in order, each {maneuver, ms} or {error: message}:
+ * adopted as if api.plan had given them.
  */
-export function planWanted(state, api, { frame = false, now = performance.now() } = {}) {
+export function planWanted(state, api, { frame = false, now = performance.now(), wanted = state.wanted, answers = null } = {}) {
   const s = state;
-  const w = s.wanted;
+  const w = wanted;
   const shapeChanged = JSON.stringify(w.shape) !== JSON.stringify(s.shape);
   const asked = s.shapeAsked;
   s.shapeAsked = false;
   let info = null;
-  let planned = null; // {maneuver, trace, ms}
+  let planned = null; // [{role, planner, maneuver, trace, ms}]
   let startPose = null;
   let goalPose;
   try {
@@ -250,11 +291,25 @@ export function planWanted(state, api, { frame = false, now = performance.now() 
     } else if (!info.plannable) {
       throw new Error(info.error || 'this shape cannot be planned for');
     } else {
-      const t0 = performance.now();
-      const maneuver = api.plan(requestOf(w));
-      const ms = performance.now() - t0;
       const samples = sphereRadius(w.shape) === null ? BODY_TRACE_SAMPLES : TRACE_SAMPLES;
-      planned = { maneuver, trace: api.trace(maneuver, samples), ms };
+      planned = planRequests(w).map((r, i) => {
+        let maneuver;
+        let ms;
+        try {
+          if (answers) {
+            const answer = answers[i];
+            if (!answer || answer.error !== undefined) throw new Error(answer?.error ?? 'no answer');
+            ({ maneuver, ms } = answer);
+          } else {
+            const t0 = performance.now();
+            maneuver = api.plan(r.request);
+            ms = performance.now() - t0;
+          }
+        } catch (e) {
+          throw new Error(r.role === 'compare' ? compareError(r.planner, e.message) : e.message);
+        }
+        return { ...r, maneuver, ms, trace: api.trace(maneuver, samples) };
+      });
       goalPose = poseOf(api, w.shape, w.goal);
     }
   } catch (e) {
@@ -274,7 +329,7 @@ export function planWanted(state, api, { frame = false, now = performance.now() 
   // Otherwise keep the same fraction of the (new) maneuver.
   const finished = previous && !s.playing && s.t >= s.duration;
   const fraction = previous && s.duration > 0 ? s.t / s.duration : 0;
-  Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments });
+  Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments, compare: w.compare ?? null });
   if (shapeChanged) setShape(s, w.shape, info);
   s.goalPose = goalPose;
   s.error = null;
@@ -285,12 +340,14 @@ export function planWanted(state, api, { frame = false, now = performance.now() 
     if (frame || shapeChanged) aimAtManeuver(s);
     return { unplannable: reason };
   }
-  setManeuver(s, planned.maneuver, planned.trace, planned.ms);
+  const [first] = planned;
+  setManeuver(s, first.maneuver, first.trace, first.ms);
+  setPlans(s, planned);
   s.t = finished ? 0 : fraction * s.duration;
   // Playing on: the new maneuver plays on from the same fraction.
   if (s.playing) s.clock = { wall: now, t: s.t };
   if (frame || shapeChanged) aimAtManeuver(s);
-  return { maneuver: planned.maneuver };
+  return { maneuver: first.maneuver, plans: planned.filter((p) => p.role !== 'reference').map((p) => p.maneuver) };
 }
 
 /** A core message about part of a document, prefixed with the document's name: "maneuver.segments[0]…". */
@@ -358,6 +415,9 @@ export function adoptManeuver(state, api, document, { frame = true, now = perfor
   s.draft = { shape: copyShape(shape), info, error: null };
   s.goalPose = goalPose;
   setManeuver(s, doc, trace, null);
+  // Shown alone: no reference behind it, no compare view.
+  clearPlans(s);
+  s.compare = null;
   s.wanted = acceptedRequest(s);
   s.t = 0;
   if (s.playing) s.clock = { wall: now, t: 0 };
@@ -398,7 +458,40 @@ export function randomGoalChange(state, rand = Math.random) {
 export function presetShapeChange(state, id) {
   const preset = SHAPE_PRESETS.find((p) => p.id === id);
   if (!preset) return null;
-  return { shape: preset.shape ? copyShape(preset.shape) : profileFrom(state.draft.info ?? state.shapeInfo) };
+  const shape = preset.shape ? copyShape(preset.shape) : profileFrom(state.draft.info ?? state.shapeInfo);
+  return { shape, ...plannersForBody(state, shape) };
+}
+
+/**
+ * What the panel changes besides the body when the user picks one that is
+ * not the ball: a planner that plans the ball only becomes auto, and such
+ * planners leave the compare list (no compare view when fewer than two
+ * are left). The attributes and the API keep the core's rule instead (an
+ * error naming `planner`).
+ */
+export function plannersForBody(state, shape) {
+  if (isBall(shape)) return {};
+  const changes = {};
+  const w = state.wanted;
+  if (plannerRefusal(w.planner, shape)) changes.planner = 'auto';
+  if (w.compare) {
+    const kept = w.compare.filter((p) => !plannerRefusal(p, shape));
+    if (kept.length !== w.compare.length) changes.compare = kept.length >= 2 ? kept : null;
+  }
+  return changes;
+}
+
+/** A planner from the menu; one that chooses its own segment count drops `segments`. */
+export function plannerChange(state, planner) {
+  return { planner, segments: SEGMENTED.includes(planner) ? state.wanted.segments : null };
+}
+
+/**
+ * The planners ticked in the compare picker: a compare view of two or
+ * more, or none (null).
+ */
+export function compareChange(names) {
+  return { compare: names.length >= 2 ? [...names] : null };
 }
 
 /** One number of the shape being edited (the draft, which may be one the planner refused). */
@@ -513,6 +606,7 @@ export function jumpToAim(state) {
 /** Sample the maneuver at the shown time into state.current (a body that cannot be steered keeps its pose). */
 export function sampleShown(state, api) {
   if (state.maneuver) state.current = api.sample(state.maneuver, state.t);
+  state.plans.forEach((p, i) => (p.current = i === 0 ? state.current : api.sample(p.maneuver, state.t)));
 }
 
 /**

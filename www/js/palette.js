@@ -21,6 +21,29 @@ export function kindColour(kind) {
   return (FAMILIES[kind] ?? FAMILIES.line)[0];
 }
 
+// The compare view: each planner in a colour and a dash of its own, the
+// same on the plate, on the body's ring, in the legend, the table and the
+// timeline. Colours of the Okabe–Ito set (told apart with every common
+// colour-vision deficiency), dashes that differ in print and in grey.
+const PLAN_STYLES = {
+  shortest: { light: '#009e73', dark: '#3fd0a4', dash: [] }, // solid
+  alternating: { light: '#d55e00', dark: '#ff8c42', dash: [12, 5] }, // long dashes
+  straight: { light: '#0072b2', dark: '#56b4e9', dash: [5, 4] }, // short dashes
+  'li-canny': { light: '#cc79a7', dark: '#e7a3cb', dash: [1, 5] }, // dots (round caps)
+  auto: { light: '#b07800', dark: '#f0b73c', dash: [12, 4, 2, 4] }, // dash and dot
+};
+
+/** The compare view's style of `planner`: {light, dark, dash}. */
+export function planStyle(planner) {
+  return PLAN_STYLES[planner] ?? PLAN_STYLES.alternating;
+}
+
+/** The colour of `planner`'s plan in `theme` ('light' | 'dark'). */
+export function planColour(planner, theme = 'light') {
+  const style = planStyle(planner);
+  return theme === 'dark' ? style.dark : style.light;
+}
+
 // The ball's eight octants (by the signs of the body coordinates) each get
 // their own colour: no rotation maps the painting onto itself, so every
 // orientation looks different. Index = (x>0) + 2·(y>0) + 4·(z>0).
@@ -60,6 +83,8 @@ export const SCENE_THEMES = {
     upperGrid: 'rgba(60,100,150,0.12)',
     marker: 'rgba(28,95,168,0.75)',
     markerRing: 'rgba(255,255,255,0.9)',
+    reference: 'rgba(52,58,64,0.6)',
+    tagText: '#fff',
   },
   dark: {
     sky: ['#1c2127', '#0f1215'],
@@ -80,5 +105,7 @@ export const SCENE_THEMES = {
     upperGrid: 'rgba(150,190,240,0.12)',
     marker: 'rgba(116,192,252,0.85)',
     markerRing: 'rgba(16,18,22,0.9)',
+    reference: 'rgba(233,236,239,0.55)',
+    tagText: '#111',
   },
 };

@@ -9,7 +9,12 @@
 //                 body other than the ball, position is its contact point on the lower plate
 //   shape         the rolling body as JSON (default {"kind":"sphere","radius":1}); cylinders
 //                 and cones are shown but cannot be steered (no maneuver, playback off)
-//   planner       "auto" (default; also when empty) | "alternating"
+//   planner       "auto" (default; also when empty) | "alternating" | "shortest" | "straight" |
+//                 "li-canny" (the last three plan the ball only); under "shortest" the auto
+//                 plan is drawn faintly behind it
+//   compare       planner names, space-separated ("straight shortest"): their plans for the
+//                 same goal on one plate, in styles of their own, played on one clock at one
+//                 speed, with a table of their metrics (absent or empty: one plan)
 //   segments      5 | 7 | 9, forced alternating segment count (absent or empty: per goal)
 //   camera        JSON {"yaw":deg,"pitch":deg,"distance":body sizes,"target":[x,y,z]}
 //   controls      "full" | "minimal" (default) | "none"
@@ -22,6 +27,7 @@
 //   aspect        the view's width/height ("16/9" or a number) when CSS sets no height
 //   label         the instance's accessible name (default "Plate-ball playground", numbered)
 //   see-through   draw the body translucent, its whole contact curve visible
+//   speed         playback rate, maneuver time units per second (default 1)
 //   Values are checked by the planner core's rules (a quaternion's norm must be 1
 //   within 1e-6; it is not normalised here). What is refused raises
 //   plateball-error (the message names the attribute or field) and the last
@@ -32,7 +38,8 @@
 //   play(), pause(), seek(t), getState(), setState(partial), describe(),
 //   toBlob(type?, quality?), toDataURL(type?, quality?)
 // Events (bubbling, composed)
-//   plateball-ready (first plan shown), plateball-plan (detail: the maneuver),
+//   plateball-ready (first plan shown), plateball-plan (detail: the maneuver; in a compare
+//   view one per plan, in the list's order, detail.planner naming the planner that made it),
 //   plateball-play, plateball-pause, plateball-timeupdate ({currentTime, duration}: at
 //   most 4 per second while playing, and on every seek), plateball-end ({position,
 //   orientation}), plateball-error ({message}, or {message, unplannable: true} for a
@@ -44,7 +51,9 @@
 // state; input.js and controls.js, which change the state or ask for a
 // request). The wasm is reached through the functions planner.js hands the
 // model. Every instance on a page is driven by one animation loop (loop.js),
-// which sleeps while nothing changes.
+// which sleeps while nothing changes. A re-plan the user asks for (a drag of
+// the goal, the panel) with a slow planner (the shortest) is made in a
+// worker (planner.js planInWorker), so that no frame waits for it.
 
 import { createControls } from './controls.js';
 import {
@@ -79,6 +88,10 @@ import {
   parseConfiguration,
   parseShape,
   pausePlayback,
+  compareChange,
+  plannerChange,
+  planRequests,
+  plansSlowly,
   planWanted,
   presetGoalChange,
   presetShapeChange,
@@ -92,8 +105,8 @@ import {
   shapeParamChange,
   startPlayback,
 } from './model.js';
-import { kindColour, OCTANT_COLOURS } from './palette.js';
-import { loadPlanner } from './planner.js';
+import { kindColour, OCTANT_COLOURS, planStyle } from './palette.js';
+import { loadPlanner, planInWorker, warmWorker } from './planner.js';
 import { createGoalBallRenderer } from './render/goal-ball.js';
 import { createMeridianRenderer } from './render/meridian.js';
 import { createProfileEditorRenderer } from './render/profile-editor.js';
@@ -163,6 +176,8 @@ function keyMarkup() {
       <li>${line('#e8590c')}<span><b>Contact curve</b> on the body and <b>path</b> on the plate: thick where the body has been, thin ahead; white dots are where the plate must stop (where the direction of rolling jumps).</span></li>
       <li>${shades('arc')}<span><b>Arcs</b> (warm) and ${shades('line')} <b>lines</b> (cool); ${shades('transfer')} a straight <b>transfer</b> roll. Neighbouring segments of one kind alternate in shade.</span></li>
       <li>${line('#c2255c', 'stroke-dasharray="4 3"')}<span><b>Dashed lines on the body</b> (a goal in place): the goal orientation's octant borders; <b>faint lines</b>: the start orientation's.</span></li>
+      <li>${line('#495057', 'stroke-dasharray="6 4" opacity="0.6"')}<span><b>Faint dashed path</b> (planner "shortest"): the alternating plan for the same goal, for comparison.</span></li>
+      <li>${line(planStyle('shortest').light)}${line(planStyle('straight').light, `stroke-dasharray="${planStyle('straight').dash.join(' ')}"`)}<span><b>Compare view</b>: each plan in a colour and a dash of its own, its body ringed alike and numbered as in the table; all roll at the same speed. The upper plate is not drawn there (each plan moves it otherwise).</span></li>
     </ul>`;
 }
 
@@ -170,8 +185,8 @@ let created = 0;
 
 class PlateBallPlayground extends HTMLElement {
   static observedAttributes = [
-    'start', 'goal', 'shape', 'planner', 'segments', 'controls', 'camera', 'locked', 'theme',
-    'heading-level', 'aspect', 'poster', 'label', 'see-through',
+    'start', 'goal', 'shape', 'planner', 'segments', 'compare', 'controls', 'camera', 'locked', 'theme',
+    'heading-level', 'aspect', 'poster', 'label', 'see-through', 'speed',
   ];
 
   #state = createState();
@@ -189,7 +204,7 @@ class PlateBallPlayground extends HTMLElement {
   #headingLevel = 3;
   #themeSetting = 'light';
   #poster = null;
-  #pendingCamera = null; // a camera set before the first plan (it wins over the first framing)
+  #pendingCamera = null; // a camera set before the first plan (its fields win over the first framing)
   #cameraMemo = createCameraMemo();
   #detach = []; // listener removers of the current controls
   #observers = [];
@@ -204,6 +219,9 @@ class PlateBallPlayground extends HTMLElement {
   #verdict = null; // the verdict last announced
   #size = { width: 0, height: 0, dpr: 1 };
   #panelAt = -Infinity; // when the panel was last brought up to date
+  #generation = 0; // plans made on the main thread: a worker's answer older than the last one is dropped
+  #inWorker = null; // the worker's job in flight (a promise), if any
+  #later = null; // {frame}: a re-plan for the worker, sent when the job in flight is answered
   #darkQuery = globalThis.matchMedia?.('(prefers-color-scheme: dark)');
   #number = ++created;
 
@@ -255,7 +273,7 @@ class PlateBallPlayground extends HTMLElement {
     attachViewInput(this.#canvas, this.#state, {
       setGoalPosition: (x, y) => {
         this.#touch();
-        this.#request(goalMoved(this.#state, x, y));
+        this.#request(goalMoved(this.#state, x, y), { user: true });
       },
       grabGoal: (grabbed) => {
         this.#state.goalGrabbed = grabbed;
@@ -282,8 +300,10 @@ class PlateBallPlayground extends HTMLElement {
         this.#api = api;
         // If the page asked for something the planner refuses, #plan reported
         // it and fell back to the state's own (default) request: plan that.
+        // Framed on the first plan; the fields of a camera set before it win
+        // (a camera that gives only yaw and pitch keeps the framing's distance and target).
         const camera = this.#pendingCamera;
-        if (this.#plan({ frame: !camera }).error) this.#plan({ frame: !camera });
+        if (this.#plan({ frame: true }).error) this.#plan({ frame: true });
         jumpToAim(this.#state);
         if (camera) this.#setCamera(camera);
         if (this.#poster !== null) this.#seekTo(posterTime(this.#poster, this.#state.duration), { event: false });
@@ -351,7 +371,8 @@ class PlateBallPlayground extends HTMLElement {
     try {
       this.#attribute(name, value);
     } catch (e) {
-      this.#fail(e.message, name === 'start' || name === 'goal' || name === 'shape' || name === 'segments' || name === 'planner' ? errorKindOf(name) : 'attribute');
+      const request = ['start', 'goal', 'shape', 'segments', 'planner', 'compare'].includes(name);
+      this.#fail(e.message, request ? errorKindOf(name) : 'attribute');
     }
   }
 
@@ -409,10 +430,16 @@ class PlateBallPlayground extends HTMLElement {
       case 'label':
         this.#updateName();
         return;
+      case 'speed': {
+        // Absent or empty: 1 (the default); text that is no number is refused as it is.
+        const x = value === null || value.trim() === '' ? 1 : Number(value);
+        this.speed = Number.isFinite(x) ? x : value;
+        return;
+      }
       default: {
         const changes = attributeChanges(name, value);
-        // A new start, goal or body is framed by the camera; an option is not.
-        if (changes) this.#request(changes, { frame: name === 'start' || name === 'goal' || name === 'shape' });
+        // A new start, goal, body or compare view is framed by the camera; an option is not.
+        if (changes) this.#request(changes, { frame: ['start', 'goal', 'shape', 'compare'].includes(name) });
       }
     }
   }
@@ -543,7 +570,7 @@ class PlateBallPlayground extends HTMLElement {
 
   /**
    * The state as one JSON-serialisable object: the URL hash's keys (start,
-   * goal, shape, planner, segments, camera, t). setState(getState()) gives
+   * goal, shape, planner, segments, compare, camera, t). setState(getState()) gives
    * back exactly the same state.
    */
   getState() {
@@ -554,6 +581,7 @@ class PlateBallPlayground extends HTMLElement {
       shape: copyValue(s.shape),
       planner: s.planner,
       segments: s.segments,
+      compare: s.compare ? [...s.compare] : null,
       camera: this.camera,
       t: s.t,
     };
@@ -668,21 +696,78 @@ class PlateBallPlayground extends HTMLElement {
     }
   }
 
-  /** Ask for changes of the request (null: none); planned now, or as soon as the wasm is ready. */
-  #request(changes, { frame = false } = {}) {
+  /**
+   * Ask for changes of the request (null: none); planned now, or as soon as
+   * the wasm is ready. `user`: the user asked for it (a drag, the panel):
+   * with a slow planner it is planned in the worker, the frames going on
+   * meanwhile; a page's attributes, properties and setState plan at once.
+   */
+  #request(changes, { frame = false, user = false } = {}) {
     if (!changes) return;
     request(this.#state, changes);
-    if (this.#api) this.#plan({ frame });
+    if (!this.#api) return;
+    if (user && plansSlowly(this.#state.wanted) && warmWorker()) this.#planInWorker({ frame });
+    else this.#plan({ frame });
   }
 
   /** Plan what is wanted and say how it went. */
   #plan({ frame }) {
+    this.#generation++;
     const outcome = planWanted(this.#state, this.#api, { frame, now: performance.now() });
+    this.#report(outcome);
+    return outcome;
+  }
+
+  /**
+   * Plan what is wanted in the worker. One job at a time: what is wanted
+   * while one is out is sent when it is answered (the latest wins), so a
+   * drag re-plans as fast as the worker plans, and no answer is older than
+   * one job.
+   */
+  #planInWorker({ frame }) {
+    this.#later = { frame: frame || Boolean(this.#later?.frame) };
+    if (!this.#inWorker) this.#sendToWorker();
+  }
+
+  #sendToWorker() {
+    const { frame } = this.#later;
+    this.#later = null;
+    const s = this.#state;
+    const wanted = s.wanted;
+    const generation = this.#generation;
+    const done = () => {
+      this.#inWorker = null;
+      if (this.#later) this.#sendToWorker();
+    };
+    this.#inWorker = planInWorker(planRequests(wanted).map((r) => r.request)).then(
+      (answers) => {
+        // A plan made here since (an attribute, setState) is newer: drop this one.
+        if (generation === this.#generation && this.#api) {
+          const latest = s.wanted;
+          const outcome = planWanted(s, this.#api, { frame, wanted, answers, now: performance.now() });
+          // What was asked for meanwhile stays wanted (it is sent next).
+          if (latest !== wanted) s.wanted = latest;
+          this.#report(outcome);
+        }
+        done();
+      },
+      () => {
+        // No worker after all: plan here, now and from now on (warmWorker() is false).
+        this.#later = null;
+        this.#inWorker = null;
+        this.#plan({ frame });
+      },
+    );
+  }
+
+  /** Events for a plan transaction's outcome. */
+  #report(outcome) {
     if (outcome.error) this.#emit('plateball-error', { message: outcome.error.message });
     else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
-    else this.#emit('plateball-plan', outcome.maneuver);
+    else for (const maneuver of outcome.plans) this.#emit('plateball-plan', maneuver);
     if (!outcome.error) this.#scheduleEnd();
-    return outcome;
+    // A slow planner chosen: the worker loads its module before the first drag.
+    if (!outcome.error && plansSlowly(this.#state.wanted)) warmWorker();
   }
 
   /** A value that could not even be read (or no planner): reported like a refused one. */
@@ -808,15 +893,16 @@ class PlateBallPlayground extends HTMLElement {
           this.#seekTo(t);
         },
         setSpeed: (x) => (this.speed = x),
-        setGoalPosition: (x, y, { frame } = {}) => this.#request(goalMoved(s, x, y), { frame }),
-        setGoalOrientation: (q) => this.#request(goalTurned(s, q)),
-        setPlanner: (planner) => this.#request({ planner }),
-        setSegments: (segments) => this.#request({ segments }),
-        presetGoal: (id) => this.#request(presetGoalChange(s, id), { frame: true }),
-        randomGoal: () => this.#request(randomGoalChange(s), { frame: true }),
-        chooseShape: (id) => this.#request(presetShapeChange(s, id), { frame: true }),
-        setShapeParam: (key, value) => this.#request(shapeParamChange(s, key, value), { frame: true }),
-        setProfileRadius: (i, r) => this.#request(profileRadiusChange(s, i, r)),
+        setGoalPosition: (x, y, { frame } = {}) => this.#request(goalMoved(s, x, y), { frame, user: true }),
+        setGoalOrientation: (q) => this.#request(goalTurned(s, q), { user: true }),
+        setPlanner: (planner) => this.#request(plannerChange(s, planner), { user: true }),
+        setSegments: (segments) => this.#request({ segments }, { user: true }),
+        setCompare: (names) => this.#request(compareChange(names), { frame: true, user: true }),
+        presetGoal: (id) => this.#request(presetGoalChange(s, id), { frame: true, user: true }),
+        randomGoal: () => this.#request(randomGoalChange(s), { frame: true, user: true }),
+        chooseShape: (id) => this.#request(presetShapeChange(s, id), { frame: true, user: true }),
+        setShapeParam: (key, value) => this.#request(shapeParamChange(s, key, value), { frame: true, user: true }),
+        setProfileRadius: (i, r) => this.#request(profileRadiusChange(s, i, r), { user: true }),
       },
       { headingLevel: this.#headingLevel },
     );
@@ -825,11 +911,11 @@ class PlateBallPlayground extends HTMLElement {
     this.#profileRenderer = profileEditor ? createProfileEditorRenderer(profileEditor) : null;
     this.#meridianRenderer = meridian ? createMeridianRenderer(meridian) : null;
     if (goalBall) {
-      const setGoalOrientation = (q) => !s.locked && this.#request(goalTurned(s, q));
+      const setGoalOrientation = (q) => !s.locked && this.#request(goalTurned(s, q), { user: true });
       this.#detach.push(attachGoalBallInput(goalBall, s, { setGoalOrientation }));
     }
     if (profileEditor) {
-      const setProfileRadius = (i, r) => this.#request(profileRadiusChange(s, i, r));
+      const setProfileRadius = (i, r) => this.#request(profileRadiusChange(s, i, r), { user: true });
       this.#detach.push(attachProfileInput(profileEditor, s, { setProfileRadius }));
     }
     for (const widget of [goalBall, profileEditor, meridian]) {

@@ -5,6 +5,7 @@
 // shown plan), and the renderers draw whatever it holds. `dirty` tells the
 // animation loop that something changed and a frame must be drawn.
 
+import { PLANNERS } from './plans.js';
 import { IDENTITY } from './quat.js';
 import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
 import { distanceToFit } from './views.js';
@@ -15,12 +16,8 @@ const DEFAULT_GOAL = Object.freeze({
   orientation: [Math.SQRT1_2, 0, 0, Math.SQRT1_2], // 90° about the vertical
 });
 
-/**
- * The planner menu: the core's planner names that plan today. The core also
- * knows "shortest", "straight" and "li-canny", but refuses them until they
- * exist; add a name here when it plans.
- */
-export const PLANNERS = ['auto', 'alternating'];
+/** The planner menu: the core's planner names (plans.js says which a body can use). */
+export { PLANNERS };
 /** Alternating segment counts; null lets the planner choose per goal. */
 export const SEGMENT_COUNTS = [null, 5, 7, 9];
 
@@ -37,6 +34,7 @@ export function createState() {
     goal: copyConfiguration(DEFAULT_GOAL),
     planner: 'auto',
     segments: null,
+    compare: null, // the compare view's planner names (plans.js parseCompare), or null
     // What the page or the user asked for (model.js request): it becomes the
     // accepted request above only when the planner accepts it, and is reset
     // to it when the planner refuses. Held as given, unchecked.
@@ -64,7 +62,14 @@ export function createState() {
     contactFrames: null, // contact points lifted off the body, and normals (shapes.js)
     segmentStarts: [0], // maneuver time at which each segment starts, plus the end
     stops: [], // segments that start after a plate stop (plateStops)
-    duration: 0, // maneuver time of the end (the segments' durations added up)
+    duration: 0, // maneuver time of the end (the segments' durations added up; in a compare view the longest plan's)
+    // The compare view: one entry per planner of `compare`, in its order, the
+    // first being the maneuver above ({planner, maneuver, trace, contactFrames,
+    // stops, duration, current}); [] without a compare view.
+    plans: [],
+    // Under the shortest planner: the auto (alternating) plan for the same
+    // request, drawn faintly behind it ({planner, maneuver, trace, stops}), else null.
+    reference: null,
     solveMs: 0,
     extent: { minX: -3, maxX: 3, minY: -3, maxY: 3 }, // plate area to draw
     plateHalfSize: 3, // the upper plate must cover the body all along the path
@@ -108,8 +113,8 @@ export function createState() {
 
 /** The request the shown plan was made for, as a fresh `wanted`. */
 export function acceptedRequest(state) {
-  const { start, goal, shape, planner, segments } = state;
-  return { start, goal, shape, planner, segments };
+  const { start, goal, shape, planner, segments, compare } = state;
+  return { start, goal, shape, planner, segments, compare };
 }
 
 export function copyConfiguration(c) {
@@ -144,11 +149,37 @@ export function setManeuver(state, maneuver, trace, ms) {
   state.stops = plateStops(maneuver.segments);
 
   // Extent of everything on the lower plate: trace, body centres, start and goal.
+  const { minX, maxX, minY, maxY, farthest } = traceExtent(trace, maneuver, state.start, state.goal);
+  state.extent = { minX, maxX, minY, maxY };
+  const r = state.unit;
+  const bound = state.mesh.bound;
+  // The ball: the upper plate moves twice as far as the centre, so relative
+  // to the ball it is displaced by (centre - start centre); so it is for
+  // any centrally symmetric body (spheroids), and nearly so for others
+  // (within 5% for the egg): a 15% margin. Sized to keep the body under it.
+  const reach = state.mesh.sphere ? farthest : 1.15 * farthest;
+  state.plateHalfSize = Math.max(3 * r, Math.ceil((reach + 2 * bound) / r) * r);
+  let top = 2 * r;
+  if (trace.plate_height) {
+    top = 0;
+    for (const z of trace.plate_height) top = Math.max(top, z);
+  }
+  state.topHeight = top;
+
+  state.t = Math.min(state.t, state.duration);
+  state.dirty = true;
+}
+
+/**
+ * The plate area a trace covers, with the start and goal, and the farthest
+ * the body centre gets from where it started (for the upper plate's size).
+ */
+export function traceExtent(trace, maneuver, start, goal) {
   const p = trace.position;
-  let minX = Math.min(state.start.position[0], state.goal.position[0]);
-  let maxX = Math.max(state.start.position[0], state.goal.position[0]);
-  let minY = Math.min(state.start.position[1], state.goal.position[1]);
-  let maxY = Math.max(state.start.position[1], state.goal.position[1]);
+  let minX = Math.min(start.position[0], goal.position[0]);
+  let maxX = Math.max(start.position[0], goal.position[0]);
+  let minY = Math.min(start.position[1], goal.position[1]);
+  let maxY = Math.max(start.position[1], goal.position[1]);
   let farthest = 0; // largest distance of the body centre from where it started
   const c = trace.centre ?? null;
   const [sx, sy] = c ? [c[0], c[1]] : maneuver.start.position;
@@ -168,24 +199,47 @@ export function setManeuver(state, maneuver, trace, ms) {
       farthest = Math.max(farthest, Math.hypot(c[i] - sx, c[i + 1] - sy));
     }
   }
-  state.extent = { minX, maxX, minY, maxY };
-  const r = state.unit;
-  const bound = state.mesh.bound;
-  // The ball: the upper plate moves twice as far as the centre, so relative
-  // to the ball it is displaced by (centre - start centre); so it is for
-  // any centrally symmetric body (spheroids), and nearly so for others
-  // (within 5% for the egg): a 15% margin. Sized to keep the body under it.
-  const reach = state.mesh.sphere ? farthest : 1.15 * farthest;
-  state.plateHalfSize = Math.max(3 * r, Math.ceil((reach + 2 * bound) / r) * r);
-  let top = 2 * r;
-  if (trace.plate_height) {
-    top = 0;
-    for (const z of trace.plate_height) top = Math.max(top, z);
-  }
-  state.topHeight = top;
+  return { minX, maxX, minY, maxY, farthest };
+}
 
-  state.t = Math.min(state.t, state.duration);
+/**
+ * Adopt the other plans of a request, after setManeuver adopted the first
+ * (planned: [{role, planner, maneuver, trace}], model.js planRequests): the
+ * faint reference under the shortest planner, or the compare view's plans.
+ * A compare view plays all of them on one clock: its duration is the
+ * longest plan's, and the camera frames all of them.
+ */
+export function setPlans(state, planned) {
+  state.plans = [];
+  state.reference = null;
+  const ref = planned.find((p) => p.role === 'reference');
+  if (ref) state.reference = { planner: ref.planner, maneuver: ref.maneuver, trace: ref.trace, stops: plateStops(ref.maneuver.segments) };
+  if (planned[0]?.role !== 'compare') return;
+  state.plans = planned.map((p, i) => ({
+    planner: p.planner,
+    maneuver: p.maneuver,
+    trace: p.trace,
+    contactFrames: i === 0 ? state.contactFrames : contactFrames(state.shapeInfo, p.trace.contact),
+    stops: i === 0 ? state.stops : plateStops(p.maneuver.segments),
+    duration: p.maneuver.segments.reduce((sum, seg) => sum + seg.duration, 0),
+    current: null,
+  }));
+  state.duration = Math.max(...state.plans.map((p) => p.duration));
+  const e = state.extent;
+  for (const p of state.plans.slice(1)) {
+    const x = traceExtent(p.trace, p.maneuver, state.start, state.goal);
+    e.minX = Math.min(e.minX, x.minX);
+    e.maxX = Math.max(e.maxX, x.maxX);
+    e.minY = Math.min(e.minY, x.minY);
+    e.maxY = Math.max(e.maxY, x.maxY);
+  }
   state.dirty = true;
+}
+
+/** No other plans (a maneuver shown alone, or no maneuver). */
+export function clearPlans(state) {
+  state.plans = [];
+  state.reference = null;
 }
 
 /**
@@ -212,6 +266,7 @@ export function plateStops(segments) {
  * start, `startPose` ({centre, top_world}), and playback is off.
  */
 export function setUnplannable(state, reason, startPose) {
+  clearPlans(state);
   state.maneuver = null;
   state.trace = null;
   state.contactFrames = null;

@@ -3,6 +3,7 @@
 // core's technical text made readable, and a description of the shown
 // state for screen readers. Pure functions of the state: no DOM, no wasm.
 
+import { metricRows } from './plans.js';
 import { toAxisAngle } from './quat.js';
 import { segmentAt } from './state.js';
 
@@ -124,6 +125,15 @@ export function describeState(state) {
       `${state.playing ? 'Playing' : 'Paused'} at time ${fixed(state.t)} of ${fixed(state.duration)}: ` +
         `segment ${seg + 1} of ${m.segments.length}, ${kind === 'arc' ? 'an arc' : `a ${kind}`}.`,
     );
+    if (state.plans.length) {
+      const rows = metricRows(state.plans).map(
+        (r) => `${r.index}, ${r.label}: path ${r.length}, ${r.segments} segments, ${r.stops} plate stops, ${r.time}`,
+      );
+      parts.push(`Comparing ${state.plans.length} plans of the same goal, rolling at the same speed (${rows.join('; ')}).`);
+    }
+    if (state.reference && Number.isFinite(state.reference.maneuver.path_length)) {
+      parts.push(`Drawn faintly behind it: the alternating plan, path ${fixed(state.reference.maneuver.path_length)} against ${fixed(m.path_length)}.`);
+    }
     if (state.t >= state.duration) parts.push('The maneuver is over: the body is on the goal.');
   } else if (state.unplannable) {
     parts.push(`No maneuver: ${state.unplannable}.`);

@@ -15,11 +15,18 @@
 //     non-convex mesh is painter-sorted)
 //   → contact curve on the body → (upper plate, when the eye is above it).
 // Bodies are surfaces of revolution meshed from the core's meridian samples
-// (shapes.js); the ball is the same mesh as any other. The upper plate is
+// (shapes.js); the ball is the same mesh as any other.
+//
+// Under the shortest planner the alternating plan's path is drawn faintly
+// on the back canvas. A compare view (state.plans) draws every plan's path
+// in its own colour and dash (palette.js planStyle), and every plan's body,
+// ringed in its style and numbered as in the table, farther ones first; no
+// upper plate there (each plan moves it otherwise). The upper plate is
 // drawn at the height the sample gives (it rides up and down on an egg).
 // Nothing here changes the state or calls the planner.
 
-import { kindColour, SCENE_THEMES, segmentColour } from '../palette.js';
+import { kindColour, planColour, planStyle, SCENE_THEMES, segmentColour } from '../palette.js';
+import { PLANNER_LABELS } from '../plans.js';
 import { applyMatrix, dot3, sub3, toMatrix } from '../quat.js';
 import { octantBorders } from '../shapes.js';
 import { segmentAt } from '../state.js';
@@ -150,11 +157,17 @@ function strokeScreen(ctx, pts) {
   ctx.stroke();
 }
 
-/** The contact curve (body coordinates) drawn on the body at its current pose; `back`: its hidden side (see-through). */
-function paintContactCurve(ctx, view, state, c, m, colours, back = false) {
-  const { trace, contactFrames } = state;
+/**
+ * The contact curve (body coordinates) drawn on the body at its current
+ * pose; `back`: its hidden side (see-through). `plan` (a compare view's
+ * plan) draws that plan's curve in its colour instead of the shown one's.
+ */
+function paintContactCurve(ctx, view, state, c, m, colours, back = false, plan = null) {
+  const { trace, contactFrames } = plan ?? state;
   if (!contactFrames) return;
   const t = state.t;
+  const segments = (plan ?? state).maneuver.segments;
+  const colourOf = plan ? () => planColour(plan.planner, state.theme) : (seg) => segmentColour(segments[seg], seg);
   const pieces = curvePieces(view, contactFrames, c, m, {
     back,
     split: (i) => 2 * trace.segment[i] + (trace.t[i] <= t ? 1 : 0),
@@ -170,7 +183,7 @@ function paintContactCurve(ctx, view, state, c, m, colours, back = false) {
       const width = past ? 3 : 1.6;
       ctx.globalAlpha = back ? 0.8 : past ? 1 : 0.75;
       ctx.lineWidth = casing ? width + 2.5 : width;
-      ctx.strokeStyle = casing ? colours.casing : segmentColour(state.maneuver.segments[seg], seg);
+      ctx.strokeStyle = casing ? colours.casing : colourOf(seg);
       if (back) ctx.setLineDash([4, 3]);
       strokeScreen(ctx, points);
       ctx.setLineDash([]);
@@ -296,6 +309,10 @@ export function createSceneRenderer(back, front) {
       paintBack(state, view, colours, null);
       return;
     }
+    if (state.plans.length) {
+      renderCompare(state, view, colours);
+      return;
+    }
     const { mesh } = state;
     const cur = state.current;
     const centre = centreOf(cur, state.unit);
@@ -307,13 +324,7 @@ export function createSceneRenderer(back, front) {
     const body = placeBody(view, mesh, centre, m);
     // The ghost stands still while the body plays: placed (and painted)
     // again only when it or the camera moved.
-    const ghostKey = [mesh, ...gm, ...goalCentre, ...viewKey(state.camera), width, height, dpr];
-    if (!sameKey(ghostKey, ghostFor)) {
-      ghostFor = ghostKey;
-      ghostPlaced = placeBody(view, mesh, goalCentre, gm);
-      ghostPainted = false;
-    }
-    const ghost = ghostPlaced;
+    const ghost = placeGhost(state, view, gm);
     const apart = Math.hypot(centre[0] - goalCentre[0], centre[1] - goalCentre[1]) >= 2 * mesh.bound;
     const ghostBehind = apart && view.toCamera(goalCentre)[2] > view.toCamera(centre)[2];
     paintBack(state, view, colours, { ghost, goalCentre, gm, ghostBehind });
@@ -370,10 +381,126 @@ export function createSceneRenderer(back, front) {
     if (state.maneuver) paintPlayhead(ctx, state, colours, legendEnd, legendY(width));
   }
 
+  /** The ghost's placement, kept while it and the camera stand still. */
+  function placeGhost(state, view, gm) {
+    const goalCentre = state.goalPose.centre;
+    const ghostKey = [state.mesh, ...gm, ...goalCentre, ...viewKey(state.camera), width, height, dpr];
+    if (!sameKey(ghostKey, ghostFor)) {
+      ghostFor = ghostKey;
+      ghostPlaced = placeBody(view, state.mesh, goalCentre, gm);
+      ghostPainted = false;
+    }
+    return ghostPlaced;
+  }
+
+  /**
+   * A compare view: every plan's path (thin on the back canvas, thick
+   * where its body has been), then the bodies and the ghost, farther first
+   * (a body on the goal hides the ghost); each body ringed in its plan's
+   * style and numbered.
+   */
+  function renderCompare(state, view, colours) {
+    const { mesh } = state;
+    const goalCentre = state.goalPose.centre;
+    const gm = toMatrix(state.goalPose.orientation ?? state.goal.orientation);
+    const ghost = placeGhost(state, view, gm);
+    paintBack(state, view, colours, { ghost, goalCentre, gm, ghostBehind: false });
+    const bodies = state.plans.map((plan, i) => {
+      const cur = plan.current ?? state.current;
+      const centre = centreOf(cur, state.unit);
+      const m = toMatrix(cur.orientation);
+      return { plan, i, centre, m, placed: placeBody(view, mesh, centre, m), depth: view.toCamera(centre)[2] };
+    });
+    for (const b of bodies) paintShadow(ctx, view, b.placed, b.centre, 0.12, colours, mesh.sphere ? mesh.bound : null);
+    state.plans.forEach((plan) => paintPlanPath(ctx, view, state, plan, colours, { past: true }));
+    // Farther first; a body on the goal after the ghost, which it hides.
+    const ghostDepth = view.toCamera(goalCentre)[2];
+    const items = bodies.map((b) => {
+      const onGoal = Math.hypot(b.centre[0] - goalCentre[0], b.centre[1] - goalCentre[1]) < 2 * mesh.bound;
+      return { ...b, order: onGoal ? Math.min(b.depth, ghostDepth - 1e-6) : b.depth };
+    });
+    items.push({ ghost: true, order: ghostDepth });
+    items.sort((a, b) => b.order - a.order);
+    for (const item of items) {
+      if (item.ghost) {
+        if (!ghost) continue;
+        if (!ghostPainted) {
+          paintOnLayer(ghostCtx, view, mesh, goalCentre, gm, ghost);
+          ghostPainted = true;
+        }
+        blit(ghostLayer, ghost.box, GHOST_ALPHA);
+        paintGhostOutline(view, state, ghost, goalCentre, colours);
+        continue;
+      }
+      if (!item.placed) continue;
+      if (state.seeThrough) continue; // below, all together
+      paintBody(ctx, view, mesh, item.centre, item.m, 1, item.placed);
+      paintContactCurve(ctx, view, state, item.centre, item.m, colours, false, item.plan);
+      paintPlanRing(ctx, view, state, item, colours);
+    }
+    if (!state.seeThrough) return;
+    // See-through: the bodies painted opaque on one layer (farther first),
+    // copied translucent once, so that bodies in one place (at the start,
+    // on the goal) do not stack up into an opaque one; then their curves and rings.
+    const shown = items.filter((item) => !item.ghost && item.placed);
+    if (!shown.length) return;
+    const box = shown.reduce(
+      (b, { placed: { box: p } }) => [Math.min(b[0], p[0]), Math.min(b[1], p[1]), Math.max(b[2], p[2]), Math.max(b[3], p[3])],
+      [Infinity, Infinity, -Infinity, -Infinity],
+    );
+    const [x0, y0, x1, y1] = deviceBox(box);
+    bodyCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    bodyCtx.clearRect(x0 / dpr, y0 / dpr, (x1 - x0) / dpr, (y1 - y0) / dpr);
+    for (const item of shown) paintContactCurve(ctx, view, state, item.centre, item.m, colours, true, item.plan);
+    for (const item of shown) paintBody(bodyCtx, view, mesh, item.centre, item.m, 1, item.placed);
+    blit(bodyLayer, box, SEE_THROUGH_ALPHA);
+    for (const item of shown) {
+      paintContactCurve(ctx, view, state, item.centre, item.m, colours, false, item.plan);
+      paintPlanRing(ctx, view, state, item, colours);
+    }
+  }
+
+  /** A compare view's body: a ring in its plan's colour and dash, and its number on a tag. */
+  function paintPlanRing(ctx, view, state, { plan, i, centre, placed }, colours) {
+    const colour = planColour(plan.planner, state.theme);
+    const [sx, sy, depth] = view.project(centre);
+    const rho = state.mesh.sphere ? view.pixelRadius(state.mesh.bound, depth) + 2 : null;
+    ctx.beginPath();
+    if (rho) ctx.arc(sx, sy, rho, 0, 2 * Math.PI);
+    else {
+      hull(placed.screen).forEach(([x, y], k) => (k === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+      ctx.closePath();
+    }
+    ctx.lineWidth = 2.5;
+    ctx.lineCap = 'round';
+    ctx.strokeStyle = colour;
+    ctx.setLineDash(planStyle(plan.planner).dash);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    // Tags around the rim, each plan at its own angle, so bodies that meet (at the start, on the goal) stay readable.
+    const r = rho ?? Math.max(placed.box[2] - placed.box[0], placed.box[3] - placed.box[1]) / 2;
+    const a = (-50 + 32 * i) * (Math.PI / 180);
+    const tx = sx + (r + 2) * Math.cos(a);
+    const ty = sy - (r + 2) * Math.sin(a);
+    ctx.beginPath();
+    ctx.arc(tx, ty, 8, 0, 2 * Math.PI);
+    ctx.fillStyle = colour;
+    ctx.fill();
+    ctx.lineWidth = 1.5;
+    ctx.strokeStyle = colours.casing;
+    ctx.stroke();
+    ctx.font = 'bold 11px system-ui, sans-serif';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'middle';
+    ctx.fillStyle = colours.tagText;
+    ctx.fillText(String(i + 1), tx, ty + 0.5);
+    ctx.textAlign = 'start';
+  }
+
   /** The back canvas: repainted only when what it shows changed. */
   function paintBack(state, view, colours, ghostInfo) {
     const key = [
-      ...viewKey(state.camera), width, height, dpr, state.theme, state.maneuver, state.trace, state.mesh,
+      ...viewKey(state.camera), width, height, dpr, state.theme, state.maneuver, state.trace, state.mesh, state.plans, state.reference,
       ...state.start.position, ...state.goal.position, state.unplannable, state.current ? 1 : 0,
       ghostInfo?.ghostBehind ?? null, ghostInfo?.ghost ?? null, state.goalGrabbed,
     ];
@@ -399,9 +526,12 @@ export function createSceneRenderer(back, front) {
     bctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     if (!state.current) return;
     if (ghostInfo?.ghost) paintShadow(bctx, view, ghostInfo.ghost, ghostInfo.goalCentre, 0.05, colours, state.mesh.sphere ? state.mesh.bound : null);
-    if (state.trace) paintTrace(bctx, view, state, colours, { past: false });
+    if (state.reference) paintReference(bctx, view, state, colours);
+    if (state.plans.length) for (const plan of state.plans) paintPlanPath(bctx, view, state, plan, colours, { past: false });
+    else if (state.trace) paintTrace(bctx, view, state, colours, { past: false });
     paintMarkers(bctx, view, state, colours);
-    if (state.maneuver) legendEnd = paintLegend(bctx, state, colours, legendY(width));
+    if (state.plans.length) paintCompareLegend(bctx, state, colours, legendY(width), width);
+    else if (state.maneuver) legendEnd = paintLegend(bctx, state, colours, legendY(width));
     if (ghostInfo?.ghostBehind && ghostInfo.ghost) {
       ghostCtx.setTransform(dpr, 0, 0, dpr, 0, 0);
       paintOnLayer(ghostCtx, view, state.mesh, ghostInfo.goalCentre, ghostInfo.gm, ghostInfo.ghost);
@@ -571,6 +701,75 @@ function strokePolyline(ctx, view, points, colour, width, alpha) {
   ctx.globalAlpha = 1;
 }
 
+/**
+ * Under the shortest planner: the alternating plan for the same goal, its
+ * whole path faint and dashed, with faint knots where its plate stops.
+ */
+function paintReference(ctx, view, state, colours) {
+  const { trace, stops } = state.reference;
+  const pos = trace.position;
+  const points = [];
+  for (let i = 0; i < trace.t.length; i++) points.push([pos[2 * i], pos[2 * i + 1], 0]);
+  ctx.save();
+  ctx.lineCap = 'round';
+  ctx.lineJoin = 'round';
+  ctx.setLineDash([6, 4]);
+  strokePolyline(ctx, view, points, colours.reference, 2, 1);
+  ctx.setLineDash([]);
+  ctx.globalAlpha = 0.7;
+  for (const s of stops) {
+    const i = trace.segment.indexOf(s);
+    if (i < 0) continue;
+    const [x, y, depth] = view.project(points[i]);
+    if (depth < NEAR) continue;
+    ctx.beginPath();
+    ctx.arc(x, y, 2.5, 0, 2 * Math.PI);
+    ctx.lineWidth = 1.2;
+    ctx.strokeStyle = colours.reference;
+    ctx.stroke();
+  }
+  ctx.restore();
+}
+
+/**
+ * A compare view's plan on the lower plate, in its colour and dash: all of
+ * it thin (the back canvas), or (`past`) thick up to where its body is,
+ * with knots where its plate stops.
+ */
+function paintPlanPath(ctx, view, state, plan, colours, { past }) {
+  const { trace } = plan;
+  const pos = trace.position;
+  const points = [];
+  for (let i = 0; i < trace.t.length; i++) {
+    if (past && trace.t[i] > state.t) break;
+    points.push([pos[2 * i], pos[2 * i + 1], 0]);
+  }
+  const cur = plan.current;
+  if (past && cur && state.t < plan.duration) points.push([cur.position[0], cur.position[1], 0]);
+  const colour = planColour(plan.planner, state.theme);
+  ctx.save();
+  ctx.lineCap = 'round';
+  ctx.lineJoin = 'round';
+  ctx.setLineDash(planStyle(plan.planner).dash);
+  strokePolyline(ctx, view, points, colour, past ? 3.5 : 2, past ? 1 : 0.6);
+  ctx.setLineDash([]);
+  ctx.restore();
+  if (!past) return;
+  for (const s of plan.stops) {
+    const i = trace.segment.indexOf(s);
+    if (i < 0) continue;
+    const [x, y, depth] = view.project([pos[2 * i], pos[2 * i + 1], 0]);
+    if (depth < NEAR) continue;
+    ctx.beginPath();
+    ctx.arc(x, y, 3, 0, 2 * Math.PI);
+    ctx.fillStyle = colours.knotFill;
+    ctx.fill();
+    ctx.lineWidth = 1.5;
+    ctx.strokeStyle = colour;
+    ctx.stroke();
+  }
+}
+
 /** Where the body started (a ring) and where it must go (a crosshair), marked on the lower plate. */
 function paintMarkers(ctx, view, state, colours) {
   const r = state.unit;
@@ -691,7 +890,52 @@ function paintLegend(ctx, state, colours, y) {
     ctx.fillText(label, x + 21, y);
     x += 26 + ctx.measureText(label).width + 10;
   }
+  if (state.reference) {
+    const label = 'alternating (faint)';
+    ctx.save();
+    ctx.setLineDash([6, 4]);
+    ctx.beginPath();
+    ctx.moveTo(x, y);
+    ctx.lineTo(x + 18, y);
+    ctx.lineWidth = 2;
+    ctx.strokeStyle = colours.reference;
+    ctx.stroke();
+    ctx.restore();
+    ctx.fillStyle = colours.text;
+    ctx.fillText(label, x + 23, y);
+    x += 28 + ctx.measureText(label).width + 10;
+  }
   return x;
+}
+
+/** A compare view's legend: each plan's number, its line (colour and dash) and its planner; wrapped to the view's width. */
+function paintCompareLegend(ctx, state, colours, y0, width) {
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.textBaseline = 'middle';
+  let x = 10;
+  let y = y0;
+  state.plans.forEach((plan, i) => {
+    const label = `${i + 1} ${PLANNER_LABELS[plan.planner] ?? plan.planner}`;
+    const w = 30 + ctx.measureText(label).width + 14;
+    // Beside the view's buttons (top right) when it is wide, under them when it is narrow.
+    if (x > 10 && x + w > (width < 460 ? width - 10 : width - 250)) {
+      x = 10;
+      y += 18;
+    }
+    ctx.save();
+    ctx.setLineDash(planStyle(plan.planner).dash);
+    ctx.lineCap = 'round';
+    ctx.beginPath();
+    ctx.moveTo(x + 1, y);
+    ctx.lineTo(x + 24, y);
+    ctx.lineWidth = 3;
+    ctx.strokeStyle = planColour(plan.planner, state.theme);
+    ctx.stroke();
+    ctx.restore();
+    ctx.fillStyle = colours.text;
+    ctx.fillText(label, x + 30, y);
+    x += w;
+  });
 }
 
 /** Where playback is, after the legend. */

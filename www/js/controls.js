@@ -71,11 +71,11 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
       h(
         'div',
         { class: 'panel', part: 'panel' },
+        compareSection(h, refs, mode),
         shapeSection(h, refs, actions),
         controllabilitySection(h, refs),
         goalSection(h, refs, actions),
         plannerSection(h, refs, actions),
-        compareSection(h, refs, mode),
         readoutSection(h, refs),
       ),
     );
@@ -264,7 +264,11 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
       write(refs.segments, 'value', w.segments === null || w.segments === undefined ? '' : String(w.segments));
       write(refs.segments, 'disabled', !comparing && !SEGMENTED.includes(w.planner));
       write(refs.segmentsNote, 'hidden', comparing || SEGMENTED.includes(w.planner));
-      for (const [name, box] of refs.compareBoxes) write(box, 'checked', Boolean(w.compare?.includes(name)));
+      // A compare view shows its list; without one, a single tick the user
+      // made stays ticked (the view starts at two), anything else is clear.
+      if (w.compare) refs.pendingTicks = null;
+      const ticks = w.compare ?? refs.pendingTicks ?? [];
+      for (const [name, box] of refs.compareBoxes) write(box, 'checked', ticks.includes(name));
       write(refs.compareNote, 'textContent', comparing ? 'Comparing: the Planner menu is back when fewer than two are ticked.' : 'Tick two or more: their plans share the plate and play at the same speed.');
     }
     if (refs.compare) {
@@ -675,12 +679,18 @@ function plannerSection(h, refs, actions) {
     { class: 'segments', onchange: (e) => actions.setSegments(e.target.value ? Number(e.target.value) : null) },
     ...SEGMENT_COUNTS.map((n) => h('option', { value: n === null ? '' : String(n) }, n === null ? 'auto' : String(n))),
   );
-  refs.segmentsNote = h('span', { class: 'option-note' }, 'auto and alternating only');
+  refs.segmentsNote = h('span', { class: 'option-note' }, 'chosen by the planner');
   refs.plannerNote = h('p', { class: 'planner-note hint', hidden: '' });
   refs.compareBoxes = new Map();
+  refs.pendingTicks = null; // ticks that make no compare view yet (fewer than two)
   const picked = () => COMPARABLE.filter((name) => refs.compareBoxes.get(name).checked);
   const boxes = COMPARABLE.map((name) => {
-    const box = h('input', { type: 'checkbox', value: name, onchange: () => actions.setCompare(picked()) });
+    const onchange = () => {
+      const names = picked();
+      refs.pendingTicks = names.length < 2 ? names : null;
+      actions.setCompare(names);
+    };
+    const box = h('input', { type: 'checkbox', value: name, onchange });
     refs.compareBoxes.set(name, box);
     return h('label', { class: 'compare-pick' }, box, ` ${PLANNER_LABELS[name]}`);
   });
@@ -707,7 +717,7 @@ function compareSection(h, refs, mode) {
     'table',
     { class: 'compare-table' },
     refs.compareCaption,
-    h('thead', {}, h('tr', {}, th('Plan'), th('Path'), th('Segments'), th('Stops'), th('Time'))),
+    h('thead', {}, h('tr', {}, th('Plan'), th('Path'), th('Seg\u00adments'), th('Stops'), th('Time'))),
     refs.compareBody,
   );
   const children = mode === 'full' ? [h('h3', { id: 'compare-heading' }, 'Compared plans'), refs.compareTable] : [refs.compareTable];

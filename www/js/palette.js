@@ -30,7 +30,6 @@ const PLAN_STYLES = {
   alternating: { light: '#d55e00', dark: '#ff8c42', dash: [12, 5] }, // long dashes
   straight: { light: '#0072b2', dark: '#56b4e9', dash: [5, 4] }, // short dashes
   'li-canny': { light: '#cc79a7', dark: '#e7a3cb', dash: [1, 5] }, // dots (round caps)
-  auto: { light: '#b07800', dark: '#f0b73c', dash: [12, 4, 2, 4] }, // dash and dot
 };
 
 /** The compare view's style of `planner`: {light, dark, dash}. */

@@ -39,6 +39,12 @@ export const SEGMENTED = ['auto', 'alternating'];
  */
 export const SLOW = ['shortest'];
 
+/**
+ * The names a compare list may hold: every planner but auto (which plans
+ * with the alternating planner), each naming the plan's maneuver.planner.
+ */
+export const COMPARE_NAMES = PLANNERS.filter((name) => name !== 'auto');
+
 /** The planners offered in the playground's compare picker, in its order. */
 export const COMPARABLE = ['straight', 'li-canny', 'alternating', 'shortest'];
 
@@ -74,9 +80,9 @@ const quoted = (names) => names.map((n) => `"${n}"`).join(', ');
 
 /**
  * The `compare` attribute (or the `compare` of setState): planner names,
- * space-separated (an array in setState). Absent, empty or null: no
- * compare view (null). Unknown and repeated names are refused with a
- * message naming `compare`.
+ * space-separated (an array in setState; commas also separate, as in the
+ * URL hash). Absent, empty or null: no compare view (null). Unknown,
+ * repeated and "auto" names are refused with a message naming `compare`.
  */
 export function parseCompare(value) {
   if (value === null || value === undefined) return null;
@@ -91,8 +97,11 @@ export function parseCompare(value) {
   }
   if (!names.length) return null;
   for (const [i, name] of names.entries()) {
-    if (!PLANNERS.includes(name)) {
-      throw new Error(`compare: unknown planner ${JSON.stringify(name)}, expected names among ${quoted(PLANNERS)}`);
+    // auto is not a planner of its own: its plans are the alternating
+    // planner's (and say so in detail.planner), so the list names that.
+    if (name === 'auto') throw new Error('compare: "auto" plans with "alternating": name "alternating" instead');
+    if (!COMPARE_NAMES.includes(name)) {
+      throw new Error(`compare: unknown planner ${JSON.stringify(name)}, expected names among ${quoted(COMPARE_NAMES)}`);
     }
     if (names.indexOf(name) !== i) throw new Error(`compare: ${JSON.stringify(name)} is named twice`);
   }

@@ -14,13 +14,13 @@ export const PLANNER_LABELS = {
   'li-canny': 'Li–Canny',
 };
 
-/** The longer description in the menu. */
+/** What the menu says (short: the menu is narrow in the panel). */
 export const PLANNER_OPTIONS = {
-  auto: 'auto (alternating, the paper’s)',
-  alternating: 'alternating arcs and lines',
-  shortest: 'shortest (smooth, no stops)',
-  straight: 'straight rolls (3–4)',
-  'li-canny': 'Li–Canny (three steps)',
+  auto: 'auto (the paper’s)',
+  alternating: 'alternating',
+  shortest: 'shortest, no stops',
+  straight: 'straight rolls',
+  'li-canny': 'Li–Canny',
 };
 
 /**

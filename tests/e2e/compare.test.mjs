@@ -3,7 +3,8 @@
 // faint alternating one with both lengths in the readout, a drag of the
 // goal under the shortest planner (re-planned in a worker), the compare
 // view (the `compare` attribute, the panel's picker, one plateball-plan per
-// plan, an unknown name refused), and the course-notes page compare.html.
+// plan, an unknown name refused), and the course-notes page compare.html
+// (its quoted figures, axe-core light and dark, print).
 
 import assert from 'node:assert/strict';
 import path from 'node:path';
@@ -288,6 +289,15 @@ for (const viewport of [{ width: 1280, height: 800 }, { width: 390, height: 844 
     const dark = await axeViolations(page);
     assert.deepEqual(dark, [], `dark: ${JSON.stringify(dark, null, 2)}`);
     await page.screenshot({ path: path.join(OUT, `compare-notes-${viewport.width}.png`), fullPage: true });
+    // In print each figure keeps its table under the still of its view, and no controls.
+    await page.emulateMedia({ media: 'print', colorScheme: 'light' });
+    const printed = await page.evaluate(() =>
+      [...document.querySelectorAll('plate-ball-playground')].map((el) => {
+        const shown = (sel) => el.shadowRoot.querySelector(sel).checkVisibility();
+        return [shown('.compare-table'), shown('.playback')];
+      }),
+    );
+    assert.deepEqual(printed, [[true, false], [true, false], [true, false]]);
     assert.deepEqual(problems, []);
     await page.close();
   });

@@ -15,9 +15,12 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # Li–Canny planners and the plate metrics about 130 KB / 54 KB more; the
 # execution layer (trajectories, the disturbed plant, its filter and
 # controllers, and their formats: wasm `trajectory` and `simulate`) about
-# 105 KB / 48 KB more (measured 532 KB / 249 KB in all).
-MAX_RAW=560000
-MAX_GZIP=265000
+# 105 KB / 48 KB more (measured 532 KB / 249 KB in all); the shortest
+# planner for bodies (integrated arcs with their variational equations,
+# curvature tables) about 45 KB / 9 KB more (measured 577 KB / 258 KB in
+# all after wasm-opt -Oz).
+MAX_RAW=600000
+MAX_GZIP=270000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

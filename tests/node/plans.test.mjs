@@ -75,12 +75,12 @@ test('planner menu: every planner, the ball-only ones greyed out for other bodie
   );
   assert.ok(['shortest', 'straight', 'li-canny'].every((name) => PLANNERS.includes(name)));
   const egg = plannerMenu(EGG);
-  assert.deepEqual(egg.filter((p) => p.disabled).map((p) => p.name), ['shortest', 'straight', 'li-canny']);
+  assert.deepEqual(egg.filter((p) => p.disabled).map((p) => p.name), ['straight', 'li-canny']);
   assert.match(egg.find((p) => p.name === 'straight').label, /ball only/);
   assert.equal(plannerRefusal('alternating', EGG), null);
   assert.equal(plannerRefusal('straight', { kind: 'sphere', radius: 2 }), null);
   // The core agrees: each of them refuses a body, naming planner.
-  for (const planner of ['shortest', 'straight', 'li-canny']) {
+  for (const planner of ['straight', 'li-canny']) {
     assert.throws(() => pkg.plan({ start: { position: [0, 0], orientation: [1, 0, 0, 0] }, goal: SIDESTEP, shape: EGG, planner }), /planner/);
   }
 });
@@ -106,11 +106,13 @@ test('panel changes: a planner that chooses its count drops segments; the picker
   assert.deepEqual(compareChange(['straight']), { compare: null });
   assert.deepEqual(compareChange(['straight', 'shortest']), { compare: ['straight', 'shortest'] });
   request(state, { planner: 'straight', compare: ['straight', 'alternating', 'shortest'] });
+  assert.deepEqual(plannersForBody(state, EGG), { planner: 'auto', compare: ['alternating', 'shortest'] }, 'the ball-only planners leave');
+  request(state, { planner: 'li-canny', compare: ['straight', 'alternating'] });
   assert.deepEqual(plannersForBody(state, EGG), { planner: 'auto', compare: null }, 'one planner left: no compare view');
   request(state, { compare: ['straight', 'alternating', 'shortest'] });
   assert.deepEqual(plannersForBody(state, { kind: 'sphere', radius: 2 }), {}, 'any ball keeps them');
   request(state, { planner: 'straight', compare: ['straight', 'alternating', 'shortest'] });
-  assert.deepEqual(presetShapeChange(state, 'egg'), { shape: EGG, planner: 'auto', compare: null }, 'the body picker does the same');
+  assert.deepEqual(presetShapeChange(state, 'egg'), { shape: EGG, planner: 'auto', compare: ['alternating', 'shortest'] }, 'the body picker does the same');
   request(state, { planner: 'alternating', compare: null });
   assert.deepEqual(presetShapeChange(state, 'egg'), { shape: EGG });
 });

@@ -23,19 +23,15 @@ export const PLANNER_OPTIONS = {
   'li-canny': 'Li–Canny',
 };
 
-/**
- * Planners that plan the ball only (the core refuses them with a `shape`,
- * naming `planner`). The shortest planner will plan bodies too: then it
- * leaves this list.
- */
-export const BALL_ONLY = ['shortest', 'straight', 'li-canny'];
+/** Planners that plan the ball only (the core refuses them with a `shape`, naming `planner`). */
+export const BALL_ONLY = ['straight', 'li-canny'];
 
 /** Planners that take a `segments` count (the others choose their own). */
 export const SEGMENTED = ['auto', 'alternating'];
 
 /**
  * Planners slow enough that a re-plan while the user drags is made in a
- * worker (the shortest: ~1–3 ms at the median, tens of ms for some goals).
+ * worker (the shortest: about 2 ms at the median for the ball, 0.1 s for other bodies).
  */
 export const SLOW = ['shortest'];
 
@@ -73,7 +69,7 @@ export function plannerMenu(shape) {
 /** The note under the menu: why some planners are greyed out (null for the ball). */
 export function plannerNote(shape) {
   if (isBall(shape)) return null;
-  return 'Straight rolls, Li–Canny and shortest plan the ball only (so far): with this body, auto or alternating.';
+  return 'Straight rolls and Li–Canny plan the ball only: with this body, auto, alternating or shortest.';
 }
 
 const quoted = (names) => names.map((n) => `"${n}"`).join(', ');

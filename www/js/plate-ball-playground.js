@@ -10,7 +10,7 @@
 //   shape         the rolling body as JSON (default {"kind":"sphere","radius":1}); cylinders
 //                 and cones are shown but cannot be steered (no maneuver, playback off)
 //   planner       "auto" (default; also when empty) | "alternating" | "shortest" | "straight" |
-//                 "li-canny" (the last three plan the ball only); under "shortest" the auto
+//                 "li-canny" (the last two plan the ball only); under "shortest" the auto
 //                 plan is drawn faintly behind it
 //   compare       planner names, space-separated ("straight shortest"): their plans for the
 //                 same goal on one plate, in styles of their own, played on one clock at one

@@ -18,9 +18,11 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # 105 KB / 48 KB more (measured 532 KB / 249 KB in all); the shortest
 # planner for bodies (integrated arcs with their variational equations,
 # curvature tables) about 45 KB / 9 KB more (measured 577 KB / 258 KB in
-# all after wasm-opt -Oz).
-MAX_RAW=600000
-MAX_GZIP=270000
+# all after wasm-opt -Oz); the scene planner (free space, exact path
+# checks, the tangent roadmap, corrections and trains of loops) about 94 KB /
+# 37 KB more (measured 688 KB / 305 KB in all).
+MAX_RAW=700000
+MAX_GZIP=320000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"
 

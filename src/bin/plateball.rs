@@ -1,6 +1,9 @@
 //! `plateball`: plan, check and benchmark rolling maneuvers from the command
 //! line. Every output line is one JSON object. Thin: parsing, I/O, exit codes.
 
+#[path = "plateball/scenes.rs"]
+mod scenes;
+
 // The executing subcommands, beside this file (not a binary of their own).
 #[path = "plateball/execute.rs"]
 mod execute;
@@ -25,6 +28,9 @@ pub(crate) const USAGE: &str = "usage:
                                      (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
                                      --check: with --shape, the independent RK4 check of every plan;
                                      --sweep-check: straight's three-roll sweep against one 16x finer)
+  plateball bench --scenes [--n N] [--seed S] [--emit-requests]
+                                     plan seeded scenes (workspaces, posts, corridors, pockets;
+                                     feasible and not) and print success, refusals, timing, length
   plateball study segments [--threads T] [--out DIR]
                                      the segment-count study (N = 5, 6, 7, 9) on the full grid:
                                      DIR/segments.json and DIR/segments.svg (DIR: docs)
@@ -147,8 +153,13 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut sweep_check = false;
     let mut rk4_check = false;
     let mut pieces = None;
+    let mut scenes = false;
     let mut it = args.iter();
     while let Some(flag) = it.next() {
+        if flag == "--scenes" {
+            scenes = true;
+            continue;
+        }
         if flag == "--emit-requests" {
             emit = true;
             continue;
@@ -196,6 +207,9 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         return Err(io::Error::other(format!(
             "--n: must be in [1, {MAX_BENCH_GOALS}], got {n}"
         )));
+    }
+    if scenes {
+        return scenes::bench(n, seed, emit);
     }
     if emit {
         return emit_requests(n, seed, shape);
@@ -508,7 +522,7 @@ fn timing_report(n: usize, successes: usize, times: &[f64]) -> Value {
 }
 
 /// The sample at `round((len − 1)·q)` of a sorted list (NaN if empty).
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         f64::NAN
     } else {

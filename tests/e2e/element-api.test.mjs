@@ -60,6 +60,9 @@ test('getState/setState round trip is exact; the URL hash rounds to 6 digits and
       shape: { kind: 'spheroid', equatorial: 1, polar: 1.3 },
       planner: 'alternating',
       segments: 7,
+      workspace: null,
+      obstacles: [],
+      margin: null,
       camera: { yaw: -47.123456789, pitch: 31.987654321, distance: 9.87654321, target: [1.1, 0.2, 0.9] },
       t: 2.345678901,
     };

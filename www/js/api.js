@@ -15,7 +15,7 @@ export const THEMES = ['light', 'dark', 'auto'];
 export const MAX_SPEED = 64;
 
 const CAMERA_FIELDS = ['yaw', 'pitch', 'distance', 'target'];
-export const STATE_KEYS = ['start', 'goal', 'shape', 'planner', 'segments', 'camera', 't'];
+export const STATE_KEYS = ['start', 'goal', 'shape', 'planner', 'segments', 'workspace', 'obstacles', 'margin', 'camera', 't'];
 
 const shown = (value) => (typeof value === 'string' ? JSON.stringify(value) : String(value));
 
@@ -203,9 +203,11 @@ export function splitState(partial) {
     }
   }
   const request = {};
-  for (const key of ['start', 'goal', 'shape', 'planner', 'segments']) {
+  for (const key of ['start', 'goal', 'shape', 'planner', 'segments', 'workspace', 'obstacles', 'margin']) {
     if (key in partial) request[key] = partial[key];
   }
+  // The scene's "none": no workspace, no obstacles, the default margin.
+  if ('obstacles' in request && request.obstacles === null) request.obstacles = [];
   if ('planner' in request && (request.planner === null || request.planner === '')) request.planner = 'auto';
   if ('segments' in request && request.segments !== null && typeof request.segments !== 'number') {
     throw new Error(`segments: expected a whole number or null, got ${shown(request.segments)}`);

@@ -10,6 +10,7 @@
 import { segmentColour } from './palette.js';
 import { PRESETS } from './presets.js';
 import { fromAxisAngle, toAxisAngle } from './quat.js';
+import { refusalStatus, sceneSection, updateSceneSection } from './scene-controls.js';
 import { presetIdOf, SHAPE_PARAMS, SHAPE_PRESETS } from './shapes.js';
 import { PLANNERS, SEGMENT_COUNTS, segmentAt } from './state.js';
 import { countNote, fixed, prettyCoreText, roundNumbers, verdictWords } from './words.js';
@@ -45,7 +46,8 @@ function builder(doc) {
  * outline decides it), its sub-headings one deeper.
  * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoalPosition(x, y, {frame}),
  *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), presetGoal(id), randomGoal(),
- *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r)}.
+ *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r),
+ *           scene: the scene section's actions (scene-controls.js)}.
  * Returns {goalBall, profileEditor, meridian: canvases or null, wantsLie: whether
  * the controllability analysis is shown, update(state)}.
  */
@@ -70,6 +72,7 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
         shapeSection(h, refs, actions),
         controllabilitySection(h, refs),
         goalSection(h, refs, actions),
+        sceneSection(h, refs, actions.scene),
         plannerSection(h, refs, actions),
         readoutSection(h, refs),
       ),
@@ -118,6 +121,7 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
       write(refs.shapeError, 'hidden', !error);
     }
 
+    updateSceneSection(h, refs, state, write);
     if (refs.lie) updateControllability(h, refs, state, () => sparkFor, (v) => (sparkFor = v), write);
 
     if (refs.play) {
@@ -235,6 +239,7 @@ function bodyOf(state) {
 
 /** The status line: why the last request was refused, or why this body cannot be planned for. */
 function statusText(state) {
+  if (state.error && state.refusal) return refusalStatus(state);
   if (state.error) {
     if (state.errorKind === 'shape') return `Cannot plan for this shape: ${shapeMessage(state.error)}`;
     if (state.errorKind === 'goal') return `Cannot plan this goal: ${state.error}`;

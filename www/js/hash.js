@@ -10,10 +10,15 @@
 // shape: the kind, then its numbers in the order of the element's shape JSON:
 //   sphere,r  spheroid,a,c  egg,a,c,e  cylinder,r,h  cone,r,h  profile,r0,r1,…,rN
 // (absent: the ball of radius 1); t: the maneuver time shown.
+// The scene (scene-edit.js): workspace=box,x0,y0,x1,y1 or disc,cx,cy,r;
+// obstacles=disc,x,y,r;poly,x1,y1,x2,y2,… (`;` between obstacles);
+// margin=m (absent: the body's default).
 // Page options: controls (full | minimal | none), autoplay, share=0 (no
 // share row), theme (light | dark | auto), locked.
 // Numbers are written with 6 significant digits: only links are rounded,
 // getState()/setState() in memory are exact. Pure: no DOM.
+
+import { sceneFromHashParams, sceneToHashEntries } from './scene-edit.js';
 
 /** Numbers in the hash: short, but exact enough to reproduce the plan. */
 export function num(x, digits = 6) {
@@ -73,6 +78,7 @@ export function stateToHash(state, options = {}) {
   if (shape && !(shape.kind === 'sphere' && shape.radius === 1)) put('shape', shapeToText(shape));
   if (state.planner && state.planner !== 'auto') put('planner', encodeURIComponent(state.planner));
   if (state.segments !== null && state.segments !== undefined) put('segments', num(state.segments));
+  for (const [key, text] of sceneToHashEntries(state)) put(key, text);
   const c = state.camera;
   if (c) put('camera', [c.yaw, c.pitch, c.distance, ...c.target].map((x) => num(x)).join(','));
   if (state.t) put('t', num(state.t));
@@ -110,6 +116,7 @@ export function hashToState(hash) {
     if (n === null || Number.isFinite(n)) state.segments = n;
     else problems.push('segments');
   }
+  sceneFromHashParams(params, state, problems);
   if (params.has('camera')) {
     const v = numbers(params.get('camera'), 6);
     if (v) state.camera = { yaw: v[0], pitch: v[1], distance: v[2], target: v.slice(3) };

@@ -20,6 +20,8 @@
 
 import { fromAxisAngle, multiply } from './quat.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
+import { refusalOf, sceneAttributeChanges, sceneRequestFields } from './scene-edit.js';
+import { settleScene, touchesScene } from './scene-model.js';
 import {
   buildMesh,
   copyShape,
@@ -126,7 +128,8 @@ export function attributeChanges(name, value) {
     case 'segments':
       return { segments: parseSegments(value) };
     default:
-      return null;
+      // workspace, obstacles, margin (scene-edit.js)
+      return sceneAttributeChanges(name, value);
   }
 }
 
@@ -141,6 +144,7 @@ export function errorKindOf(name) {
 export function request(state, changes) {
   state.wanted = { ...state.wanted, ...changes };
   if ('shape' in changes) state.shapeAsked = true;
+  if (touchesScene(changes)) state.sceneAsked = true;
 }
 
 /** The sphere's radius if `shape` is a ball (or absent: the unit ball), else null. */
@@ -161,7 +165,7 @@ export function requestOf(wanted) {
   const r = sphereRadius(wanted.shape);
   if (r === null) req.shape = wanted.shape;
   else if (r !== 1) req.radius = r;
-  return req;
+  return Object.assign(req, sceneRequestFields(wanted));
 }
 
 // shape_info answers per planner, per shape JSON: a session sees few shapes,
@@ -266,7 +270,10 @@ export function planWanted(state, api, { frame = false, now = performance.now() 
     }
     s.wanted = acceptedRequest(s);
     setError(s, e.message, kind);
-    return { error: { message: e.message, kind } };
+    settleScene(s, w, e);
+    // The core's reason, and its obstacle index, for the error event.
+    const refusal = refusalOf(e);
+    return { error: { message: e.message, kind, ...refusal } };
   }
 
   const previous = s.maneuver;
@@ -275,6 +282,8 @@ export function planWanted(state, api, { frame = false, now = performance.now() 
   const finished = previous && !s.playing && s.t >= s.duration;
   const fraction = previous && s.duration > 0 ? s.t / s.duration : 0;
   Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments });
+  Object.assign(s, { workspace: w.workspace ?? null, obstacles: w.obstacles ?? [], margin: w.margin ?? null });
+  settleScene(s, w, null);
   if (shapeChanged) setShape(s, w.shape, info);
   s.goalPose = goalPose;
   s.error = null;
@@ -354,11 +363,15 @@ export function adoptManeuver(state, api, document, { frame = true, now = perfor
   const shapeChanged = JSON.stringify(shape) !== JSON.stringify(s.shape);
   s.start = { position: [...doc.start.position], orientation: [...doc.start.orientation] };
   s.goal = goal;
+  // Its scene, as the document echoes it (the margin in force).
+  Object.assign(s, { workspace: doc.workspace ?? null, obstacles: doc.obstacles ?? [], margin: doc.margin ?? null });
   if (shapeChanged) setShape(s, shape, info);
   s.draft = { shape: copyShape(shape), info, error: null };
   s.goalPose = goalPose;
   setManeuver(s, doc, trace, null);
   s.wanted = acceptedRequest(s);
+  s.sceneAsked = false;
+  settleScene(s, s.wanted, null);
   s.t = 0;
   if (s.playing) s.clock = { wall: now, t: 0 };
   if (frame || shapeChanged) aimAtManeuver(s);

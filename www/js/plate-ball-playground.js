@@ -98,6 +98,21 @@ import { createGoalBallRenderer } from './render/goal-ball.js';
 import { createMeridianRenderer } from './render/meridian.js';
 import { createProfileEditorRenderer } from './render/profile-editor.js';
 import { createSceneRenderer } from './render/scene.js';
+import { createToolbar } from './scene-controls.js';
+import { parseSceneField, SCENE_KEYS } from './scene-edit.js';
+import { attachSceneInput } from './scene-input.js';
+import {
+  clearObstaclesChange,
+  deleteObstacleChange,
+  goalMayGo,
+  marginChange,
+  presetSceneChange,
+  releaseGoal,
+  selectObstacle,
+  setTool,
+  workspaceChange,
+  workspaceKindChange,
+} from './scene-model.js';
 import { createState, watchDirty } from './state.js';
 import { describeState, verdictWords } from './words.js';
 
@@ -171,7 +186,7 @@ let created = 0;
 class PlateBallPlayground extends HTMLElement {
   static observedAttributes = [
     'start', 'goal', 'shape', 'planner', 'segments', 'controls', 'camera', 'locked', 'theme',
-    'heading-level', 'aspect', 'poster', 'label', 'see-through',
+    'heading-level', 'aspect', 'poster', 'label', 'see-through', ...SCENE_KEYS,
   ];
 
   #state = createState();
@@ -184,6 +199,7 @@ class PlateBallPlayground extends HTMLElement {
   #profileRenderer = null;
   #meridianRenderer = null;
   #controls = null;
+  #toolbar;
   #controlsStale = false;
   #mode = 'minimal';
   #headingLevel = 3;
@@ -248,17 +264,36 @@ class PlateBallPlayground extends HTMLElement {
     link.addEventListener('error', styled);
 
     this.#stage = shadow.querySelector('.stage');
+    this.#toolbar = createToolbar(document, (tool) => {
+      setTool(this.#state, tool);
+      this.#canvas.focus({ preventScroll: true });
+    });
+    this.#stage.append(this.#toolbar.element);
     this.#canvas = shadow.querySelector('canvas.view');
     this.#renderer = createSceneRenderer(shadow.querySelector('canvas.back'), this.#canvas);
     this.#register();
     watchDirty(this.#state, () => this.#loop.wake());
+    // The scene editor's gestures come first (capture phase): scene-input.js.
+    attachSceneInput(this.#canvas, this.#state, {
+      request: (changes) => {
+        this.#touch();
+        this.#request(changes);
+      },
+      enabled: () => this.#mode === 'full' && !this.#state.locked,
+    });
     attachViewInput(this.#canvas, this.#state, {
       setGoalPosition: (x, y) => {
         this.#touch();
+        // Not into an obstacle (nor nearer than the margin) or out of the workspace: the goal stays.
+        if (!goalMayGo(this.#state, x, y)) {
+          if (!this.#state.goalGrabbed) this.#announce('The goal cannot go there: it would be inside an obstacle or its margin, or outside the workspace.');
+          return;
+        }
         this.#request(goalMoved(this.#state, x, y));
       },
       grabGoal: (grabbed) => {
         this.#state.goalGrabbed = grabbed;
+        if (!grabbed) releaseGoal(this.#state);
         this.#state.dirty = true;
       },
       togglePlay: () => this.#togglePlay(),
@@ -310,7 +345,7 @@ class PlateBallPlayground extends HTMLElement {
     // after the upgrade has read the markup's attributes (a script's value
     // is newer than the markup's).
     const early = [];
-    for (const name of ['start', 'goal', 'shape', 'camera', 'maneuver', 'speed', 'currentTime']) {
+    for (const name of ['start', 'goal', 'shape', ...SCENE_KEYS, 'camera', 'maneuver', 'speed', 'currentTime']) {
       if (Object.hasOwn(this, name)) {
         early.push([name, this[name]]);
         delete this[name];
@@ -412,7 +447,7 @@ class PlateBallPlayground extends HTMLElement {
       default: {
         const changes = attributeChanges(name, value);
         // A new start, goal or body is framed by the camera; an option is not.
-        if (changes) this.#request(changes, { frame: name === 'start' || name === 'goal' || name === 'shape' });
+        if (changes) this.#request(changes, { frame: name === 'start' || name === 'goal' || name === 'shape' || SCENE_KEYS.includes(name) });
       }
     }
   }
@@ -447,6 +482,33 @@ class PlateBallPlayground extends HTMLElement {
 
   set shape(value) {
     this.#property('shape', () => ({ shape: parseShape(value) }));
+  }
+
+  /** The workspace (request JSON, or null): the contact point stays inside it. Setting it re-plans. */
+  get workspace() {
+    return copyValue(this.#state.wanted.workspace);
+  }
+
+  set workspace(value) {
+    this.#property('workspace', () => ({ workspace: parseSceneField('workspace', value) }));
+  }
+
+  /** The obstacles (request JSON: discs and polygons). Setting them re-plans. */
+  get obstacles() {
+    return copyValue(this.#state.wanted.obstacles);
+  }
+
+  set obstacles(value) {
+    this.#property('obstacles', () => ({ obstacles: parseSceneField('obstacles', value) }));
+  }
+
+  /** The margin kept from every obstacle (null: the body's default). Setting it re-plans. */
+  get margin() {
+    return copyValue(this.#state.wanted.margin);
+  }
+
+  set margin(value) {
+    this.#property('margin', () => ({ margin: parseSceneField('margin', value) }));
   }
 
   /** The shown maneuver (null while the body cannot be steered). */
@@ -554,6 +616,9 @@ class PlateBallPlayground extends HTMLElement {
       shape: copyValue(s.shape),
       planner: s.planner,
       segments: s.segments,
+      workspace: copyValue(s.workspace),
+      obstacles: copyValue(s.obstacles),
+      margin: s.margin,
       camera: this.camera,
       t: s.t,
     };
@@ -678,8 +743,11 @@ class PlateBallPlayground extends HTMLElement {
   /** Plan what is wanted and say how it went. */
   #plan({ frame }) {
     const outcome = planWanted(this.#state, this.#api, { frame, now: performance.now() });
-    if (outcome.error) this.#emit('plateball-error', { message: outcome.error.message });
-    else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
+    if (outcome.error) {
+      // A plan refused in its scene says why for programs too: the core's reason and obstacle index.
+      const { message, reason, obstacle } = outcome.error;
+      this.#emit('plateball-error', reason ? { message, reason, ...(Number.isInteger(obstacle) && { obstacle }) } : { message });
+    } else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
     else this.#emit('plateball-plan', outcome.maneuver);
     if (!outcome.error) this.#scheduleEnd();
     return outcome;
@@ -817,6 +885,7 @@ class PlateBallPlayground extends HTMLElement {
         chooseShape: (id) => this.#request(presetShapeChange(s, id), { frame: true }),
         setShapeParam: (key, value) => this.#request(shapeParamChange(s, key, value), { frame: true }),
         setProfileRadius: (i, r) => this.#request(profileRadiusChange(s, i, r)),
+        scene: this.#sceneActions(),
       },
       { headingLevel: this.#headingLevel },
     );
@@ -842,6 +911,41 @@ class PlateBallPlayground extends HTMLElement {
     this.#updateHint();
     this.#resize();
   }
+
+  /** The panel's scene section (scene-controls.js) → scene-model.js's changes. */
+  #sceneActions() {
+    const s = this.#state;
+    const ask = (changes) => {
+      this.#touch();
+      this.#request(changes, { frame: false });
+    };
+    return {
+      selectObstacle: (i) => selectObstacle(s, i),
+      deleteObstacle: (i) => ask(deleteObstacleChange(s, i)),
+      clearObstacles: () => ask(clearObstaclesChange(s)),
+      presetScene: (id) => {
+        this.#touch();
+        this.#request(presetSceneChange(s, id), { frame: true });
+      },
+      setWorkspaceKind: (kind) => ask(workspaceKindChange(s, kind)),
+      setWorkspace: (w) => ask(workspaceChange(s, w)),
+      setMargin: (m) => ask(marginChange(s, m)),
+      applyScene: (text) => {
+        let value;
+        try {
+          value = JSON.parse(text);
+          if (!value || typeof value !== 'object' || Array.isArray(value)) throw new Error('expected an object with workspace, obstacles, margin');
+          const unknown = Object.keys(value).filter((k) => !SCENE_KEYS.includes(k));
+          if (unknown.length) throw new Error(`unknown field \`${unknown[0]}\`, expected one of \`workspace\`, \`obstacles\`, \`margin\``);
+        } catch (e) {
+          this.#fail(`scene: ${e.message.replace(/^JSON\.parse: /, '')}`, 'attribute');
+          return;
+        }
+        ask({ workspace: value.workspace ?? null, obstacles: value.obstacles ?? [], margin: value.margin ?? null });
+      },
+    };
+  }
+
 
   #nextSegment() {
     if (!this.#state.maneuver) return;
@@ -887,6 +991,7 @@ class PlateBallPlayground extends HTMLElement {
       if (panel && this.#controls.wantsLie && this.#shown) analyseShown(s, this.#api);
     }
     this.#renderer.render(s);
+    this.#toolbar.update(s, this.#mode === 'full' && !s.locked);
     this.#goalBallRenderer?.render(s);
     this.#profileRenderer?.render(s);
     if (!panel) return;

@@ -7,6 +7,7 @@
 
 import { IDENTITY } from './quat.js';
 import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
+import { acceptedScene, createSceneState, extendToScene } from './scene-model.js';
 import { distanceToFit } from './views.js';
 
 const DEFAULT_START = Object.freeze({ position: [0, 0], orientation: IDENTITY });
@@ -42,6 +43,8 @@ export function createState() {
     // to it when the planner refuses. Held as given, unchecked.
     wanted: null,
     shapeAsked: false, // a new shape was asked for: the shape editor shows it, accepted or not
+    // The scene (workspace, obstacles, margin) and its editor: scene-model.js.
+    ...createSceneState(),
 
     // The body (see setShape): its shape, the core's description of it
     // (shape_info), the drawing mesh, and the length unit (largest rho).
@@ -109,7 +112,7 @@ export function createState() {
 /** The request the shown plan was made for, as a fresh `wanted`. */
 export function acceptedRequest(state) {
   const { start, goal, shape, planner, segments } = state;
-  return { start, goal, shape, planner, segments };
+  return { start, goal, shape, planner, segments, ...acceptedScene(state) };
 }
 
 export function copyConfiguration(c) {
@@ -168,7 +171,7 @@ export function setManeuver(state, maneuver, trace, ms) {
       farthest = Math.max(farthest, Math.hypot(c[i] - sx, c[i + 1] - sy));
     }
   }
-  state.extent = { minX, maxX, minY, maxY };
+  state.extent = extendToScene(state, { minX, maxX, minY, maxY });
   const r = state.unit;
   const bound = state.mesh.bound;
   // The ball: the upper plate moves twice as far as the centre, so relative

@@ -24,6 +24,7 @@ import { applyMatrix, dot3, sub3, toMatrix } from '../quat.js';
 import { octantBorders } from '../shapes.js';
 import { segmentAt } from '../state.js';
 import { makeView, NEAR } from '../views.js';
+import { paintObstacles } from './obstacles.js';
 import { paintBody, placeBody, sameKey } from './paint.js';
 
 const GHOST_ALPHA = 0.42;
@@ -375,7 +376,7 @@ export function createSceneRenderer(back, front) {
     const key = [
       ...viewKey(state.camera), width, height, dpr, state.theme, state.maneuver, state.trace, state.mesh,
       ...state.start.position, ...state.goal.position, state.unplannable, state.current ? 1 : 0,
-      ghostInfo?.ghostBehind ?? null, ghostInfo?.ghost ?? null, state.goalGrabbed,
+      ghostInfo?.ghostBehind ?? null, ghostInfo?.ghost ?? null, state.goalGrabbed, state.sceneEdit.rev,
     ];
     if (sameKey(key, backFor)) return;
     backFor = key;
@@ -398,6 +399,7 @@ export function createSceneRenderer(back, front) {
     bctx.drawImage(floorLayer, 0, 0);
     bctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     if (!state.current) return;
+    paintObstacles(bctx, view, state, state.theme, plate);
     if (ghostInfo?.ghost) paintShadow(bctx, view, ghostInfo.ghost, ghostInfo.goalCentre, 0.05, colours, state.mesh.sphere ? state.mesh.bound : null);
     if (state.trace) paintTrace(bctx, view, state, colours, { past: false });
     paintMarkers(bctx, view, state, colours);

@@ -272,7 +272,7 @@ test('refusals: a goal in an obstacle, a wall with no gap, the start in an obsta
   assert.equal(await page.locator(`${EL} .obstacle-list li:nth-child(2)`).getAttribute('class'), 'refused', 'highlighted in the list');
   await page.screenshot({ path: path.join(OUT, 'scene-refused-goal.png') });
 
-  const wall = await tryAttribute('obstacles', '[{"kind":"polygon","points":[[1.5,-50],[1.8,-50],[1.8,50],[1.5,50]]}]');
+  const wall = await tryAttribute('obstacles', '[{"kind":"polygon","points":[[1.1,-50],[1.4,-50],[1.4,50],[1.1,50]]}]');
   assert.equal(wall.errors[0]?.reason, 'disconnected', JSON.stringify(wall.errors));
   assert.match(await status(), /^Cannot plan: no way from the start to the goal/);
 
@@ -372,7 +372,7 @@ for (const [label, viewport, theme] of [
         ([sel, id]) =>
           new Promise((resolve) => {
             const el = document.querySelector(sel);
-            const done = (ok) => (e) => resolve({ ok, detail: ok ? { obstacles: e.detail.obstacles.length } : e.detail });
+            const done = (ok) => (e) => resolve({ ok, detail: ok ? { obstacles: e.detail.obstacles?.length ?? null } : e.detail });
             el.addEventListener('plateball-plan', done(true), { once: true });
             el.addEventListener('plateball-error', done(false), { once: true });
             const select = el.shadowRoot.querySelector('select.scene-preset');
@@ -382,6 +382,7 @@ for (const [label, viewport, theme] of [
         [EL, id],
       );
       assert.ok(outcome.ok, `${id}: ${JSON.stringify(outcome.detail)}`);
+      assert.ok(outcome.detail.obstacles !== null, `${id}: the maneuver echoes its obstacles`);
       if (id === 'corridor' || id === 'pocket') {
         await settled(page);
         await page.evaluate((sel) => {

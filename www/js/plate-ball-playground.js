@@ -22,12 +22,18 @@
 //   aspect        the view's width/height ("16/9" or a number) when CSS sets no height
 //   label         the instance's accessible name (default "Plate-ball playground", numbered)
 //   see-through   draw the body translucent, its whole contact curve visible
+//   workspace     JSON {"kind":"box","min":[x,y],"max":[x,y]} | {"kind":"disc","center":[x,y],"radius":R}
+//   obstacles     JSON [{"kind":"disc","center":[x,y],"radius":R} | {"kind":"polygon","points":[[x,y],…]}, …]
+//   margin        JSON number: kept from every obstacle (default the ball's radius)
+//                 (the request's scene fields; with controls="full" they are drawn and
+//                 edited in the view: scene-edit.js, scene-model.js, scene-input.js)
 //   Values are checked by the planner core's rules (a quaternion's norm must be 1
 //   within 1e-6; it is not normalised here). What is refused raises
 //   plateball-error (the message names the attribute or field) and the last
 //   good state stays.
 // Properties and methods
-//   start, goal, shape, maneuver (settable: a plateball-maneuver/1 document), camera,
+//   start, goal, shape, workspace, obstacles, margin, maneuver (settable: a
+//   plateball-maneuver/1 document), camera,
 //   currentTime (settable), duration, playing, speed (settable), ready (a promise),
 //   play(), pause(), seek(t), getState(), setState(partial), describe(),
 //   toBlob(type?, quality?), toDataURL(type?, quality?)
@@ -35,8 +41,9 @@
 //   plateball-ready (first plan shown), plateball-plan (detail: the maneuver),
 //   plateball-play, plateball-pause, plateball-timeupdate ({currentTime, duration}: at
 //   most 4 per second while playing, and on every seek), plateball-end ({position,
-//   orientation}), plateball-error ({message}, or {message, unplannable: true} for a
-//   body that is shown but cannot be steered).
+//   orientation}), plateball-error ({message}; {message, reason, obstacle?} for a plan
+//   refused in its scene; {message, unplannable: true} for a body that is shown but
+//   cannot be steered).
 //
 // This element only connects: attributes, properties and events ↔ the model
 // (model.js: the plan transaction, playback and the analysis of the shown
@@ -135,7 +142,8 @@ const PANEL_MS = 250;
 const VIEW_LABEL =
   '3D view of the body between the plates. Drag the ghost ball to move the goal, drag elsewhere to orbit, ' +
   'use the wheel or a pinch to zoom. Keys: arrows move the goal (Shift+arrows orbit), + and − zoom, ' +
-  'Space plays or pauses, D describes the view in words.';
+  'Space plays or pauses, D describes the view in words. With the drawing tools under the view: ' +
+  'drag or click on the plate to draw, Delete removes the selected obstacle, Enter closes a polygon, Escape cancels.';
 
 const loop = createLoop({
   request: (fn) => requestAnimationFrame(fn),

@@ -95,7 +95,7 @@ test('obstacles and a workspace by attribute: the plan goes round them, the mane
   const { page, problems } = await open('index.html');
   const obstacles = [
     { kind: 'disc', center: [1.25, 0.75], radius: 0.4 },
-    { kind: 'disc', center: [3.5, 1.5], radius: 0.3 },
+    { kind: 'disc', center: [1, -1.5], radius: 0.3 },
   ];
   const workspace = { kind: 'box', min: [-2, -2], max: [6, 4] };
   const got = await page.evaluate(
@@ -272,7 +272,9 @@ test('refusals: a goal in an obstacle, a wall with no gap, the start in an obsta
   assert.equal(await page.locator(`${EL} .obstacle-list li:nth-child(2)`).getAttribute('class'), 'refused', 'highlighted in the list');
   await page.screenshot({ path: path.join(OUT, 'scene-refused-goal.png') });
 
-  const wall = await tryAttribute('obstacles', '[{"kind":"polygon","points":[[1.1,-50],[1.4,-50],[1.4,50],[1.1,50]]}]');
+  // A wall across the whole workspace: no way round.
+  assert.deepEqual((await tryAttribute('workspace', '{"kind":"box","min":[-3,-3],"max":[6,4]}')).errors.filter((e) => e.reason !== 'goal_in_obstacle'), []);
+  const wall = await tryAttribute('obstacles', '[{"kind":"polygon","points":[[1.1,-5],[1.4,-5],[1.4,5],[1.1,5]]}]');
   assert.equal(wall.errors[0]?.reason, 'disconnected', JSON.stringify(wall.errors));
   assert.match(await status(), /^Cannot plan: no way from the start to the goal/);
 
@@ -357,15 +359,15 @@ test('the embed page’s hash carries the scene: set from a link, written back, 
   await other.close();
 });
 
-for (const [label, viewport, theme] of [
-  ['1280 × 800, light', { width: 1280, height: 800 }, 'light'],
-  ['1280 × 800, dark', { width: 1280, height: 800 }, 'dark'],
-  ['phone (390 × 844), light', { width: 390, height: 844 }, 'light'],
-  ['phone (390 × 844), dark', { width: 390, height: 844 }, 'dark'],
+// The playground light (index.html); dark on the embed page (index.html's own page is light only).
+for (const [label, viewport, url] of [
+  ['1280 × 800, light', { width: 1280, height: 800 }, 'index.html'],
+  ['1280 × 800, dark', { width: 1280, height: 800 }, 'embed.html#controls=full&theme=dark&autoplay'],
+  ['phone (390 × 844), light', { width: 390, height: 844 }, 'index.html'],
+  ['phone (390 × 844), dark', { width: 390, height: 844 }, 'embed.html#controls=full&theme=dark&autoplay'],
 ]) {
   test(`presets and the scene panel at ${label}: planned, shown, and axe-core finds no violation`, { timeout: 120_000 }, async () => {
-    const { page, problems } = await open('index.html', { viewport });
-    await page.evaluate(([sel, theme]) => document.querySelector(sel).setAttribute('theme', theme), [EL, theme]);
+    const { page, problems } = await open(url, { viewport });
     const name = label.replace(/[^a-z0-9]+/gi, '-').toLowerCase();
     for (const id of ['corridor', 'parking', 'pocket', 'small-box', 'round-plate']) {
       const outcome = await page.evaluate(

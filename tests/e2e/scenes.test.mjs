@@ -197,6 +197,51 @@ test('draw a disc by dragging on the plate, then delete it from the keyboard', {
   await page.close();
 });
 
+test('select: drag an obstacle to move it, the workspace’s edge to resize it; the panel sets the workspace and the margin', { timeout: 90_000 }, async () => {
+  const { page, problems } = await open('index.html');
+  await page.evaluate((sel) => {
+    const el = document.querySelector(sel);
+    el.workspace = { kind: 'box', min: [-3, -3], max: [6, 4] };
+    el.obstacles = [{ kind: 'disc', center: [1.5, -1.5], radius: 0.4 }];
+  }, EL);
+  await settled(page);
+  const [grab, to, edge, out] = await onScreen(page, [[1.5, -1.5], [1.5, -2.2], [6, 0.5], [7, 0.5]]);
+  await page.mouse.move(grab.x, grab.y);
+  await page.mouse.down();
+  await page.mouse.move(to.x, to.y, { steps: 6 });
+  await page.mouse.up();
+  const moved = await page.evaluate((sel) => document.querySelector(sel).obstacles[0], EL);
+  assert.ok(Math.hypot(moved.center[0] - 1.5, moved.center[1] + 2.2) < 0.03, `moved to ${moved.center}`);
+  assert.equal(moved.radius, 0.4);
+  const camera = await page.evaluate((sel) => document.querySelector(sel).camera, EL);
+  await page.mouse.move(edge.x, edge.y);
+  await page.mouse.down();
+  await page.mouse.move(out.x, out.y, { steps: 6 });
+  await page.mouse.up();
+  const resized = await page.evaluate((sel) => ({ workspace: document.querySelector(sel).workspace, camera: document.querySelector(sel).camera }), EL);
+  assert.ok(Math.abs(resized.workspace.max[0] - 7) < 0.03, `resized to ${JSON.stringify(resized.workspace)}`);
+  assert.deepEqual(resized.workspace.min, [-3, -3]);
+  assert.deepEqual(resized.camera, camera, 'the edge was dragged, the view did not orbit');
+
+  // The panel: a disc workspace around the scene, then a margin.
+  await page.selectOption(`${EL} select.workspace-kind`, 'disc');
+  const disc = await page.evaluate((sel) => document.querySelector(sel).workspace, EL);
+  assert.equal(disc.kind, 'disc');
+  await page.locator(`${EL} input.margin`).fill('0.5');
+  await page.locator(`${EL} input.margin`).press('Enter');
+  await page.locator(`${EL} input.margin`).blur();
+  const after = await page.evaluate((sel) => ({ margin: document.querySelector(sel).margin, echoed: document.querySelector(sel).maneuver.margin }), EL);
+  assert.deepEqual(after, { margin: 0.5, echoed: 0.5 });
+  // The scene as JSON, pasted.
+  await page.evaluate((sel) => (document.querySelector(sel).shadowRoot.querySelector('details.scene-details').open = true), EL);
+  await page.locator(`${EL} textarea.scene-json`).fill('{"obstacles":[{"kind":"disc","center":[4,-1],"radius":0.5}]}');
+  await page.locator(`${EL} button.apply-scene`).click();
+  const pasted = await page.evaluate((sel) => document.querySelector(sel).getState(), EL);
+  assert.deepEqual([pasted.workspace, pasted.obstacles, pasted.margin], [null, [{ kind: 'disc', center: [4, -1], radius: 0.5 }], null]);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a polygon of clicked corners, closed on its first corner', { timeout: 90_000 }, async () => {
   const { page, problems } = await open('index.html');
   await settled(page);

@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { hashToState, stateToHash } from '../../www/js/hash.js';
-import { planWanted, request, requestOf } from '../../www/js/model.js';
+import { adoptManeuver, planWanted, request, requestOf } from '../../www/js/model.js';
 import {
   closePolygon,
   discFromDrag,
@@ -314,4 +314,12 @@ test('planning a scene through the model: the maneuver echoes it; a refused scen
   request(state, deleteObstacleChange(state, 1));
   assert.ok(planWanted(state, pkg).maneuver);
   assert.equal(state.refusal, null);
+
+  // A maneuver document with a scene (a line of `plateball plan`) brings its scene along.
+  const doc = pkg.plan({ start: state.start, goal: state.goal, workspace: { kind: 'disc', center: [1, 1], radius: 4 }, obstacles: [post], margin: 0.5 });
+  const fresh = createState();
+  assert.ok(adoptManeuver(fresh, pkg, doc).maneuver);
+  assert.deepEqual(fresh.workspace, { kind: 'disc', center: [1, 1], radius: 4 });
+  assert.deepEqual(fresh.sceneDraft.obstacles, [post]);
+  assert.equal(fresh.margin, 0.5);
 });

@@ -68,14 +68,18 @@ export function createToolbar(doc, onTool) {
     element,
     update(state, enabled) {
       const edit = state.sceneEdit;
-      if (element.hidden === enabled) element.hidden = !enabled;
+      if (bar.hidden === enabled) bar.hidden = !enabled;
       for (const [tool, b] of buttons) {
         const pressed = String(edit.tool === tool);
         if (b.getAttribute('aria-pressed') !== pressed) b.setAttribute('aria-pressed', pressed);
       }
-      const text = enabled && edit.tool !== 'select' ? (edit.problem ?? TOOL_HINTS[edit.tool]) : '';
+      // What is wrong comes first (a goal dragged where it may not go, a refused plan), then what the tool does.
+      const wrong = goalRefusedWords(state) ?? refusalStatus(state) ?? (enabled ? edit.problem : null);
+      const text = wrong ?? (enabled && edit.tool !== 'select' ? TOOL_HINTS[edit.tool] : '');
       if (banner.textContent !== text) banner.textContent = text;
       if (banner.hidden !== !text) banner.hidden = !text;
+      banner.classList.toggle('wrong', Boolean(wrong));
+      if (element.hidden !== !(enabled || text)) element.hidden = !(enabled || text);
     },
   };
 }
@@ -161,7 +165,7 @@ export function updateSceneSection(h, refs, state, write) {
   const disabled = state.locked;
   const hint = disabled
     ? 'The scene is locked by the page.'
-    : `Draw with the tools at the foot of the view (${TOOL_LABELS[edit.tool]} is on). ${TOOL_HINTS[edit.tool]}`;
+    : `Draw on the plate with the tools at the foot of the view (${TOOL_LABELS[edit.tool]} is on): Disc, Rectangle, Polygon; Select picks, moves and deletes obstacles (Delete key) and resizes the workspace.`;
   write(refs.toolHint, 'textContent', hint);
   write(refs.sceneProblem, 'textContent', edit.problem ?? '');
   write(refs.sceneProblem, 'hidden', !edit.problem);
@@ -251,6 +255,15 @@ export function updateSceneSection(h, refs, state, write) {
   const defaultNote = state.shape.kind === 'sphere' ? 'default: the radius' : 'default: the body’s circumradius';
   write(refs.marginNote, 'textContent', draft.margin === null || draft.margin === undefined ? defaultNote : '');
   if (refs.sceneText !== focused) write(refs.sceneText, 'value', sceneJson(draft));
+}
+
+/** Why the goal being dragged stays where it is, or null. */
+function goalRefusedWords(state) {
+  const r = state.sceneEdit.goalRefused;
+  if (!r) return null;
+  if (r.reason === 'goal_outside_workspace') return 'The goal stays inside the workspace.';
+  const margin = marginOf(state.sceneDraft.margin, state.shape, state.shapeInfo);
+  return `The goal cannot go into obstacle ${r.obstacle + 1} or within its margin (${+margin.toPrecision(3)}).`;
 }
 
 /** The status line's words for a plan refused in its scene, or null (controls.js statusText). */

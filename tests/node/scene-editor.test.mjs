@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { hashToState, stateToHash } from '../../www/js/hash.js';
-import { adoptManeuver, planWanted, request, requestOf } from '../../www/js/model.js';
+import { adoptManeuver, planWanted, randomGoalChange, request, requestOf } from '../../www/js/model.js';
 import {
   closePolygon,
   discFromDrag,
@@ -39,8 +39,10 @@ import {
   addObstacleChange,
   closePolygonChange,
   deleteObstacleChange,
+  goalFree,
   goalMayGo,
   presetSceneChange,
+  sceneWords,
   setTool,
 } from '../../www/js/scene-model.js';
 import { SCENE_PRESETS, scenePresetChanges } from '../../www/js/scene-presets.js';
@@ -285,6 +287,15 @@ test('the editor’s state: tools, a polygon that crosses itself is not closed, 
   assert.deepEqual(deleteObstacleChange(state, 0).obstacles, []);
   assert.equal(deleteObstacleChange(state, 5), null);
   assert.equal(presetSceneChange(state, 'pocket').obstacles.length, 1);
+
+  // In words, for the view's description; a random goal lands in the free space.
+  state.sceneDraft = { workspace: { kind: 'box', min: [-3, -3], max: [3, 3] }, obstacles: [disc, square(-3, -3, 3, -1)], margin: 0.5, error: null };
+  assert.equal(
+    sceneWords(state),
+    'The contact point stays in a box from (-3.00, -3.00) to (3.00, 3.00). 2 obstacles, kept 0.50 away: 1, a disc at (3, 0), radius 0.5; 2, a rectangle 6 × 2 at (0, -2).',
+  );
+  const rand = seeded(3);
+  for (let i = 0; i < 20; i++) assert.ok(goalFree(state, randomGoalChange(state, rand).goal.position));
 });
 
 test('planning a scene through the model: the maneuver echoes it; a refused scene stays drawn with its reason', { skip: !plansScenes() && 'this build of the planner takes no scene fields' }, () => {

@@ -21,7 +21,7 @@
 import { fromAxisAngle, multiply } from './quat.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
 import { refusalOf, sceneAttributeChanges, sceneRequestFields } from './scene-edit.js';
-import { settleScene, touchesScene } from './scene-model.js';
+import { goalFree, settleScene, touchesScene } from './scene-model.js';
 import {
   buildMesh,
   copyShape,
@@ -404,7 +404,10 @@ export function presetGoalChange(state, id) {
 }
 
 export function randomGoalChange(state, rand = Math.random) {
-  return { goal: randomGoal(state.start, state.unit, rand) };
+  // In a scene, a goal where it may be (a few tries; else the core says why not).
+  let goal = randomGoal(state.start, state.unit, rand);
+  for (let i = 0; i < 64 && !goalFree(state, goal.position); i++) goal = randomGoal(state.start, state.unit, rand);
+  return { goal };
 }
 
 /** A shape from the selector: a preset, or a custom profile shaped like the body shown in the editor. */

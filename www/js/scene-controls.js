@@ -273,3 +273,4 @@ export function refusalStatus(state) {
   const body = state.shape.kind === 'sphere' ? 'the ball' : bodyName(state.shape);
   return `Cannot plan: ${refusalWords(state.refusal, { margin, body })}`;
 }
+

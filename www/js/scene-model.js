@@ -16,6 +16,7 @@ import {
   goalRefusal,
   marginOf,
   moveObstacle,
+  obstacleWords,
   rectFromDrag,
   refusalOf,
   SCENE_KEYS,
@@ -272,6 +273,11 @@ export function goalMayGo(state, x, y) {
   return !refusal;
 }
 
+/** Whether the goal may be at p in the drawn scene (no state changes). */
+export function goalFree(state, p) {
+  return !goalRefusal(draftScene(state), p, draftMargin(state), state.unit);
+}
+
 /** The goal is let go: nothing refused is shown any more. */
 export function releaseGoal(state) {
   if (!state.sceneEdit.goalRefused) return;
@@ -289,4 +295,22 @@ export function extendToScene(state, extent) {
     maxX: Math.max(extent.maxX, b[2]),
     maxY: Math.max(extent.maxY, b[3]),
   };
+}
+
+const two = (x) => (Number(x.toFixed(2)) === 0 ? '0.00' : x.toFixed(2));
+
+/** The scene in a sentence, for the view's description (words.js describeState), or ''. */
+export function sceneWords(state) {
+  const d = state.sceneDraft;
+  const n = d.obstacles.length;
+  const parts = [];
+  const w = d.workspace;
+  if (w?.kind === 'box') parts.push(`The contact point stays in a box from (${two(w.min[0])}, ${two(w.min[1])}) to (${two(w.max[0])}, ${two(w.max[1])}).`);
+  if (w?.kind === 'disc') parts.push(`The contact point stays in a disc of radius ${two(w.radius)} about (${two(w.center[0])}, ${two(w.center[1])}).`);
+  if (n) {
+    const margin = marginOf(d.margin, state.shape, state.shapeInfo);
+    const list = d.obstacles.map((o, i) => `${i + 1}, a ${obstacleWords(o)}`).join('; ');
+    parts.push(`${n === 1 ? 'One obstacle' : `${n} obstacles`}, kept ${two(margin)} away: ${list}.`);
+  }
+  return parts.join(' ');
 }

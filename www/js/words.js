@@ -4,6 +4,7 @@
 // state for screen readers. Pure functions of the state: no DOM, no wasm.
 
 import { toAxisAngle } from './quat.js';
+import { sceneWords } from './scene-model.js';
 import { segmentAt } from './state.js';
 
 const DEG = 180 / Math.PI;
@@ -128,6 +129,8 @@ export function describeState(state) {
   } else if (state.unplannable) {
     parts.push(`No maneuver: ${state.unplannable}.`);
   }
+  const scene = sceneWords(state);
+  if (scene) parts.push(scene);
   if (state.error) parts.push(`The last change was refused: ${state.error}`);
   return parts.join(' ');
 }

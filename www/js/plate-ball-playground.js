@@ -116,6 +116,7 @@ import {
   presetSceneChange,
   releaseGoal,
   selectObstacle,
+  setEditable,
   setTool,
   workspaceChange,
   workspaceKindChange,
@@ -287,7 +288,7 @@ class PlateBallPlayground extends HTMLElement {
         this.#touch();
         this.#request(changes);
       },
-      enabled: () => this.#mode === 'full' && !this.#state.locked,
+      enabled: () => this.#state.sceneEdit.editable,
     });
     attachViewInput(this.#canvas, this.#state, {
       setGoalPosition: (x, y) => {
@@ -988,6 +989,8 @@ class PlateBallPlayground extends HTMLElement {
   #draw() {
     this.#ensureControls();
     const s = this.#state;
+    // The view edits the scene with the full panel, unless the page locks it.
+    setEditable(s, this.#mode === 'full' && !s.locked);
     s.dirty = false;
     const now = performance.now();
     // The panel: every frame when something is being changed, at PANEL_MS while playing.
@@ -999,7 +1002,7 @@ class PlateBallPlayground extends HTMLElement {
       if (panel && this.#controls.wantsLie && this.#shown) analyseShown(s, this.#api);
     }
     this.#renderer.render(s);
-    this.#toolbar.update(s, this.#mode === 'full' && !s.locked);
+    this.#toolbar.update(s, s.sceneEdit.editable);
     this.#goalBallRenderer?.render(s);
     this.#profileRenderer?.render(s);
     if (!panel) return;

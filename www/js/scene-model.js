@@ -43,7 +43,8 @@ export function createSceneState() {
     // The editor: the tool, the selected obstacle, what is being drawn
     // (preview obstacle, polygon corners, the pointer), the goal refused
     // where it is dragged; `rev` counts changes (the view repaints on it).
-    sceneEdit: { tool: 'select', selected: -1, preview: null, corners: [], pointer: null, goalRefused: null, problem: null, rev: 0 },
+    // `editable`: the element lets the view edit the scene (controls="full", not locked).
+    sceneEdit: { tool: 'select', editable: false, selected: -1, preview: null, corners: [], pointer: null, goalRefused: null, problem: null, rev: 0 },
   };
 }
 
@@ -104,6 +105,15 @@ export function settleScene(state, wanted, error) {
 }
 
 // ---- the editor's changes ---------------------------------------------------
+
+/** Whether the view may edit the scene; when it may not, no tool, selection or drawing is kept. */
+export function setEditable(state, editable) {
+  const e = state.sceneEdit;
+  if (e.editable === editable) return;
+  e.editable = editable;
+  if (!editable) Object.assign(e, { tool: 'select', selected: -1, preview: null, corners: [], problem: null });
+  touch(state);
+}
 
 /** Choose a tool (unknown names: select); drawing in progress is dropped. */
 export function setTool(state, tool) {

@@ -251,7 +251,7 @@ export function paintObstacles(ctx, view, state, theme, plate) {
   }
 
   // Handles to resize the workspace (the select tool).
-  if (workspace && edit.tool === 'select') {
+  if (workspace && edit.tool === 'select' && edit.editable) {
     for (const p of workspaceHandles(workspace)) dot(ctx, view, p, 4.5, c.handle, c.edge);
   }
 

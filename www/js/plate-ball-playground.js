@@ -105,7 +105,7 @@ import { createGoalBallRenderer } from './render/goal-ball.js';
 import { createMeridianRenderer } from './render/meridian.js';
 import { createProfileEditorRenderer } from './render/profile-editor.js';
 import { createSceneRenderer } from './render/scene.js';
-import { createToolbar } from './scene-controls.js';
+import { createToolbar, sceneKeyMarkup } from './scene-controls.js';
 import { parseSceneField, SCENE_KEYS } from './scene-edit.js';
 import { attachSceneInput } from './scene-input.js';
 import {
@@ -187,6 +187,7 @@ function keyMarkup() {
       <li>${line('#e8590c')}<span><b>Contact curve</b> on the body and <b>path</b> on the plate: thick where the body has been, thin ahead; white dots are where the plate must stop (where the direction of rolling jumps).</span></li>
       <li>${shades('arc')}<span><b>Arcs</b> (warm) and ${shades('line')} <b>lines</b> (cool); ${shades('transfer')} a straight <b>transfer</b> roll. Neighbouring segments of one kind alternate in shade.</span></li>
       <li>${line('#c2255c', 'stroke-dasharray="4 3"')}<span><b>Dashed lines on the body</b> (a goal in place): the goal orientation's octant borders; <b>faint lines</b>: the start orientation's.</span></li>
+      ${sceneKeyMarkup()}
     </ul>`;
 }
 

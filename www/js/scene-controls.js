@@ -274,3 +274,11 @@ export function refusalStatus(state) {
   return `Cannot plan: ${refusalWords(state.refusal, { margin, body })}`;
 }
 
+
+/** The view key's entries for the scene (list items; the swatches are playground.css's). */
+export function sceneKeyMarkup() {
+  return `
+      <li><span class="sym obstacle" aria-hidden="true"></span><span><b>Grey shapes</b>, numbered: obstacles on the lower plate; <b>red</b>: the one a refused plan names.</span></li>
+      <li><span class="sym band" aria-hidden="true"></span><span><b>Hatched band</b>: the margin round each obstacle, which the contact point keeps out of (the ball's equator would touch the obstacle at its edge).</span></li>
+      <li><span class="sym outside" aria-hidden="true"></span><span><b>Dimmed plate</b>: outside the workspace, where the contact point may not go.</span></li>`;
+}

@@ -82,9 +82,9 @@ export function sceneAttributeChanges(name, value) {
 export function sceneRequestFields(wanted) {
   const out = {};
   if (wanted.workspace !== null && wanted.workspace !== undefined) out.workspace = wanted.workspace;
-  if (Array.isArray(wanted.obstacles) ? wanted.obstacles.length : wanted.obstacles !== undefined && wanted.obstacles !== null) {
-    out.obstacles = wanted.obstacles;
-  }
+  // An empty list is no scene; anything else that is not a list is sent for the core to name.
+  const o = wanted.obstacles;
+  if (o !== null && o !== undefined && !(Array.isArray(o) && o.length === 0)) out.obstacles = o;
   if (wanted.margin !== null && wanted.margin !== undefined) out.margin = wanted.margin;
   return out;
 }

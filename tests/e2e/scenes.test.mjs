@@ -222,6 +222,12 @@ test('select: drag an obstacle to move it, the workspace’s edge to resize it; 
   assert.ok(Math.abs(resized.workspace.max[0] - 7) < 0.03, `resized to ${JSON.stringify(resized.workspace)}`);
   assert.deepEqual(resized.workspace.min, [-3, -3]);
   assert.deepEqual(resized.camera, camera, 'the edge was dragged, the view did not orbit');
+  // The selected obstacle's numbers, typed.
+  const radius = page.locator(`${EL} .obstacle-fields input[aria-label="Obstacle 1 radius"]`);
+  assert.equal(await radius.inputValue(), '0.40');
+  await radius.fill('0.7');
+  await radius.press('Enter');
+  assert.equal(await page.evaluate((sel) => document.querySelector(sel).obstacles[0].radius, EL), 0.7);
 
   // The panel: a disc workspace around the scene, then a margin.
   await page.selectOption(`${EL} select.workspace-kind`, 'disc');

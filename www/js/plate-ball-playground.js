@@ -115,6 +115,7 @@ import {
   marginChange,
   presetSceneChange,
   releaseGoal,
+  replaceObstacleChange,
   selectObstacle,
   setEditable,
   setTool,
@@ -932,6 +933,7 @@ class PlateBallPlayground extends HTMLElement {
     return {
       selectObstacle: (i) => selectObstacle(s, i),
       deleteObstacle: (i) => ask(deleteObstacleChange(s, i)),
+      replaceObstacle: (i, o) => ask(replaceObstacleChange(s, i, o)),
       clearObstacles: () => ask(clearObstaclesChange(s)),
       presetScene: (id) => {
         this.#touch();

@@ -5,10 +5,10 @@
 // controls.js with its element builder; update() copies the state in,
 // touching only what changed. Events become calls on `actions`:
 // {setTool(id), selectObstacle(i), deleteObstacle(i), clearObstacles(),
-//  presetScene(id), setWorkspaceKind(kind), setWorkspace(w), setMargin(m | null),
-//  applyScene(text)}.
+//  replaceObstacle(i, o), presetScene(id), setWorkspaceKind(kind), setWorkspace(w),
+//  setMargin(m | null), applyScene(text)}.
 
-import { marginOf, obstacleWords, refusalWords, TOOL_HINTS, TOOL_LABELS, TOOLS } from './scene-edit.js';
+import { labelPoint, marginOf, moveObstacle, obstacleWords, refusalWords, TOOL_HINTS, TOOL_LABELS, TOOLS } from './scene-edit.js';
 import { SCENE_PRESETS } from './scene-presets.js';
 import { bodyName, fixed } from './words.js';
 
@@ -23,6 +23,22 @@ const WORKSPACE_FIELDS = {
     ['centre x', (w) => w.center[0], (w, v) => ({ ...w, center: [v, w.center[1]] })],
     ['centre y', (w) => w.center[1], (w, v) => ({ ...w, center: [w.center[0], v] })],
     ['radius', (w) => w.radius, (w, v) => ({ ...w, radius: v })],
+  ],
+};
+
+/**
+ * The selected obstacle's numbers: a disc's centre and radius; a
+ * polygon's centre (typing one moves the whole polygon).
+ */
+const OBSTACLE_FIELDS = {
+  disc: [
+    ['centre x', (o) => o.center[0], (o, v) => ({ ...o, center: [v, o.center[1]] })],
+    ['centre y', (o) => o.center[1], (o, v) => ({ ...o, center: [o.center[0], v] })],
+    ['radius', (o) => o.radius, (o, v) => ({ ...o, radius: v })],
+  ],
+  polygon: [
+    ['centre x', (o) => labelPoint(o)[0], (o, v) => moveObstacle(o, [v - labelPoint(o)[0], 0])],
+    ['centre y', (o) => labelPoint(o)[1], (o, v) => moveObstacle(o, [0, v - labelPoint(o)[1]])],
   ],
 };
 
@@ -104,6 +120,7 @@ export function sceneSection(h, refs, actions) {
   refs.sceneRefusal = h('p', { class: 'scene-refusal', hidden: '' });
   refs.obstacleList = h('ol', { class: 'obstacle-list', 'aria-label': 'Obstacles' });
   refs.noObstacles = h('p', { class: 'hint no-obstacles' }, 'No obstacles yet: choose Disc, Rectangle or Polygon and draw on the plate, or pick a preset.');
+  refs.obstacleFields = h('div', { class: 'fields obstacle-fields', role: 'group', 'aria-label': 'Selected obstacle' });
   refs.clearObstacles = h('button', { type: 'button', class: 'clear-obstacles', onclick: actions.clearObstacles }, 'Delete all obstacles');
 
   refs.workspaceKind = h(
@@ -140,6 +157,7 @@ export function sceneSection(h, refs, actions) {
     refs.sceneProblem,
     refs.sceneRefusal,
     refs.obstacleList,
+    refs.obstacleFields,
     refs.noObstacles,
     h('div', { class: 'row' }, refs.clearObstacles),
     h(
@@ -221,6 +239,7 @@ export function updateSceneSection(h, refs, state, write) {
     }
   }
   write(refs.obstacleList, 'hidden', !draft.obstacles.length);
+  updateObstacleFields(h, refs, state, write, focused, disabled);
   write(refs.noObstacles, 'hidden', draft.obstacles.length > 0);
   write(refs.clearObstacles, 'disabled', disabled || !draft.obstacles.length);
 
@@ -281,4 +300,33 @@ export function sceneKeyMarkup() {
       <li><span class="sym obstacle" aria-hidden="true"></span><span><b>Grey shapes</b>, numbered: obstacles on the lower plate; <b>red</b>: the one a refused plan names.</span></li>
       <li><span class="sym band" aria-hidden="true"></span><span><b>Hatched band</b>: the margin round each obstacle, which the contact point keeps out of (the ball's equator would touch the obstacle at its edge).</span></li>
       <li><span class="sym outside" aria-hidden="true"></span><span><b>Dimmed plate</b>: outside the workspace, where the contact point may not go.</span></li>`;
+}
+
+/** Number fields of the selected obstacle (none selected: none). */
+function updateObstacleFields(h, refs, state, write, focused, disabled) {
+  const i = state.sceneEdit.selected;
+  const o = state.sceneDraft.obstacles[i];
+  const layout = o ? `${i}/${o.kind}` : '';
+  if (refs.obstacleFields.dataset.layout !== layout) {
+    refs.obstacleInputs = (o ? OBSTACLE_FIELDS[o.kind] ?? [] : []).map(([label, read, change]) => {
+      const input = h('input', {
+        type: 'number',
+        step: '0.1',
+        'aria-label': `Obstacle ${i + 1} ${label}`,
+        onchange: (e) => {
+          const value = Number(e.target.value);
+          const current = state.sceneDraft.obstacles[i];
+          if (e.target.value !== '' && Number.isFinite(value) && current) refs.sceneActions.replaceObstacle(i, change(current, value));
+        },
+      });
+      return { input, read, label };
+    });
+    refs.obstacleFields.replaceChildren(...(refs.obstacleInputs ?? []).map(({ input, label }) => h('label', {}, h('span', {}, `${i + 1}: ${label}`), input)));
+    refs.obstacleFields.dataset.layout = layout;
+  }
+  write(refs.obstacleFields, 'hidden', !o);
+  for (const { input, read } of refs.obstacleInputs ?? []) {
+    if (input !== focused && o) write(input, 'value', fixed(read(o), 2));
+    write(input, 'disabled', disabled);
+  }
 }

@@ -141,6 +141,7 @@ test('draw a disc by dragging on the plate, then delete it from the keyboard', {
   await settled(page);
   const root = (q) => page.locator(`${EL} ${q}`);
   await root('.scene-tools .tool-disc').click();
+  await frames(page); // the tools and the panel are written by the next frame
   assert.equal(await root('.scene-tools .tool-disc').getAttribute('aria-pressed'), 'true');
   assert.match(await root('.tool-banner').textContent(), /^Disc: press on the plate at the centre and drag out the radius/);
   await frames(page);
@@ -167,12 +168,14 @@ test('draw a disc by dragging on the plate, then delete it from the keyboard', {
   assert.deepEqual(drawn.plans[0].obstacles, [disc]);
   assert.ok(discClearance(pathOf(drawn.plans[0]), [disc], 1) >= -1e-9, 'planned around it');
   // Listed in the panel, selected.
+  await frames(page);
   assert.match(await root('.obstacle-list li:nth-child(1) .pick-obstacle').textContent(), /^1\. disc at \(1\.5, -1\.5\), radius 0\.6/);
   assert.equal(await root('.obstacle-list .pick-obstacle').getAttribute('aria-pressed'), 'true');
   await page.screenshot({ path: path.join(OUT, 'scene-disc-drawn.png') });
 
   // Escape: back to Select; Delete on the view removes the selected obstacle.
   await page.keyboard.press('Escape');
+  await frames(page);
   assert.equal(await root('.scene-tools .tool-select').getAttribute('aria-pressed'), 'true');
   await page.keyboard.press('Delete');
   const after = await page.evaluate((sel) => ({ obstacles: document.querySelector(sel).obstacles, plans: window.plans.length }), EL);
@@ -223,6 +226,7 @@ test('select: drag an obstacle to move it, the workspace’s edge to resize it; 
   assert.deepEqual(resized.workspace.min, [-3, -3]);
   assert.deepEqual(resized.camera, camera, 'the edge was dragged, the view did not orbit');
   // The selected obstacle's numbers, typed.
+  await frames(page);
   const radius = page.locator(`${EL} .obstacle-fields input[aria-label="Obstacle 1 radius"]`);
   assert.equal(await radius.inputValue(), '0.40');
   await radius.fill('0.7');

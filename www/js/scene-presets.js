@@ -98,7 +98,8 @@ export function scenePresetChanges(id, unit = 1) {
   if (!p) return null;
   return {
     start: { position: [0, 0], orientation: [...IDENTITY] },
-    goal: { position: scale(p.goal.position, unit), orientation: [...p.goal.orientation] },
+    // cos 90° is 6e-17 in floating point: written 0, for a readable link.
+    goal: { position: scale(p.goal.position, unit), orientation: p.goal.orientation.map((x) => (Math.abs(x) < 1e-15 ? 0 : x)) },
     workspace: scaleWorkspace(p.workspace, unit),
     obstacles: p.obstacles.map((o) => scaleObstacle(o, unit)),
     margin: null,

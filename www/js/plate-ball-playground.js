@@ -16,7 +16,7 @@
 //   autoplay      play once the first plan is shown (not with prefers-reduced-motion)
 //   poster        a maneuver time, "start" or "end": draw that, do not autoplay
 //   exclusive     playing this instance pauses every other one on the page
-//   locked        the goal cannot be moved from the view or the panel
+//   locked        the goal cannot be moved (nor the scene edited) from the view or the panel
 //   theme         "light" (default) | "dark" | "auto" (follows prefers-color-scheme)
 //   heading-level level of the panel's headings (default 3)
 //   aspect        the view's width/height ("16/9" or a number) when CSS sets no height

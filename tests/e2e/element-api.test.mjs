@@ -60,6 +60,7 @@ test('getState/setState round trip is exact; the URL hash rounds to 6 digits and
       shape: { kind: 'spheroid', equatorial: 1, polar: 1.3 },
       planner: 'alternating',
       segments: 7,
+      compare: null,
       workspace: null,
       obstacles: [],
       margin: null,

@@ -13,6 +13,7 @@ import { planColour, planStyle, segmentColour } from './palette.js';
 import { COMPARABLE, limitsText, metricRows, PLANNER_LABELS, plannerMenu, plannerNote, referenceText, SEGMENTED } from './plans.js';
 import { PRESETS } from './presets.js';
 import { fromAxisAngle, toAxisAngle } from './quat.js';
+import { refusalStatus, sceneSection, updateSceneSection } from './scene-controls.js';
 import { presetIdOf, SHAPE_PARAMS, SHAPE_PRESETS } from './shapes.js';
 import { SEGMENT_COUNTS, segmentAt } from './state.js';
 import { countNote, fixed, prettyCoreText, roundNumbers, verdictWords } from './words.js';
@@ -49,7 +50,8 @@ function builder(doc) {
  * actions: {togglePlay, nextSegment, seek(t), setSpeed(x), setGoalPosition(x, y, {frame}),
  *           setGoalOrientation(q), setPlanner(name), setSegments(n|null), setCompare(names),
  *           presetGoal(id), randomGoal(),
- *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r)}.
+ *           chooseShape(presetId), setShapeParam(key, value), setProfileRadius(i, r),
+ *           scene: the scene section's actions (scene-controls.js)}.
  * Returns {goalBall, profileEditor, meridian: canvases or null, wantsLie: whether
  * the controllability analysis is shown, update(state)}.
  */
@@ -75,6 +77,7 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
         shapeSection(h, refs, actions),
         controllabilitySection(h, refs),
         goalSection(h, refs, actions),
+        sceneSection(h, refs, actions.scene),
         plannerSection(h, refs, actions),
         readoutSection(h, refs),
       ),
@@ -126,6 +129,7 @@ export function createControls(container, mode, actions, { headingLevel = 3 } = 
       write(refs.shapeError, 'hidden', !error);
     }
 
+    updateSceneSection(h, refs, state, write);
     if (refs.lie) updateControllability(h, refs, state, () => sparkFor, (v) => (sparkFor = v), write);
 
     if (refs.play) {
@@ -306,6 +310,7 @@ function bodyOf(state) {
 
 /** The status line: why the last request was refused, or why this body cannot be planned for. */
 function statusText(state) {
+  if (state.error && state.refusal) return refusalStatus(state);
   if (state.error) {
     if (state.errorKind === 'shape') return `Cannot plan for this shape: ${shapeMessage(state.error)}`;
     if (state.errorKind === 'goal') return `Cannot plan this goal: ${state.error}`;

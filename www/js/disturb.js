@@ -254,7 +254,7 @@ function copySetting(x) {
 
 /**
  * The simulate requests for the plan request `plan` (start, goal, shape,
- * planner, segments: the element's accepted request) under `settings`:
+ * planner, segments and the scene: the element's accepted request) under `settings`:
  * open loop first, then the chosen controller (left out when it is open
  * loop too). The open loop runs at the chosen controller's rate, so the
  * two send commands on the same clock.
@@ -269,6 +269,10 @@ export function executionRequests(plan, settings) {
   }
   if (plan.planner !== null && plan.planner !== undefined) base.planner = plan.planner;
   if (plan.segments !== null && plan.segments !== undefined) base.segments = plan.segments;
+  // The scene (obstacles and workspace), as the plan has it: the core plans within it.
+  for (const key of ['workspace', 'obstacles', 'margin']) {
+    if (plan[key] !== null && plan[key] !== undefined) base[key] = plan[key];
+  }
   const chosen = settings.controller;
   const open = { kind: 'open-loop', rate: chosen.rate ?? DEFAULT_RATE };
   const requests = [{ ...base, controller: open }];

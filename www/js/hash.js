@@ -11,6 +11,9 @@
 //   sphere,r  spheroid,a,c  egg,a,c,e  cylinder,r,h  cone,r,h  profile,r0,r1,…,rN
 // (absent: the ball of radius 1); compare: planner names joined by commas
 // (the compare view); t: the maneuver time shown.
+// The scene (scene-edit.js): workspace=box,x0,y0,x1,y1 or disc,cx,cy,r;
+// obstacles=disc,x,y,r;poly,x1,y1,x2,y2,… (`;` between obstacles);
+// margin=m (absent: the body's default).
 // disturbance, controller, seed: the execution panel's settings, once it
 // has executed (disturb.js executionToHash has their form).
 // Page options: controls (full | minimal | none), autoplay, share=0 (no
@@ -19,6 +22,7 @@
 // getState()/setState() in memory are exact. Pure: no DOM.
 
 import { executionFromHash, executionToHash } from './disturb.js';
+import { sceneFromHashParams, sceneToHashEntries } from './scene-edit.js';
 
 /** Numbers in the hash: short, but exact enough to reproduce the plan. */
 export function num(x, digits = 6) {
@@ -79,6 +83,7 @@ export function stateToHash(state, options = {}) {
   if (state.planner && state.planner !== 'auto') put('planner', encodeURIComponent(state.planner));
   if (state.segments !== null && state.segments !== undefined) put('segments', num(state.segments));
   if (state.compare?.length) put('compare', state.compare.map(encodeURIComponent).join(','));
+  for (const [key, text] of sceneToHashEntries(state)) put(key, text);
   const c = state.camera;
   if (c) put('camera', [c.yaw, c.pitch, c.distance, ...c.target].map((x) => num(x)).join(','));
   if (state.t) put('t', num(state.t));
@@ -122,6 +127,7 @@ export function hashToState(hash) {
     const names = params.get('compare').split(',').filter(Boolean);
     state.compare = names.length ? names : null;
   }
+  sceneFromHashParams(params, state, problems);
   if (params.has('camera')) {
     const v = numbers(params.get('camera'), 6);
     if (v) state.camera = { yaw: v[0], pitch: v[1], distance: v[2], target: v.slice(3) };

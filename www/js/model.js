@@ -21,6 +21,8 @@
 import { compareError, isBall, parseCompare, plannerRefusal, SEGMENTED, SLOW } from './plans.js';
 import { fromAxisAngle, multiply } from './quat.js';
 import { PRESETS, presetGoal, randomGoal } from './presets.js';
+import { refusalOf, sceneAttributeChanges, sceneRequestFields } from './scene-edit.js';
+import { goalFree, settleScene, touchesScene } from './scene-model.js';
 import {
   buildMesh,
   copyShape,
@@ -131,7 +133,8 @@ export function attributeChanges(name, value) {
     case 'compare':
       return { compare: parseCompare(value) };
     default:
-      return null;
+      // workspace, obstacles, margin (scene-edit.js)
+      return sceneAttributeChanges(name, value);
   }
 }
 
@@ -146,6 +149,7 @@ export function errorKindOf(name) {
 export function request(state, changes) {
   state.wanted = { ...state.wanted, ...changes };
   if ('shape' in changes) state.shapeAsked = true;
+  if (touchesScene(changes)) state.sceneAsked = true;
 }
 
 /** The sphere's radius if `shape` is a ball (or absent: the unit ball), else null. */
@@ -166,7 +170,7 @@ export function requestOf(wanted, extra = {}) {
   const r = sphereRadius(wanted.shape);
   if (r === null) req.shape = wanted.shape;
   else if (r !== 1) req.radius = r;
-  return Object.assign(req, extra);
+  return Object.assign(req, sceneRequestFields(wanted), extra);
 }
 
 /**
@@ -298,7 +302,9 @@ export function planWanted(state, api, { frame = false, now = performance.now(),
         try {
           if (answers) {
             const answer = answers[i];
-            if (!answer || answer.error !== undefined) throw new Error(answer?.error ?? 'no answer');
+            if (!answer || answer.error !== undefined) {
+              throw Object.assign(new Error(answer?.error ?? 'no answer'), { reason: answer?.reason, obstacle: answer?.obstacle });
+            }
             ({ maneuver, ms } = answer);
           } else {
             const t0 = performance.now();
@@ -306,7 +312,8 @@ export function planWanted(state, api, { frame = false, now = performance.now(),
             ms = performance.now() - t0;
           }
         } catch (e) {
-          throw new Error(r.role === 'compare' ? compareError(r.planner, e.message) : e.message);
+          // The main plan's error as it is (a scene's refusal keeps its reason).
+          throw r.role === 'compare' ? new Error(compareError(r.planner, e.message)) : e;
         }
         return { ...r, maneuver, ms, trace: api.trace(maneuver, samples) };
       });
@@ -321,7 +328,10 @@ export function planWanted(state, api, { frame = false, now = performance.now(),
     }
     s.wanted = acceptedRequest(s);
     setError(s, e.message, kind);
-    return { error: { message: e.message, kind } };
+    settleScene(s, w, e);
+    // The core's reason, and its obstacle index, for the error event.
+    const refusal = refusalOf(e);
+    return { error: { message: e.message, kind, ...refusal } };
   }
 
   const previous = s.maneuver;
@@ -330,6 +340,8 @@ export function planWanted(state, api, { frame = false, now = performance.now(),
   const finished = previous && !s.playing && s.t >= s.duration;
   const fraction = previous && s.duration > 0 ? s.t / s.duration : 0;
   Object.assign(s, { start: w.start, goal: w.goal, planner: w.planner, segments: w.segments, compare: w.compare ?? null });
+  Object.assign(s, { workspace: w.workspace ?? null, obstacles: w.obstacles ?? [], margin: w.margin ?? null });
+  settleScene(s, w, null);
   if (shapeChanged) setShape(s, w.shape, info);
   s.goalPose = goalPose;
   s.error = null;
@@ -411,6 +423,8 @@ export function adoptManeuver(state, api, document, { frame = true, now = perfor
   const shapeChanged = JSON.stringify(shape) !== JSON.stringify(s.shape);
   s.start = { position: [...doc.start.position], orientation: [...doc.start.orientation] };
   s.goal = goal;
+  // Its scene, as the document echoes it (the margin in force).
+  Object.assign(s, { workspace: doc.workspace ?? null, obstacles: doc.obstacles ?? [], margin: doc.margin ?? null });
   if (shapeChanged) setShape(s, shape, info);
   s.draft = { shape: copyShape(shape), info, error: null };
   s.goalPose = goalPose;
@@ -419,6 +433,8 @@ export function adoptManeuver(state, api, document, { frame = true, now = perfor
   clearPlans(s);
   s.compare = null;
   s.wanted = acceptedRequest(s);
+  s.sceneAsked = false;
+  settleScene(s, s.wanted, null);
   s.t = 0;
   if (s.playing) s.clock = { wall: now, t: 0 };
   if (frame || shapeChanged) aimAtManeuver(s);
@@ -451,7 +467,10 @@ export function presetGoalChange(state, id) {
 }
 
 export function randomGoalChange(state, rand = Math.random) {
-  return { goal: randomGoal(state.start, state.unit, rand) };
+  // In a scene, a goal where it may be (a few tries; else the core says why not).
+  let goal = randomGoal(state.start, state.unit, rand);
+  for (let i = 0; i < 64 && !goalFree(state, goal.position); i++) goal = randomGoal(state.start, state.unit, rand);
+  return { goal };
 }
 
 /** A shape from the selector: a preset, or a custom profile shaped like the body shown in the editor. */

@@ -5,7 +5,7 @@
 // this file like the page's.
 //
 // Message in:  {id, requests: [plan request, …]}
-// Message out: {id, answers: [{maneuver, ms} | {error: message}, …]}, one
+// Message out: {id, answers: [{maneuver, ms} | {error: message, reason?, obstacle?}, …]}, one
 //              answer per request, in order; or {id, fatal: message} when the
 //              module cannot be loaded here (the page then plans itself).
 
@@ -27,7 +27,8 @@ self.addEventListener('message', async (event) => {
       const maneuver = plan(request);
       return { maneuver, ms: performance.now() - t0 };
     } catch (e) {
-      return { error: e.message };
+      // A refusal in a scene keeps its machine reason (an Error's own fields do not cross postMessage).
+      return { error: e.message, ...(e.reason && { reason: e.reason, obstacle: e.obstacle }) };
     }
   });
   self.postMessage({ id, answers });

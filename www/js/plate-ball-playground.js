@@ -21,13 +21,18 @@
 //   autoplay      play once the first plan is shown (not with prefers-reduced-motion)
 //   poster        a maneuver time, "start" or "end": draw that, do not autoplay
 //   exclusive     playing this instance pauses every other one on the page
-//   locked        the goal cannot be moved from the view or the panel
+//   locked        the goal cannot be moved (nor the scene edited) from the view or the panel
 //   theme         "light" (default) | "dark" | "auto" (follows prefers-color-scheme)
 //   heading-level level of the panel's headings (default 3)
 //   aspect        the view's width/height ("16/9" or a number) when CSS sets no height
 //   label         the instance's accessible name (default "Plate-ball playground", numbered)
 //   see-through   draw the body translucent, its whole contact curve visible
 //   speed         playback rate, maneuver time units per second (default 1)
+//   workspace     JSON {"kind":"box","min":[x,y],"max":[x,y]} | {"kind":"disc","center":[x,y],"radius":R}
+//   obstacles     JSON [{"kind":"disc","center":[x,y],"radius":R} | {"kind":"polygon","points":[[x,y],…]}, …]
+//   margin        JSON number: kept from every obstacle (default the ball's radius)
+//                 (the request's scene fields; with controls="full" they are drawn and
+//                 edited in the view: scene-edit.js, scene-model.js, scene-input.js)
 //   disturbance   JSON, the simulate request's {"slip","spin","radius_error","contact_noise",
 //                 "contact_rate","orientation_noise","orientation_rate"}: execute the plan on
 //                 a plate disturbed so (the "Execute with disturbances" panel, execution-panel.js)
@@ -39,7 +44,8 @@
 //   plateball-error (the message names the attribute or field) and the last
 //   good state stays.
 // Properties and methods
-//   start, goal, shape, maneuver (settable: a plateball-maneuver/1 document), camera,
+//   start, goal, shape, workspace, obstacles, margin, maneuver (settable: a
+//   plateball-maneuver/1 document), camera,
 //   currentTime (settable), duration, playing, speed (settable), ready (a promise),
 //   play(), pause(), seek(t), getState(), setState(partial), describe(),
 //   toBlob(type?, quality?), toDataURL(type?, quality?), execute() (a promise of the
@@ -49,10 +55,11 @@
 //   view one per plan, in the list's order, detail.planner naming the planner that made it),
 //   plateball-play, plateball-pause, plateball-timeupdate ({currentTime, duration}: at
 //   most 4 per second while playing, and on every seek), plateball-end ({position,
-//   orientation}), plateball-error ({message}, or {message, unplannable: true} for a
-//   body that is shown but cannot be steered), plateball-execute ({disturbance, controller,
-//   seed, duration, runs: [{controller, position_error (radii), rotation_error (rad),
-//   rotation_error_deg, …}]}: open loop first).
+//   orientation}), plateball-error ({message}; {message, reason, obstacle?} for a plan
+//   refused in its scene; {message, unplannable: true} for a body that is shown but
+//   cannot be steered), plateball-execute ({disturbance, controller, seed, duration,
+//   runs: [{controller, position_error (radii), rotation_error (rad), rotation_error_deg,
+//   …}]}: open loop first).
 //
 // This element only connects: attributes, properties and events ↔ the model
 // (model.js: the plan transaction, playback and the analysis of the shown
@@ -122,6 +129,23 @@ import { createGoalBallRenderer } from './render/goal-ball.js';
 import { createMeridianRenderer } from './render/meridian.js';
 import { createProfileEditorRenderer } from './render/profile-editor.js';
 import { createSceneRenderer } from './render/scene.js';
+import { createToolbar, sceneKeyMarkup } from './scene-controls.js';
+import { parseSceneField, SCENE_KEYS } from './scene-edit.js';
+import { attachSceneInput } from './scene-input.js';
+import {
+  clearObstaclesChange,
+  deleteObstacleChange,
+  goalMayGo,
+  marginChange,
+  presetSceneChange,
+  releaseGoal,
+  replaceObstacleChange,
+  selectObstacle,
+  setEditable,
+  setTool,
+  workspaceChange,
+  workspaceKindChange,
+} from './scene-model.js';
 import { acceptedRequest, createState, watchDirty } from './state.js';
 import { describeState, verdictWords } from './words.js';
 
@@ -145,7 +169,8 @@ const PANEL_MS = 250;
 const VIEW_LABEL =
   '3D view of the body between the plates. Drag the ghost ball to move the goal, drag elsewhere to orbit, ' +
   'use the wheel or a pinch to zoom. Keys: arrows move the goal (Shift+arrows orbit), + and − zoom, ' +
-  'Space plays or pauses, D describes the view in words.';
+  'Space plays or pauses, D describes the view in words. With the drawing tools under the view: ' +
+  'drag or click on the plate to draw, Delete removes the selected obstacle, Enter closes a polygon, Escape cancels.';
 
 const loop = createLoop({
   request: (fn) => requestAnimationFrame(fn),
@@ -188,6 +213,7 @@ function keyMarkup() {
       <li>${line('#e8590c')}<span><b>Contact curve</b> on the body and <b>path</b> on the plate: thick where the body has been, thin ahead; white dots are where the plate must stop (where the direction of rolling jumps).</span></li>
       <li>${shades('arc')}<span><b>Arcs</b> (warm) and ${shades('line')} <b>lines</b> (cool); ${shades('transfer')} a straight <b>transfer</b> roll. Neighbouring segments of one kind alternate in shade.</span></li>
       <li>${line('#c2255c', 'stroke-dasharray="4 3"')}<span><b>Dashed lines on the body</b> (a goal in place): the goal orientation's octant borders; <b>faint lines</b>: the start orientation's.</span></li>
+      ${sceneKeyMarkup()}
       <li>${line('#495057', 'stroke-dasharray="6 4" opacity="0.6"')}<span><b>Faint dashed path</b> (planner "shortest"): the alternating plan for the same goal, for comparison.</span></li>
       <li>${line(planStyle('shortest').light)}${line(planStyle('straight').light, `stroke-dasharray="${planStyle('straight').dash.join(' ')}"`)}<span><b>Compare view</b>: each plan in a colour and a dash of its own, its body ringed alike and numbered as in the table; all roll at the same speed. The upper plate is not drawn there (each plan moves it otherwise).</span></li>
     </ul>`;
@@ -198,7 +224,7 @@ let created = 0;
 class PlateBallPlayground extends HTMLElement {
   static observedAttributes = [
     'start', 'goal', 'shape', 'planner', 'segments', 'compare', 'controls', 'camera', 'locked', 'theme',
-    'heading-level', 'aspect', 'poster', 'label', 'see-through', 'speed', 'disturbance', 'controller', 'seed',
+    'heading-level', 'aspect', 'poster', 'label', 'see-through', 'speed', ...SCENE_KEYS, 'disturbance', 'controller', 'seed',
   ];
 
   #state = createState();
@@ -212,6 +238,7 @@ class PlateBallPlayground extends HTMLElement {
   #meridianRenderer = null;
   #controls = null;
   #execution = null; // the "Execute with disturbances" panel (execution-panel.js)
+  #toolbar;
   #controlsStale = false;
   #mode = 'minimal';
   #headingLevel = 3;
@@ -282,6 +309,11 @@ class PlateBallPlayground extends HTMLElement {
     link.addEventListener('error', styled);
 
     this.#stage = shadow.querySelector('.stage');
+    this.#toolbar = createToolbar(document, (tool) => {
+      setTool(this.#state, tool);
+      this.#canvas.focus({ preventScroll: true });
+    });
+    this.#stage.append(this.#toolbar.element);
     this.#canvas = shadow.querySelector('canvas.view');
     this.#renderer = createSceneRenderer(shadow.querySelector('canvas.back'), this.#canvas);
     this.#execution = createExecutionPanel(shadow.querySelector('.execution'), {
@@ -296,13 +328,27 @@ class PlateBallPlayground extends HTMLElement {
     });
     this.#register();
     watchDirty(this.#state, () => this.#loop.wake());
+    // The scene editor's gestures come first (capture phase): scene-input.js.
+    attachSceneInput(this.#canvas, this.#state, {
+      request: (changes) => {
+        this.#touch();
+        this.#request(changes, { user: true });
+      },
+      enabled: () => this.#state.sceneEdit.editable,
+    });
     attachViewInput(this.#canvas, this.#state, {
       setGoalPosition: (x, y) => {
         this.#touch();
+        // Not into an obstacle (nor nearer than the margin) or out of the workspace: the goal stays.
+        if (!goalMayGo(this.#state, x, y)) {
+          if (!this.#state.goalGrabbed) this.#announce('The goal cannot go there: it would be inside an obstacle or its margin, or outside the workspace.');
+          return;
+        }
         this.#request(goalMoved(this.#state, x, y), { user: true });
       },
       grabGoal: (grabbed) => {
         this.#state.goalGrabbed = grabbed;
+        if (!grabbed) releaseGoal(this.#state);
         this.#state.dirty = true;
       },
       togglePlay: () => this.#togglePlay(),
@@ -356,7 +402,7 @@ class PlateBallPlayground extends HTMLElement {
     // after the upgrade has read the markup's attributes (a script's value
     // is newer than the markup's).
     const early = [];
-    for (const name of ['start', 'goal', 'shape', 'camera', 'maneuver', 'speed', 'currentTime']) {
+    for (const name of ['start', 'goal', 'shape', ...SCENE_KEYS, 'camera', 'maneuver', 'speed', 'currentTime']) {
       if (Object.hasOwn(this, name)) {
         early.push([name, this[name]]);
         delete this[name];
@@ -469,8 +515,8 @@ class PlateBallPlayground extends HTMLElement {
       }
       default: {
         const changes = attributeChanges(name, value);
-        // A new start, goal, body or compare view is framed by the camera; an option is not.
-        if (changes) this.#request(changes, { frame: ['start', 'goal', 'shape', 'compare'].includes(name) });
+        // A new start, goal, body, compare view or scene is framed by the camera; an option is not.
+        if (changes) this.#request(changes, { frame: ['start', 'goal', 'shape', 'compare', ...SCENE_KEYS].includes(name) });
       }
     }
   }
@@ -505,6 +551,33 @@ class PlateBallPlayground extends HTMLElement {
 
   set shape(value) {
     this.#property('shape', () => ({ shape: parseShape(value) }));
+  }
+
+  /** The workspace (request JSON, or null): the contact point stays inside it. Setting it re-plans. */
+  get workspace() {
+    return copyValue(this.#state.wanted.workspace);
+  }
+
+  set workspace(value) {
+    this.#property('workspace', () => ({ workspace: parseSceneField('workspace', value) }));
+  }
+
+  /** The obstacles (request JSON: discs and polygons). Setting them re-plans. */
+  get obstacles() {
+    return copyValue(this.#state.wanted.obstacles);
+  }
+
+  set obstacles(value) {
+    this.#property('obstacles', () => ({ obstacles: parseSceneField('obstacles', value) }));
+  }
+
+  /** The margin kept from every obstacle (null: the body's default). Setting it re-plans. */
+  get margin() {
+    return copyValue(this.#state.wanted.margin);
+  }
+
+  set margin(value) {
+    this.#property('margin', () => ({ margin: parseSceneField('margin', value) }));
   }
 
   /** The shown maneuver (null while the body cannot be steered). */
@@ -613,6 +686,9 @@ class PlateBallPlayground extends HTMLElement {
       planner: s.planner,
       segments: s.segments,
       compare: s.compare ? [...s.compare] : null,
+      workspace: copyValue(s.workspace),
+      obstacles: copyValue(s.obstacles),
+      margin: s.margin,
       camera: this.camera,
       t: s.t,
       ...this.#execution.getState(), // disturbance, controller, seed: once executed
@@ -809,8 +885,11 @@ class PlateBallPlayground extends HTMLElement {
 
   /** Events for a plan transaction's outcome. */
   #report(outcome) {
-    if (outcome.error) this.#emit('plateball-error', { message: outcome.error.message });
-    else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
+    if (outcome.error) {
+      // A plan refused in its scene says why for programs too: the core's reason and obstacle index.
+      const { message, reason, obstacle } = outcome.error;
+      this.#emit('plateball-error', reason ? { message, reason, ...(Number.isInteger(obstacle) && { obstacle }) } : { message });
+    } else if (outcome.unplannable) this.#emit('plateball-error', { message: outcome.unplannable, unplannable: true });
     else for (const maneuver of outcome.plans) this.#emit('plateball-plan', maneuver);
     if (!outcome.error) this.#scheduleEnd();
     // A slow planner chosen: the worker loads its module before the first drag.
@@ -953,6 +1032,7 @@ class PlateBallPlayground extends HTMLElement {
         chooseShape: (id) => this.#request(presetShapeChange(s, id), { frame: true, user: true }),
         setShapeParam: (key, value) => this.#request(shapeParamChange(s, key, value), { frame: true, user: true }),
         setProfileRadius: (i, r) => this.#request(profileRadiusChange(s, i, r), { user: true }),
+        scene: this.#sceneActions(),
       },
       { headingLevel: this.#headingLevel },
     );
@@ -979,6 +1059,42 @@ class PlateBallPlayground extends HTMLElement {
     this.#updateHint();
     this.#resize();
   }
+
+  /** The panel's scene section (scene-controls.js) → scene-model.js's changes. */
+  #sceneActions() {
+    const s = this.#state;
+    const ask = (changes) => {
+      this.#touch();
+      this.#request(changes, { user: true });
+    };
+    return {
+      selectObstacle: (i) => selectObstacle(s, i),
+      deleteObstacle: (i) => ask(deleteObstacleChange(s, i)),
+      replaceObstacle: (i, o) => ask(replaceObstacleChange(s, i, o)),
+      clearObstacles: () => ask(clearObstaclesChange(s)),
+      presetScene: (id) => {
+        this.#touch();
+        this.#request(presetSceneChange(s, id), { frame: true, user: true });
+      },
+      setWorkspaceKind: (kind) => ask(workspaceKindChange(s, kind)),
+      setWorkspace: (w) => ask(workspaceChange(s, w)),
+      setMargin: (m) => ask(marginChange(s, m)),
+      applyScene: (text) => {
+        let value;
+        try {
+          value = JSON.parse(text);
+          if (!value || typeof value !== 'object' || Array.isArray(value)) throw new Error('expected an object with workspace, obstacles, margin');
+          const unknown = Object.keys(value).filter((k) => !SCENE_KEYS.includes(k));
+          if (unknown.length) throw new Error(`unknown field \`${unknown[0]}\`, expected one of \`workspace\`, \`obstacles\`, \`margin\``);
+        } catch (e) {
+          this.#fail(`scene: ${e.message.replace(/^JSON\.parse: /, '')}`, 'attribute');
+          return;
+        }
+        ask({ workspace: value.workspace ?? null, obstacles: value.obstacles ?? [], margin: value.margin ?? null });
+      },
+    };
+  }
+
 
   #nextSegment() {
     if (!this.#state.maneuver) return;
@@ -1014,6 +1130,8 @@ class PlateBallPlayground extends HTMLElement {
   #draw() {
     this.#ensureControls();
     const s = this.#state;
+    // The view edits the scene with the full panel, unless the page locks it.
+    setEditable(s, this.#mode === 'full' && !s.locked);
     s.dirty = false;
     const now = performance.now();
     // The panel: every frame when something is being changed, at PANEL_MS while playing.
@@ -1025,6 +1143,7 @@ class PlateBallPlayground extends HTMLElement {
       if (panel && this.#controls.wantsLie && this.#shown) analyseShown(s, this.#api);
     }
     this.#renderer.render(s);
+    this.#toolbar.update(s, s.sceneEdit.editable);
     this.#goalBallRenderer?.render(s);
     this.#profileRenderer?.render(s);
     if (!panel) return;

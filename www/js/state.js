@@ -9,6 +9,7 @@ import { createExecution } from './disturb.js';
 import { PLANNERS } from './plans.js';
 import { IDENTITY } from './quat.js';
 import { buildMesh, contactFrames, copyShape, DEFAULT_SHAPE, sphereInfo } from './shapes.js';
+import { acceptedScene, createSceneState, extendToScene } from './scene-model.js';
 import { distanceToFit } from './views.js';
 
 const DEFAULT_START = Object.freeze({ position: [0, 0], orientation: IDENTITY });
@@ -41,6 +42,8 @@ export function createState() {
     // to it when the planner refuses. Held as given, unchecked.
     wanted: null,
     shapeAsked: false, // a new shape was asked for: the shape editor shows it, accepted or not
+    // The scene (workspace, obstacles, margin) and its editor: scene-model.js.
+    ...createSceneState(),
 
     // The body (see setShape): its shape, the core's description of it
     // (shape_info), the drawing mesh, and the length unit (largest rho).
@@ -118,7 +121,7 @@ export function createState() {
 /** The request the shown plan was made for, as a fresh `wanted`. */
 export function acceptedRequest(state) {
   const { start, goal, shape, planner, segments, compare } = state;
-  return { start, goal, shape, planner, segments, compare };
+  return { start, goal, shape, planner, segments, compare, ...acceptedScene(state) };
 }
 
 export function copyConfiguration(c) {
@@ -154,7 +157,7 @@ export function setManeuver(state, maneuver, trace, ms) {
 
   // Extent of everything on the lower plate: trace, body centres, start and goal.
   const { minX, maxX, minY, maxY, farthest } = traceExtent(trace, maneuver, state.start, state.goal);
-  state.extent = { minX, maxX, minY, maxY };
+  state.extent = extendToScene(state, { minX, maxX, minY, maxY });
   const r = state.unit;
   const bound = state.mesh.bound;
   // The ball: the upper plate moves twice as far as the centre, so relative

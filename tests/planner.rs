@@ -166,7 +166,7 @@ fn invalid_requests_are_errors_not_panics() {
     assert!(plan(&from_identity(far, 1.0)).is_err());
 }
 
-/// Issue 2: a goal of size ε (the larger of displacement in radii and
+/// Small goals get small plans: a goal of size ε (the larger of displacement in radii and
 /// rotation angle) gets a path of about 6–8 ε^(1/3). Measured here: median
 /// 7.1, worst 8.9 over the kinds below; the bound 9 catches regressions of
 /// the seed table (a plain five-segment solve gives loops of ~6 radii).
@@ -215,7 +215,7 @@ fn pure_translation_is_solved_by_the_reduced_plan() {
     }
 }
 
-/// Issue 2: no plan is longer than the start–goal distance plus 30 radii.
+/// Plans stay near the straight line: no plan is longer than the start–goal distance plus 30 radii.
 #[test]
 fn no_plan_is_much_longer_than_the_distance() {
     for goal in bench_goals(80, 23) {

@@ -4,7 +4,7 @@
 //! test that every returned plan has passed.
 
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Plan};
+use super::plan::{ChartKind, ChartName, Piece, Plan};
 use crate::config::Configuration;
 use crate::flows::{Dynamics, Field, State};
 use crate::rolling::{Maneuver, Roller, Segment};
@@ -125,6 +125,42 @@ pub(super) fn finish(request: &PlanRequest, a: Assembly) -> Option<Plan> {
         pieces: vec![],
         limits: request.options.limits,
     })
+}
+
+/// A plan made without a chart or an alternating solve (straight rolls,
+/// Li–Canny, shortest, scenes), whose maneuver passed [`accept`] with
+/// `errors` (position, rotation). One attempt, no iterations and no
+/// optimality evidence: callers that have them set them with `..`.
+pub(super) fn direct_plan(
+    request: &PlanRequest,
+    maneuver: Maneuver,
+    planner: PlannerKind,
+    first_field: Field,
+    pieces: Vec<Piece>,
+    errors: (f64, f64),
+) -> Plan {
+    let n = maneuver.segments.len();
+    Plan {
+        maneuver,
+        goal: request.goal,
+        planner,
+        chart: ChartKind {
+            name: ChartName::None,
+            pole: Vector3::z(),
+        },
+        alternating_segments: 0,
+        solved: 0..n,
+        transfer: false,
+        amplitudes: vec![],
+        first_field,
+        optimality: None,
+        iterations: 0,
+        attempts: 1,
+        position_error: errors.0,
+        rotation_error: errors.1,
+        pieces,
+        limits: request.options.limits,
+    }
 }
 
 /// The plan of a goal that equals the start: no segments.

@@ -18,9 +18,9 @@
 //! one, so the plan's end error is rounding only. Every segment carries its
 //! step (`Piece::step`).
 
-use super::assemble::{accept, empty_plan, exhausted};
+use super::assemble::{accept, direct_plan, empty_plan, exhausted};
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Piece, Plan};
+use super::plan::{Piece, Plan};
 use crate::config::Configuration;
 use crate::flows::Field;
 use crate::numeric::{acos, atan2};
@@ -174,30 +174,15 @@ fn finish(b: Builder) -> Option<Plan> {
         segments: b.segments,
     };
     let end = maneuver.end_closed()?;
-    let (position_error, rotation_error) =
-        accept(&end, &request.goal, r, request.options.tolerance)?;
-    let n = maneuver.segments.len();
-    Some(Plan {
+    let errors = accept(&end, &request.goal, r, request.options.tolerance)?;
+    Some(direct_plan(
+        request,
         maneuver,
-        goal: request.goal,
-        planner: PlannerKind::LiCanny,
-        chart: ChartKind {
-            name: ChartName::None,
-            pole: Vector3::z(),
-        },
-        alternating_segments: 0,
-        solved: 0..n,
-        transfer: false,
-        amplitudes: vec![],
-        first_field: Field::G2,
-        iterations: 0,
-        attempts: 1,
-        position_error,
-        rotation_error,
-        pieces: b.pieces,
-        limits: request.options.limits,
-        optimality: None,
-    })
+        PlannerKind::LiCanny,
+        Field::G2,
+        b.pieces,
+        errors,
+    ))
 }
 
 #[cfg(test)]

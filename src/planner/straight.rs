@@ -26,14 +26,14 @@
 //! number of samples, at most one descent per crossing and per cube
 //! candidate, a fixed step budget per descent).
 
-use super::assemble::{accept, empty_plan, exhausted};
+use super::assemble::{accept, direct_plan, empty_plan, exhausted};
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Piece, Plan};
+use super::plan::{Piece, Plan};
 use super::rolls::{three_roll_end, three_roll_headings, two_roll, Quat, Rolls, Unknowns};
 use crate::flows::Field;
 use crate::numeric::{atan2, sin_cos};
 use crate::rolling::{Maneuver, Roller, Segment};
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector2;
 use std::f64::consts::{PI, TAU};
 
 /// Samples of the two-roll family (per sign of the goal quaternion) at
@@ -434,29 +434,17 @@ fn finish(request: &PlanRequest, found: &Found, iterations: usize) -> Option<Pla
         segments,
     };
     let end = maneuver.end_closed()?;
-    let (position_error, rotation_error) =
-        accept(&end, &request.goal, r, request.options.tolerance)?;
-    let n = maneuver.segments.len();
+    let errors = accept(&end, &request.goal, r, request.options.tolerance)?;
     Some(Plan {
-        maneuver,
-        goal: request.goal,
-        planner: PlannerKind::Straight,
-        chart: ChartKind {
-            name: ChartName::None,
-            pole: Vector3::z(),
-        },
-        alternating_segments: 0,
-        solved: 0..n,
-        transfer: false,
-        amplitudes: vec![],
-        first_field: Field::G2,
         iterations,
-        attempts: 1,
-        position_error,
-        rotation_error,
-        pieces,
-        limits: request.options.limits,
-        optimality: None,
+        ..direct_plan(
+            request,
+            maneuver,
+            PlannerKind::Straight,
+            Field::G2,
+            pieces,
+            errors,
+        )
     })
 }
 

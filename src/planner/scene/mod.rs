@@ -31,8 +31,9 @@ mod train;
 
 pub use bench::{bench_scenes, planar_bound, SceneCase, SceneFamily};
 
+use super::assemble::{accept, direct_plan};
 use super::options::{PlanError, PlanRequest, PlannerKind, Refusal, MAX_POSITION_RADII};
-use super::plan::{ChartKind, ChartName, Piece, Plan};
+use super::plan::{Piece, Plan};
 use crate::config::Configuration;
 use crate::flows::Field;
 use crate::numeric::Short;
@@ -40,7 +41,7 @@ use crate::rolling::{Maneuver, Roller, Segment};
 use crate::scene::{check_path, FreeSpace, Limit, Scene, Stroke};
 use crate::shape::Shape;
 use crate::surface::{shared_surface, Surface};
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector2;
 
 /// Narrowest passage (radii, body sizes) through which a plan is
 /// guaranteed: start and goal joined by a free passage at least this wide
@@ -322,32 +323,21 @@ fn finish(
         segments,
     };
     let end = maneuver.end_closed()?;
-    let (position_error, rotation_error) =
-        super::assemble::accept(&end, &request.goal, unit, request.options.tolerance)?;
+    let errors = accept(&end, &request.goal, unit, request.options.tolerance)?;
     if !fits(free, &maneuver) {
         return None;
     }
-    let n = maneuver.segments.len();
     Some(Plan {
-        maneuver,
-        goal: request.goal,
-        planner: PlannerKind::Scene,
-        chart: ChartKind {
-            name: ChartName::None,
-            pole: Vector3::z(),
-        },
-        alternating_segments: 0,
-        solved: 0..n,
-        transfer: false,
-        amplitudes: vec![],
-        first_field: Field::G2,
-        optimality: None,
         iterations,
         attempts,
-        position_error,
-        rotation_error,
-        pieces,
-        limits: request.options.limits,
+        ..direct_plan(
+            request,
+            maneuver,
+            PlannerKind::Scene,
+            Field::G2,
+            pieces,
+            errors,
+        )
     })
 }
 

@@ -7,18 +7,17 @@
 //! by executing the plan in the world frame: the executor integrates these
 //! segments too (`rolling`), to within rounding of the exact flow.
 
-use super::super::assemble::{accept, exhausted};
+use super::super::assemble::{accept, direct_plan, exhausted};
 use super::super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::super::plan::{ChartKind, ChartName, Optimality, Plan};
-use super::arcs::{self, Target, FIRST, LENGTH};
+use super::super::plan::{Optimality, Plan};
+use super::arcs::{Target, FIRST, LENGTH};
 use super::body_arcs::{BodyTarget, Curvature, STEP};
 use super::optimize::{self, Optimum, FEASIBLE};
-use super::{refine, same_minimum, seeds, Z};
+use super::{arc_segments, merged_arcs, optimality, refine, same_minimum, seeds, Z};
 use crate::flows::Field;
-use crate::numeric::sin_cos;
 use crate::rolling::{Maneuver, Segment};
 use crate::surface::Surface;
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::Matrix3;
 use std::sync::Arc;
 
 /// Goals farther than this (body sizes) from the start get the `auto`
@@ -182,37 +181,8 @@ fn finish(
     let size = surface.size;
     let timing = request.options.timing.unwrap_or(Timing::Length);
     let flat = Target::new(target.offset, Matrix3::identity());
-    let mut merged: Vec<(f64, f64, f64)> = vec![];
-    for (heading, h, k) in arcs::arcs(&optimum.z, &flat) {
-        match merged.last_mut() {
-            Some(last) if last.2 == k => last.1 += h,
-            _ => merged.push((heading, h, k)),
-        }
-    }
-    let segments: Vec<Segment> = merged
-        .into_iter()
-        .map(|(heading, h, k)| {
-            let (s, c) = sin_cos(heading);
-            // Unit speed (sizes per time unit), or one time unit per arc.
-            let duration = match timing {
-                Timing::Length => h,
-                Timing::Equal => 1.0,
-            };
-            Segment {
-                duration,
-                velocity: Vector2::new(c, s) * (size * h / duration),
-                turn_rate: k * h / duration,
-            }
-        })
-        .collect();
-    let (kkt, min_eigenvalue) = optimize::evidence(&optimum.z, target);
-    let optimality = Optimality {
-        family: "g1-arcs",
-        pieces: optimum.z.len() - FIRST,
-        kkt_residual: kkt,
-        reduced_hessian_min_eigenvalue: min_eigenvalue,
-        reference_length,
-    };
+    let segments = arc_segments(&merged_arcs(&optimum.z, &flat), size, timing);
+    let optimality = optimality(optimum, target, reference_length);
     assemble(
         request,
         surface,
@@ -236,28 +206,17 @@ fn assemble(
     let size = surface.size;
     let maneuver = Maneuver::body(surface.clone(), request.start, segments);
     let end = maneuver.end();
-    let (position_error, rotation_error) =
-        accept(&end, &request.goal, size, request.options.tolerance)?;
-    let n = maneuver.segments.len();
+    let errors = accept(&end, &request.goal, size, request.options.tolerance)?;
     Some(Plan {
-        goal: request.goal,
-        planner: PlannerKind::Shortest,
-        chart: ChartKind {
-            name: ChartName::None,
-            pole: Vector3::z(),
-        },
-        alternating_segments: 0,
-        solved: 0..n,
-        transfer: false,
-        amplitudes: vec![],
-        first_field: Field::G1,
-        pieces: vec![],
-        limits: request.options.limits,
         optimality,
         iterations,
-        attempts: 1,
-        position_error,
-        rotation_error,
-        maneuver,
+        ..direct_plan(
+            request,
+            maneuver,
+            PlannerKind::Shortest,
+            Field::G1,
+            vec![],
+            errors,
+        )
     })
 }

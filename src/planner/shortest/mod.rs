@@ -13,10 +13,10 @@ mod continuation;
 mod optimize;
 mod seeds;
 
-use super::assemble::{accept, exhausted};
+use super::assemble::{accept, direct_plan, exhausted};
 use super::ball;
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
-use super::plan::{ChartKind, ChartName, Optimality, Piece, Plan};
+use super::plan::{Optimality, Piece, Plan};
 use crate::config::Configuration;
 use crate::flows::Field;
 use crate::numeric::{sin_cos, wrap};
@@ -274,13 +274,7 @@ fn finish(
 ) -> Option<Plan> {
     let r = request.radius;
     let timing = request.options.timing.unwrap_or(Timing::Length);
-    let mut merged: Vec<(f64, f64, f64)> = vec![];
-    for (heading, h, k) in arcs::arcs(&optimum.z, target) {
-        match merged.last_mut() {
-            Some(last) if last.2 == k => last.1 += h,
-            _ => merged.push((heading, h, k)),
-        }
-    }
+    let merged = merged_arcs(&optimum.z, target);
     let pieces: Vec<Piece> = merged
         .iter()
         .map(|&(_, h, k)| {
@@ -301,30 +295,8 @@ fn finish(
             }
         })
         .collect();
-    let segments: Vec<Segment> = merged
-        .into_iter()
-        .map(|(heading, h, k)| {
-            let (s, c) = sin_cos(heading);
-            // Unit speed (radii per time unit), or one time unit per arc.
-            let duration = match timing {
-                Timing::Length => h,
-                Timing::Equal => 1.0,
-            };
-            Segment {
-                duration,
-                velocity: Vector2::new(c, s) * (r * h / duration),
-                turn_rate: k * h / duration,
-            }
-        })
-        .collect();
-    let (kkt, min_eigenvalue) = optimize::evidence(&optimum.z, target);
-    let optimality = Optimality {
-        family: "g1-arcs",
-        pieces: optimum.z.len() - FIRST,
-        kkt_residual: kkt,
-        reduced_hessian_min_eigenvalue: min_eigenvalue,
-        reference_length,
-    };
+    let segments = arc_segments(&merged, r, timing);
+    let optimality = optimality(optimum, target, reference_length);
     assemble(
         request,
         segments,
@@ -332,6 +304,51 @@ fn finish(
         Some(optimality),
         optimum.iterations,
     )
+}
+
+/// The arcs of `z` as `(heading, length, curvature)`, runs of one
+/// curvature (a straight roll's) merged into one.
+fn merged_arcs(z: &[f64], target: &Target) -> Vec<(f64, f64, f64)> {
+    let mut merged: Vec<(f64, f64, f64)> = vec![];
+    for (heading, h, k) in arcs::arcs(z, target) {
+        match merged.last_mut() {
+            Some(last) if last.2 == k => last.1 += h,
+            _ => merged.push((heading, h, k)),
+        }
+    }
+    merged
+}
+
+/// The segments of merged arcs, lengths in units of `scale` (the ball's
+/// radius, a body's size): at unit speed, or one time unit per arc.
+fn arc_segments(merged: &[(f64, f64, f64)], scale: f64, timing: Timing) -> Vec<Segment> {
+    merged
+        .iter()
+        .map(|&(heading, h, k)| {
+            let (s, c) = sin_cos(heading);
+            let duration = match timing {
+                Timing::Length => h,
+                Timing::Equal => 1.0,
+            };
+            Segment {
+                duration,
+                velocity: Vector2::new(c, s) * (scale * h / duration),
+                turn_rate: k * h / duration,
+            }
+        })
+        .collect()
+}
+
+/// The optimality evidence of an optimum of the family (docs/MATH.md §10(b)).
+fn optimality(optimum: &Optimum, target: &impl Family, reference_length: f64) -> Optimality {
+    let (kkt, min_eigenvalue) = optimize::evidence(&optimum.z, target);
+    Optimality {
+        family: "g1-arcs",
+        pieces: optimum.z.len() - FIRST,
+        kkt_residual: kkt,
+        reduced_hessian_min_eigenvalue: min_eigenvalue,
+        reference_length,
+    }
 }
 
 /// The plan of `segments`, if executing them reaches the goal.
@@ -345,28 +362,17 @@ fn assemble(
     let r = request.radius;
     let maneuver = Maneuver::ball(r, request.start, segments);
     let end = maneuver.end_closed()?;
-    let (position_error, rotation_error) =
-        accept(&end, &request.goal, r, request.options.tolerance)?;
-    let n = maneuver.segments.len();
+    let errors = accept(&end, &request.goal, r, request.options.tolerance)?;
     Some(Plan {
-        goal: request.goal,
-        planner: PlannerKind::Shortest,
-        chart: ChartKind {
-            name: ChartName::None,
-            pole: Vector3::z(),
-        },
-        alternating_segments: 0,
-        solved: 0..n,
-        transfer: false,
-        amplitudes: vec![],
-        first_field: Field::G1,
-        pieces,
-        limits: request.options.limits,
         optimality,
         iterations,
-        attempts: 1,
-        position_error,
-        rotation_error,
-        maneuver,
+        ..direct_plan(
+            request,
+            maneuver,
+            PlannerKind::Shortest,
+            Field::G1,
+            pieces,
+            errors,
+        )
     })
 }

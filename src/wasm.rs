@@ -574,8 +574,55 @@ pub fn simulate(request: JsValue, options: JsValue) -> Result<JsValue, JsError> 
     Ok(out)
 }
 
+/// Runs once when the module is instantiated (`init()` in a page, `require`
+/// in Node): plans one ordinary request through [`plan`] and drops the
+/// answer. Engines compile wasm functions lazily, on their first call; the
+/// default plan path (request conversion, the alternating planner, the
+/// acceptance run, the maneuver's conversion) is ~115 KB of code whose
+/// compilation would otherwise land on the page's first `plan()` (~5 ms in
+/// Node, ~9 ms in Chromium). Planning here moves that cost into loading,
+/// where the page already waits for the module. Nothing is kept: the
+/// planner has no cache, so later plans compute from scratch.
+#[wasm_bindgen(start)]
+fn compile_plan_path() {
+    if let Ok(value) = js_sys::JSON::parse(LOAD_TIME_REQUEST) {
+        let _ = plan(value);
+    }
+}
+
+/// What [`compile_plan_path`] plans: a goal off the axes, turned about a
+/// tilted axis, so that the whole default path runs (not a shortcut such as
+/// the empty plan or a single roll).
+const LOAD_TIME_REQUEST: &str = r#"{"start":{"position":[0,0],"orientation":[1,0,0,0]},
+    "goal":{"position":[-1.5,0.75],"orientation":[0.8,0.36,0,0.48]}}"#;
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn field(object: &JsValue, key: &str) -> JsValue {
+        js_sys::Reflect::get(object, &key.into()).unwrap()
+    }
+
+    /// The start function ignores errors (loading must not fail), so a
+    /// request that stopped parsing or planning would silently compile
+    /// nothing: this catches that.
+    #[wasm_bindgen_test]
+    fn the_load_time_request_runs_the_alternating_planner() {
+        let request = js_sys::JSON::parse(LOAD_TIME_REQUEST).unwrap();
+        let maneuver = plan(request).unwrap();
+        assert_eq!(
+            field(&maneuver, "planner").as_string().as_deref(),
+            Some("alternating")
+        );
+        let segments = js_sys::Array::from(&field(&maneuver, "segments"));
+        assert!(segments.length() >= 5, "{} segments", segments.length());
+    }
 }

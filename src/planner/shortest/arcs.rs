@@ -54,16 +54,13 @@ pub(super) const FIRST: usize = 2;
 pub(super) const MAX_PIECES: usize = 64;
 
 /// One arc's chord `h (sinc x, (1 − cos x)/x)` (`x = κh`) started along
-/// `+x`, its derivatives in `κ` and in `h`, and its rotation `exp(h[w]×)`
-/// with `w = (0, 1, −κ)`: everything an arc needs, its sines computed once.
+/// `+x`, and its derivatives in `κ` and in `h`: the planar part of an arc
+/// (a body's arcs share it), its sines computed once.
 #[derive(Clone, Copy)]
 pub(super) struct Arc {
     pub chord: Vector2<f64>,
     pub d_kappa: Vector2<f64>,
     pub d_length: Vector2<f64>,
-    turn: Matrix3<f64>,
-    /// `J_l(h w)`.
-    jacobian: Matrix3<f64>,
     /// `(cos x, sin x)`: the heading's turn along the arc.
     pub spin: (f64, f64),
 }
@@ -86,15 +83,44 @@ pub(super) fn arc(k: f64, h: f64) -> Arc {
     } else {
         (s / x, (x * c - s) / (x * x))
     };
-    let (turn, jacobian) = exp_and_left_jacobian(&(Vector3::new(0.0, 1.0, -k) * h));
     Arc {
         chord: Vector2::new(sx, v) * h,
         d_kappa: Vector2::new(dsx, dv) * (h * h),
         d_length: Vector2::new(c, s),
-        turn,
-        jacobian,
         spin: (c, s),
     }
+}
+
+/// One arc's rotation `E = exp([v]×)`, `v = h (0, 1, −κ)`, and `J_l(v) e_z`
+/// (the one column of the left Jacobian that the curvature's derivative
+/// needs), in closed form from `[v]×² = v vᵀ − θ² I` (θ = |v|): with
+/// `a = (1 − cos θ)/θ²`, `b = (θ − sin θ)/θ³` (so3.rs),
+/// `E = I + sinc θ [v]× + a [v]×²` and `J_l e_z = (a h, −b κh², 1 − b h²)`.
+fn arc_turn(k: f64, h: f64) -> (Matrix3<f64>, Vector3<f64>) {
+    let (vy, vz) = (h, -k * h);
+    let t2 = vy * vy + vz * vz;
+    let (a, b, sinc) = if t2 < 1e-6 {
+        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0, 1.0 - t2 / 6.0)
+    } else {
+        let theta = t2.sqrt();
+        let (hs, hc) = sin_cos(0.5 * theta);
+        let s = 2.0 * hs * hc;
+        (2.0 * hs * hs / t2, (theta - s) / (t2 * theta), s / theta)
+    };
+    // [v]× = [[0, −v_z, v_y], [v_z, 0, 0], [−v_y, 0, 0]]; [v]×² = v vᵀ − θ² I.
+    let turn = Matrix3::new(
+        1.0 - a * t2,
+        -sinc * vz,
+        sinc * vy,
+        sinc * vz,
+        1.0 + a * (vy * vy - t2),
+        a * vy * vz,
+        -sinc * vy,
+        a * vy * vz,
+        1.0 + a * (vz * vz - t2),
+    );
+    let jz = Vector3::new(a * vy, b * vy * vz, 1.0 - b * vy * vy);
+    (turn, jz)
 }
 
 fn rz(a: f64) -> Matrix3<f64> {
@@ -113,30 +139,32 @@ pub(super) fn residual(z: &[f64], target: &Target) -> Vector5<f64> {
     end(z, target, false).0
 }
 
+/// What the Jacobian's backward pass needs of arc `i`.
+struct Step {
+    /// `(cos, sin)` of the heading at the arc's start.
+    heading: (f64, f64),
+    arc: Arc,
+    turn: Matrix3<f64>,
+    /// `J_l(h wᵢ) e_z`.
+    jz: Vector3<f64>,
+    /// The chord turned into the world.
+    turned: Vector2<f64>,
+}
+
 /// Residual and, if asked, its exact Jacobian (5 × len(z)): rows `x, y`
 /// (radii), then the rotation's three (rad). At most [`MAX_PIECES`] arcs.
 pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, DMatrix<f64>) {
     let n = (z.len() - FIRST).min(MAX_PIECES);
     let h = z[LENGTH] / n as f64;
     let kappa = &z[FIRST..FIRST + n];
-    // Headings at the start of each arc (theta[n] the last), the arcs, the
-    // product P = E_N ⋯ E₁ and the chords turned into the world.
-    let mut theta = [0.0; MAX_PIECES + 1];
-    theta[0] = z[0];
-    let mut arcs = [Arc {
-        chord: Vector2::zeros(),
-        d_kappa: Vector2::zeros(),
-        d_length: Vector2::zeros(),
-        turn: Matrix3::identity(),
-        jacobian: Matrix3::identity(),
-        spin: (1.0, 0.0),
-    }; MAX_PIECES];
-    // (cos, sin) of each heading, carried along by each arc's own turn (the
-    // same sines, so no more are needed; rounding grows by an ulp per arc).
-    let mut heading = [(1.0, 0.0); MAX_PIECES + 1];
+    // The arcs, the product P = E_N ⋯ E₁ and the chords turned into the
+    // world; the headings' (cos, sin) carried along by each arc's own turn
+    // (the same sines, so no more are needed; rounding grows by an ulp per
+    // arc).
+    let mut steps: Vec<Step> = Vec::with_capacity(if jacobian { n } else { 0 });
     let (s0, c0) = sin_cos(z[0]);
-    heading[0] = (c0, s0);
-    let mut turned = [Vector2::zeros(); MAX_PIECES];
+    let mut heading = (c0, s0);
+    let mut theta_n = z[0];
     let (mut p, mut reach) = if target.lead > 0.0 {
         let t = target.lead;
         (
@@ -146,16 +174,25 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
     } else {
         (Matrix3::identity(), Vector2::zeros())
     };
-    for i in 0..n {
-        arcs[i] = arc(kappa[i], h);
-        theta[i + 1] = theta[i] + h * kappa[i];
-        let ((c, s), (dc, ds)) = (heading[i], arcs[i].spin);
-        heading[i + 1] = (c * dc - s * ds, s * dc + c * ds);
-        p = arcs[i].turn * p;
-        turned[i] = turn2(heading[i], &arcs[i].chord);
-        reach += turned[i];
+    for &k in kappa {
+        let arc = arc(k, h);
+        let (turn, jz) = arc_turn(k, h);
+        theta_n += h * k;
+        p = turn * p;
+        let turned = turn2(heading, &arc.chord);
+        reach += turned;
+        if jacobian {
+            steps.push(Step {
+                heading,
+                arc,
+                turn,
+                jz,
+                turned,
+            });
+        }
+        let ((c, s), (dc, ds)) = (heading, arc.spin);
+        heading = (c * dc - s * ds, s * dc + c * ds);
     }
-    let theta_n = theta[n];
     let world = rz(theta_n);
     let delta = world * p * rz(-z[0]) * target.turn.transpose();
     let r = log(&delta);
@@ -186,19 +223,19 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
     let mut dl_pos = Vector2::zeros();
     let total: f64 = kappa.iter().sum();
     let mut before = total;
-    for i in (0..n).rev() {
+    for (i, step) in steps.iter().enumerate().rev() {
         before -= kappa[i];
         let w = Vector3::new(0.0, 1.0, -kappa[i]);
         // κᵢ: the later headings turn by h each (positions), the final
         // heading by h, and Eᵢ's exponent by h (0, 0, −1).
-        let dphi = ez * h + carried * (arcs[i].jacobian * Vector3::new(0.0, 0.0, -h));
-        let dp = turn2(heading[i], &arcs[i].d_kappa) + perp(later) * h;
+        let dphi = ez * h - carried * (step.jz * h);
+        let dp = turn2(step.heading, &step.arc.d_kappa) + perp(later) * h;
         put(FIRST + i, dp, dphi);
         // L (through h = L/N): every exponent grows, every heading turns.
         dl_phi += carried * w;
-        dl_pos += turn2(heading[i], &arcs[i].d_length) + perp(turned[i]) * before;
-        later += turned[i];
-        carried *= arcs[i].turn;
+        dl_pos += turn2(step.heading, &step.arc.d_length) + perp(step.turned) * before;
+        later += step.turned;
+        carried *= step.turn;
     }
     let scale = 1.0 / n as f64;
     put(LENGTH, dl_pos * scale, (ez * total + dl_phi) * scale);

@@ -15,7 +15,7 @@
 //! to size [`SMALL`], then back down; each path is the last one scaled.
 
 use super::arcs::{Target, FIRST, LENGTH};
-use super::optimize::{minimise, restore, Optimum};
+use super::optimize::{minimise_from, restored, Optimum};
 use super::Z;
 use crate::numeric::{cbrt, powf};
 use crate::so3::{exp_and_left_jacobian, log};
@@ -92,15 +92,13 @@ pub(super) fn follow(homotopy: &Homotopy, start: Optimum) -> Option<Optimum> {
         let last = next >= 1.0;
         let target = homotopy.at(next);
         let mut z = homotopy.stretch(&found.z, t, next);
-        let step = restore(&mut z, &target, 40)
-            .then(|| {
-                if last {
-                    minimise(&z, &target, 40, 1e-9)
-                } else {
-                    minimise(&z, &target, 20, 1e-6)
-                }
-            })
-            .flatten();
+        let step = restored(&mut z, &target, 40).and_then(|jacobian| {
+            if last {
+                minimise_from(z, Some(jacobian), &target, 40, 1e-9)
+            } else {
+                minimise_from(z, Some(jacobian), &target, 20, 1e-6)
+            }
+        });
         match step {
             Some(s) => {
                 iterations += s.iterations;

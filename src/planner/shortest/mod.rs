@@ -225,11 +225,9 @@ fn same_minimum(a: &Optimum, b: &Optimum) -> bool {
 /// Feasibility, then a local minimum, at the coarsest level.
 fn coarsest(seed: Z, target: &impl Family) -> Option<Optimum> {
     let mut z = seed;
-    if !optimize::restore(&mut z, target, 60) {
-        return None;
-    }
+    let jacobian = optimize::restored(&mut z, target, 60)?;
     // Loose: the coarse minima are only ranked, the finer levels polish.
-    optimize::minimise(&z, target, 25, 1e-3)
+    optimize::minimise_from(z, Some(jacobian), target, 25, 1e-3)
 }
 
 /// Newton at each finer level, the arcs split in two between levels (the

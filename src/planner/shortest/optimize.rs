@@ -84,18 +84,17 @@ const MAX_RESTORE_STEP: f64 = 1.0;
 /// every size (its nilpotent approximation, `continuation`), where in `z`
 /// the step's norm weighs size against shape by `L⁴` and the steps of
 /// small goals go wrong.
-fn scaled(jac: &DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
+fn scaled(mut jac: DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
     let length = z[LENGTH];
-    let mut out = jac.clone();
     for r in 0..5 {
         let mut d_log = length * jac[(r, LENGTH)];
         for (i, k) in z[FIRST..].iter().enumerate() {
             d_log -= k * jac[(r, FIRST + i)];
-            out[(r, FIRST + i)] = jac[(r, FIRST + i)] / length;
+            jac[(r, FIRST + i)] /= length;
         }
-        out[(r, LENGTH)] = d_log;
+        jac[(r, LENGTH)] = d_log;
     }
-    out
+    jac
 }
 
 /// `z` moved by the scaled step `δζ`.
@@ -118,19 +117,28 @@ fn step_scaled(z: &[f64], d: &[f64]) -> Vec<f64> {
 /// it can; `D` the diagonal of `J̃J̃ᵀ`, so that rows of different sizes are
 /// damped alike). Returns whether it got there.
 pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize) -> bool {
+    restored(z, target, max_iterations).is_some()
+}
+
+/// [`restore`], returning the scaled Jacobian `J̃` at the feasible point
+/// (the iteration's last evaluation, which Newton needs next).
+pub(super) fn restored(
+    z: &mut [f64],
+    target: &impl Family,
+    max_iterations: usize,
+) -> Option<DMatrix<f64>> {
     if z[LENGTH].is_nan() || z[LENGTH] <= 0.0 {
-        return false;
+        return None;
     }
     let mut mu = 1e-6;
     let (mut c, jac) = target.end(z, true);
-    let mut jac = scaled(&jac, z);
+    let mut jac = scaled(jac, z);
     let mut cost = c.norm_squared();
     for _ in 0..max_iterations {
         if c.amax() <= feasible(z[LENGTH]) {
-            return true;
+            return Some(jac);
         }
-        let a: Matrix5<f64> =
-            Matrix5::from_fn(|r, s| (0..z.len()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+        let a = gram(&jac);
         let mut damped = a;
         for d in 0..5 {
             damped[(d, d)] += mu * a[(d, d)].max(1e-300);
@@ -140,12 +148,10 @@ pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize
             continue;
         };
         let y = chol.solve(&c);
-        let mut step: Vec<f64> = (0..z.len())
-            .map(|k| -(0..5).map(|r| jac[(r, k)] * y[r]).sum::<f64>())
-            .collect();
+        let mut step: Vec<f64> = jac.column_iter().map(|col| -col.dot(&y)).collect();
         let norm = step.iter().map(|s| s * s).sum::<f64>().sqrt();
         if !norm.is_finite() {
-            return false;
+            return None;
         }
         let cap = target.max_restore_step();
         if norm > cap {
@@ -156,16 +162,26 @@ pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize
         let tcost = tc.norm_squared();
         if tcost < cost {
             z.copy_from_slice(&trial);
-            (c, jac, cost) = (tc, scaled(&tj, &trial), tcost);
+            (c, jac, cost) = (tc, scaled(tj, &trial), tcost);
             mu = (mu / 10.0).max(1e-15);
         } else {
             mu *= 10.0;
             if mu > 1e6 {
-                return false;
+                return None;
             }
         }
     }
-    c.amax() <= feasible(z[LENGTH])
+    (c.amax() <= feasible(z[LENGTH])).then_some(jac)
+}
+
+/// `J Jᵀ` of a 5 × n Jacobian.
+fn gram(jac: &DMatrix<f64>) -> Matrix5<f64> {
+    let mut a = Matrix5::zeros();
+    for col in jac.column_iter() {
+        let v = Vector5::from_fn(|r, _| col[r]);
+        a += v * v.transpose();
+    }
+    a
 }
 
 /// An orthonormal basis of the null space of the 5 × n matrix `jac` (its
@@ -212,8 +228,7 @@ fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
 /// squares, so that they exist where the constraints' rows are dependent,
 /// as on a straight roll) and the KKT residual `‖g + Jᵀλ‖∞`.
 fn multipliers(jac: &DMatrix<f64>, g: &DVector<f64>) -> (Vector5<f64>, f64) {
-    let a: Matrix5<f64> =
-        Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+    let a = gram(jac);
     let b = Vector5::from_fn(|r, _| (0..jac.ncols()).map(|k| jac[(r, k)] * g[k]).sum());
     let lambda = match a.cholesky() {
         Some(c) if full_rank(&c) => -c.solve(&b),
@@ -266,8 +281,7 @@ fn rank(a: &Matrix5<f64>) -> usize {
 /// rank of `J` (the eigenvectors of `JᵀJ` with zero eigenvalue): for the
 /// evidence, which may be asked at a point where the rows are dependent.
 fn tangent(jac: &DMatrix<f64>) -> DMatrix<f64> {
-    let a: Matrix5<f64> =
-        Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+    let a = gram(jac);
     if rank(&a) == 5 {
         return null_space(jac);
     }
@@ -291,14 +305,14 @@ enum Differences {
 /// The gradient in `ζ` of the Lagrangian `L + λ·c` at `p`.
 fn lagrangian_gradient(p: &[f64], target: &impl Family, lambda: &DVector<f64>) -> DVector<f64> {
     let (_, jac) = target.end(p, true);
-    scaled(&jac, p).transpose() * lambda + objective(p.len())
+    scaled(jac, p).transpose() * lambda + objective(p.len())
 }
 
 /// The reduced Hessian `Zᵀ H Z` of the Lagrangian in the scaled unknowns
 /// `ζ` at a feasible `z` (`Z` an orthonormal basis of the tangent space of
 /// the constraints, `jac` their Jacobian in `ζ`), column by column from
 /// differences of the Lagrangian's exact gradient along each basis vector,
-/// and its eigen-decomposition. (At a KKT point the signs of its
+/// with the basis. (At a KKT point the signs of its
 /// eigenvalues do not depend on the coordinates: a congruence.)
 fn reduced(
     z: &[f64],
@@ -306,7 +320,7 @@ fn reduced(
     jac: &DMatrix<f64>,
     lambda: &Vector5<f64>,
     differences: Differences,
-) -> (DMatrix<f64>, Eigen) {
+) -> (DMatrix<f64>, DMatrix<f64>) {
     let basis = match differences {
         Differences::Forward => null_space(jac),
         Differences::Central => tangent(jac),
@@ -315,14 +329,7 @@ fn reduced(
     if m == 0 {
         // An isolated feasible point (only with fewer arcs than the levels
         // allow): nothing to curve.
-        let none = DMatrix::<f64>::zeros(0, 0);
-        return (
-            basis,
-            Eigen {
-                vectors: none,
-                values: vec![],
-            },
-        );
+        return (basis, DMatrix::zeros(0, 0));
     }
     let lambda = DVector::from_column_slice(lambda.as_slice());
     // ζ's entries are O(1) to O(N·max turn); the steps follow their size.
@@ -353,7 +360,7 @@ fn reduced(
         w.set_column(j, &column);
     }
     let w = (&w + w.transpose()) * 0.5;
-    (basis, Eigen::of(&w))
+    (basis, w)
 }
 
 fn smallest(eigen: &Eigen) -> f64 {
@@ -363,47 +370,50 @@ fn smallest(eigen: &Eigen) -> f64 {
 /// Minimises `L` from a feasible `z` by Newton steps on the constraint
 /// manifold, in the scaled unknowns `ζ` (where small goals are as well
 /// conditioned as large ones; in `z` their `JJᵀ` is singular to rounding),
-/// until the KKT residual is below `kkt_tolerance`; an indefinite reduced Hessian is made positive by
-/// taking its eigenvalues' absolute values (bounded below), so every step
-/// descends.
+/// until the KKT residual is below `kkt_tolerance`; an indefinite reduced
+/// Hessian is made positive by taking its eigenvalues' absolute values
+/// (bounded below), so every step descends.
 pub(super) fn minimise(
     z: &[f64],
     target: &impl Family,
     max_iterations: usize,
     kkt_tolerance: f64,
 ) -> Option<Optimum> {
-    let mut z = z.to_vec();
+    minimise_from(z.to_vec(), None, target, max_iterations, kkt_tolerance)
+}
+
+/// [`minimise`] from a point [`restored`] returned, with its scaled
+/// Jacobian (`None`: evaluated here).
+pub(super) fn minimise_from(
+    mut z: Vec<f64>,
+    mut known: Option<DMatrix<f64>>,
+    target: &impl Family,
+    max_iterations: usize,
+    kkt_tolerance: f64,
+) -> Option<Optimum> {
     let mut iterations = 0;
+    let g = objective(z.len());
     loop {
-        let (c, jac) = target.end(&z, true);
-        // A residual of NaN (a path too long to roll) is not feasible.
-        if c.amax().is_nan() || c.amax() > feasible(z[LENGTH]) * 10.0 {
-            return None;
-        }
-        let js = scaled(&jac, &z);
-        let g = objective(z.len());
+        let js = match known.take() {
+            Some(js) => js,
+            None => {
+                let (c, jac) = target.end(&z, true);
+                // A residual of NaN (a path too long to roll) is not feasible.
+                if c.amax().is_nan() || c.amax() > feasible(z[LENGTH]) * 10.0 {
+                    return None;
+                }
+                scaled(jac, &z)
+            }
+        };
         let (lambda, kkt) = multipliers(&js, &g);
         if kkt <= kkt_tolerance || iterations >= max_iterations {
             return Some(Optimum { z, iterations });
         }
-        let (basis, eigen) = reduced(&z, target, &js, &lambda, Differences::Forward);
+        let (basis, w) = reduced(&z, target, &js, &lambda, Differences::Forward);
         iterations += 1;
         // Reduced gradient and the modified Newton step in the null space.
         let g_red = basis.transpose() * &g;
-        let largest = eigen.largest_magnitude().max(1e-300);
-        let vt_g = eigen.vectors.transpose() * &g_red;
-        // Directions of no curvature at all (a symmetry: a spin in place
-        // may start at any heading) get no step; the rest a Newton step on
-        // |λ|, so that every step descends.
-        let scaled_step = DVector::from_fn(vt_g.len(), |i, _| {
-            let l = eigen.values[i].abs();
-            if l <= 1e-9 * largest {
-                0.0
-            } else {
-                vt_g[i] / l
-            }
-        });
-        let d_red = -(&eigen.vectors * scaled_step);
+        let d_red = newton_step(&w, &g_red);
         let descent = g_red.dot(&d_red);
         let dz = &basis * d_red;
         let mut alpha = 1.0;
@@ -411,10 +421,10 @@ pub(super) fn minimise(
         for _ in 0..12 {
             let d: Vec<f64> = dz.iter().map(|v| v * alpha).collect();
             let mut trial = step_scaled(&z, &d);
-            if !restore(&mut trial, target, 30) {
+            let Some(tj) = restored(&mut trial, target, 30) else {
                 alpha *= 0.5;
                 continue;
-            }
+            };
             // Armijo on ln L; or, for the full step, a KKT residual halved
             // at a length within rounding of the last: in a valley as flat
             // as a small goal's (nearly a cyclic shift of the curvature, the
@@ -422,12 +432,12 @@ pub(super) fn minimise(
             // order terms of the return to the manifold outweigh the
             // predicted decrease, and Armijo alone would stall.
             let armijo = trial[LENGTH] <= z[LENGTH] * crate::numeric::exp(1e-4 * alpha * descent);
-            let polish = alpha == 1.0 && trial[LENGTH] <= z[LENGTH] * (1.0 + FLAT) && {
-                let (_, tj) = target.end(&trial, true);
-                multipliers(&scaled(&tj, &trial), &g).1 <= 0.5 * kkt
-            };
+            let polish = alpha == 1.0
+                && trial[LENGTH] <= z[LENGTH] * (1.0 + FLAT)
+                && multipliers(&tj, &g).1 <= 0.5 * kkt;
             if armijo || polish {
                 z = trial;
+                known = Some(tj);
                 moved = true;
                 break;
             }
@@ -439,13 +449,46 @@ pub(super) fn minimise(
     }
 }
 
+/// Relative curvature below which a direction counts as flat (a symmetry:
+/// a spin in place may start at any heading) and gets no Newton step.
+const FLAT_CURVATURE: f64 = 1e-9;
+
+/// The modified Newton step `−V|Λ|⁻¹Vᵀg` of the reduced Hessian
+/// `W = VΛVᵀ`, flat directions left out, so that every step descends.
+/// Where `W` is positive definite with `1/‖W⁻¹‖_F > FLAT_CURVATURE·‖W‖_F`
+/// (then every eigenvalue exceeds the cut: `λ_min ≥ 1/‖W⁻¹‖_F`,
+/// `λ_max ≤ ‖W‖_F`) the step is `−W⁻¹g`, from a Cholesky factor, with no
+/// eigen-decomposition.
+fn newton_step(w: &DMatrix<f64>, g: &DVector<f64>) -> DVector<f64> {
+    if w.nrows() == 0 {
+        return DVector::zeros(0);
+    }
+    if let Some(chol) = w.clone().cholesky() {
+        if 1.0 / chol.inverse().norm() > FLAT_CURVATURE * w.norm() {
+            return -chol.solve(g);
+        }
+    }
+    let eigen = Eigen::of(w);
+    let largest = eigen.largest_magnitude().max(1e-300);
+    let vt_g = eigen.vectors.transpose() * g;
+    let scaled_step = DVector::from_fn(vt_g.len(), |i, _| {
+        let l = eigen.values[i].abs();
+        if l <= FLAT_CURVATURE * largest {
+            0.0
+        } else {
+            vt_g[i] / l
+        }
+    });
+    -(&eigen.vectors * scaled_step)
+}
+
 /// The evidence at a final point, in the scaled unknowns `ζ` with the
 /// objective `ln L`: the KKT residual and the smallest eigenvalue of the
 /// reduced Hessian (central differences).
 pub(super) fn evidence(z: &[f64], target: &impl Family) -> (f64, f64) {
     let (_, jac) = target.end(z, true);
-    let js = scaled(&jac, z);
+    let js = scaled(jac, z);
     let (lambda, kkt) = multipliers(&js, &objective(z.len()));
-    let (_, eigen) = reduced(z, target, &js, &lambda, Differences::Central);
-    (kkt, smallest(&eigen))
+    let (_, w) = reduced(z, target, &js, &lambda, Differences::Central);
+    (kkt, smallest(&Eigen::of(&w)))
 }

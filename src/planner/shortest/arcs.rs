@@ -139,29 +139,22 @@ pub(super) fn residual(z: &[f64], target: &Target) -> Vector5<f64> {
     end(z, target, false).0
 }
 
-/// What the Jacobian's backward pass needs of arc `i`.
-struct Step {
-    /// `(cos, sin)` of the heading at the arc's start.
-    heading: (f64, f64),
-    arc: Arc,
-    turn: Matrix3<f64>,
-    /// `J_l(h wᵢ) e_z`.
-    jz: Vector3<f64>,
-    /// The chord turned into the world.
-    turned: Vector2<f64>,
-}
-
 /// Residual and, if asked, its exact Jacobian (5 × len(z)): rows `x, y`
 /// (radii), then the rotation's three (rad). At most [`MAX_PIECES`] arcs.
+///
+/// One pass along the arcs. The world-frame `δφ` of arc `i`'s exponent is
+/// carried through the later arcs `Sᵢ = E_N ⋯ E_{i+1} = P Pᵢᵀ` (`Pᵢ = Eᵢ ⋯ E₁`,
+/// rotations), so each column needs only `Pᵢᵀ` times a vector, known when
+/// the pass reaches arc `i`, and `R_z(θ_N) P` and `J_l⁻¹(log)` once at the
+/// end; likewise a chord's derivative turns every later chord, whose sum
+/// is the total less the sum so far.
 pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, DMatrix<f64>) {
     let n = (z.len() - FIRST).min(MAX_PIECES);
     let h = z[LENGTH] / n as f64;
     let kappa = &z[FIRST..FIRST + n];
-    // The arcs, the product P = E_N ⋯ E₁ and the chords turned into the
-    // world; the headings' (cos, sin) carried along by each arc's own turn
-    // (the same sines, so no more are needed; rounding grows by an ulp per
-    // arc).
-    let mut steps: Vec<Step> = Vec::with_capacity(if jacobian { n } else { 0 });
+    let perp = |v: Vector2<f64>| Vector2::new(-v.y, v.x);
+    // The headings' (cos, sin) carried along by each arc's own turn (the
+    // same sines, so no more are needed; rounding grows by an ulp per arc).
     let (s0, c0) = sin_cos(z[0]);
     let mut heading = (c0, s0);
     let mut theta_n = z[0];
@@ -174,38 +167,49 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
     } else {
         (Matrix3::identity(), Vector2::zeros())
     };
-    for &k in kappa {
+    // With the Jacobian: column FIRST + i holds, until the end, the chord's
+    // own derivative less h·perp(the chords so far) and Pᵢᵀ J_l(h wᵢ) e_z;
+    // the L column's sums over the arcs.
+    let mut jac = DMatrix::zeros(if jacobian { 5 } else { 0 }, z.len());
+    let mut dl_pos = Vector2::zeros();
+    let mut dl_phi = Vector3::zeros();
+    let mut before = 0.0;
+    for (i, &k) in kappa.iter().enumerate() {
         let arc = arc(k, h);
         let (turn, jz) = arc_turn(k, h);
         theta_n += h * k;
-        p = turn * p;
         let turned = turn2(heading, &arc.chord);
-        reach += turned;
+        p = turn * p;
         if jacobian {
-            steps.push(Step {
-                heading,
-                arc,
-                turn,
-                jz,
-                turned,
-            });
+            let own = turn2(heading, &arc.d_kappa) - perp(reach + turned) * h;
+            let carried = p.tr_mul(&jz);
+            let col = FIRST + i;
+            jac[(0, col)] = own.x;
+            jac[(1, col)] = own.y;
+            jac[(2, col)] = carried.x;
+            jac[(3, col)] = carried.y;
+            jac[(4, col)] = carried.z;
+            // L (through h = L/N): every exponent grows, every heading turns.
+            dl_phi += p.tr_mul(&Vector3::new(0.0, 1.0, -k));
+            dl_pos += turn2(heading, &arc.d_length) + perp(turned) * before;
+            before += k;
         }
+        reach += turned;
         let ((c, s), (dc, ds)) = (heading, arc.spin);
         heading = (c * dc - s * ds, s * dc + c * ds);
     }
     let world = rz(theta_n);
-    let delta = world * p * rz(-z[0]) * target.turn.transpose();
+    let ends = world * p;
+    let delta = ends * rz(-z[0]) * target.turn.transpose();
     let r = log(&delta);
     let pos = reach - target.offset;
     let res = Vector5::new(pos.x, pos.y, r.x, r.y, r.z);
     if !jacobian {
-        return (res, DMatrix::zeros(0, 0));
+        return (res, jac);
     }
-    let mut jac = DMatrix::zeros(5, z.len());
     let jinv = left_jacobian_inverse(&r);
     let ez = Vector3::z();
-    let perp = |v: Vector2<f64>| Vector2::new(-v.y, v.x);
-    let mut put = |col: usize, dp: Vector2<f64>, dphi: Vector3<f64>| {
+    let put = |jac: &mut DMatrix<f64>, col: usize, dp: Vector2<f64>, dphi: Vector3<f64>| {
         let dr = jinv * dphi;
         jac[(0, col)] = dp.x;
         jac[(1, col)] = dp.y;
@@ -214,31 +218,24 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
         jac[(4, col)] = dr.z;
     };
     // θ₀ turns the whole path: positions by J, the rotation at both ends.
-    put(0, perp(reach), ez - world * p * ez);
-    // Backwards: suffix products Sᵢ = E_N ⋯ E_{i+1} (carried into the
-    // world by R_z(θ_N)) and suffix sums of the turned chords.
-    let mut carried = world;
-    let mut later = Vector2::zeros();
-    let mut dl_phi = Vector3::zeros();
-    let mut dl_pos = Vector2::zeros();
-    let total: f64 = kappa.iter().sum();
-    let mut before = total;
-    for (i, step) in steps.iter().enumerate().rev() {
-        before -= kappa[i];
-        let w = Vector3::new(0.0, 1.0, -kappa[i]);
-        // κᵢ: the later headings turn by h each (positions), the final
-        // heading by h, and Eᵢ's exponent by h (0, 0, −1).
-        let dphi = ez * h - carried * (step.jz * h);
-        let dp = turn2(step.heading, &step.arc.d_kappa) + perp(later) * h;
-        put(FIRST + i, dp, dphi);
-        // L (through h = L/N): every exponent grows, every heading turns.
-        dl_phi += carried * w;
-        dl_pos += turn2(step.heading, &step.arc.d_length) + perp(step.turned) * before;
-        later += step.turned;
-        carried *= step.turn;
+    put(&mut jac, 0, perp(reach), ez - ends * ez);
+    // κᵢ: the later headings turn by h each (positions), the final heading
+    // by h, and Eᵢ's exponent by h (0, 0, −1), carried by Sᵢ = P Pᵢᵀ.
+    let all = perp(reach) * h;
+    for i in 0..n {
+        let col = FIRST + i;
+        let own = Vector2::new(jac[(0, col)], jac[(1, col)]);
+        let carried = Vector3::new(jac[(2, col)], jac[(3, col)], jac[(4, col)]);
+        put(&mut jac, col, own + all, ez * h - ends * (carried * h));
     }
+    let total: f64 = kappa.iter().sum();
     let scale = 1.0 / n as f64;
-    put(LENGTH, dl_pos * scale, (ez * total + dl_phi) * scale);
+    put(
+        &mut jac,
+        LENGTH,
+        dl_pos * scale,
+        (ez * total + ends * dl_phi) * scale,
+    );
     (res, jac)
 }
 

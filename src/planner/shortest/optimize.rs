@@ -101,7 +101,8 @@ fn scaled(mut jac: DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
 fn step_scaled(z: &[f64], d: &[f64]) -> Vec<f64> {
     let length = z[LENGTH];
     let next = length * crate::numeric::exp(d[LENGTH]);
-    let mut out = vec![z[0] + d[0], next];
+    let mut out = Vec::with_capacity(z.len());
+    out.extend([z[0] + d[0], next]);
     out.extend(
         z[FIRST..]
             .iter()
@@ -185,14 +186,15 @@ fn gram(jac: &DMatrix<f64>) -> Matrix5<f64> {
 }
 
 /// An orthonormal basis of the null space of the 5 × n matrix `jac` (its
-/// rows independent): the last n − 5 columns of the full Householder QR of
-/// `jacᵀ`.
+/// rows independent): the last n − 5 columns of `Q = H₁ ⋯ H₅`, the
+/// Householder reflections of the QR of `jacᵀ`, formed as `H₁(⋯(H₅ E))`
+/// (`E` those columns of the identity; each `Hₖ` touches rows k.. only).
 fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
     let n = jac.ncols();
     let mut a = jac.transpose();
-    let mut q = DMatrix::<f64>::identity(n, n);
+    let mut reflections: Vec<(usize, DVector<f64>)> = Vec::with_capacity(5);
     for k in 0..5 {
-        let x = a.view((k, k), (n - k, 1)).clone_owned();
+        let x = a.view((k, k), (n - k, 1)).column(0).clone_owned();
         let alpha = -x[0].signum() * x.norm();
         let mut v = x;
         v[0] -= alpha;
@@ -201,7 +203,7 @@ fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
             continue;
         }
         v /= vn;
-        // A ← (I − 2vvᵀ) A on rows k.., Q ← Q (I − 2vvᵀ) on columns k...
+        // A ← (I − 2vvᵀ) A on rows k...
         for col in k..5 {
             let mut d = 0.0;
             for i in 0..n - k {
@@ -211,17 +213,22 @@ fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
                 a[(k + i, col)] -= 2.0 * v[i] * d;
             }
         }
-        for row in 0..n {
-            let mut d = 0.0;
-            for i in 0..n - k {
-                d += q[(row, k + i)] * v[i];
-            }
-            for i in 0..n - k {
-                q[(row, k + i)] -= 2.0 * d * v[i];
-            }
+        reflections.push((k, v));
+    }
+    let mut basis = DMatrix::<f64>::zeros(n, n - 5);
+    for j in 0..n - 5 {
+        basis[(5 + j, j)] = 1.0;
+    }
+    for (k, v) in reflections.iter().rev() {
+        for mut col in basis.column_iter_mut() {
+            let tail = &mut col.as_mut_slice()[*k..];
+            let d: f64 = tail.iter().zip(v.iter()).map(|(b, v)| b * v).sum();
+            tail.iter_mut()
+                .zip(v.iter())
+                .for_each(|(b, v)| *b -= 2.0 * d * v);
         }
     }
-    q.columns(5, n - 5).clone_owned()
+    basis
 }
 
 /// The multipliers `λ = −(JJᵀ)⁺J g` for an objective gradient `g` (least

@@ -183,12 +183,8 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
         if jacobian {
             let own = turn2(heading, &arc.d_kappa) - perp(reach + turned) * h;
             let carried = p.tr_mul(&jz);
-            let col = FIRST + i;
-            jac[(0, col)] = own.x;
-            jac[(1, col)] = own.y;
-            jac[(2, col)] = carried.x;
-            jac[(3, col)] = carried.y;
-            jac[(4, col)] = carried.z;
+            jac.column_mut(FIRST + i)
+                .copy_from_slice(&[own.x, own.y, carried.x, carried.y, carried.z]);
             // L (through h = L/N): every exponent grows, every heading turns.
             dl_phi += p.tr_mul(&Vector3::new(0.0, 1.0, -k));
             dl_pos += turn2(heading, &arc.d_length) + perp(turned) * before;
@@ -211,11 +207,8 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
     let ez = Vector3::z();
     let put = |jac: &mut DMatrix<f64>, col: usize, dp: Vector2<f64>, dphi: Vector3<f64>| {
         let dr = jinv * dphi;
-        jac[(0, col)] = dp.x;
-        jac[(1, col)] = dp.y;
-        jac[(2, col)] = dr.x;
-        jac[(3, col)] = dr.y;
-        jac[(4, col)] = dr.z;
+        jac.column_mut(col)
+            .copy_from_slice(&[dp.x, dp.y, dr.x, dr.y, dr.z]);
     };
     // θ₀ turns the whole path: positions by J, the rotation at both ends.
     put(&mut jac, 0, perp(reach), ez - ends * ez);
@@ -224,8 +217,9 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
     let all = perp(reach) * h;
     for i in 0..n {
         let col = FIRST + i;
-        let own = Vector2::new(jac[(0, col)], jac[(1, col)]);
-        let carried = Vector3::new(jac[(2, col)], jac[(3, col)], jac[(4, col)]);
+        let c = jac.column(col);
+        let own = Vector2::new(c[0], c[1]);
+        let carried = Vector3::new(c[2], c[3], c[4]);
         put(&mut jac, col, own + all, ez * h - ends * (carried * h));
     }
     let total: f64 = kappa.iter().sum();

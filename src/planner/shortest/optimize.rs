@@ -86,14 +86,17 @@ const MAX_RESTORE_STEP: f64 = 1.0;
 /// small goals go wrong.
 fn scaled(mut jac: DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
     let length = z[LENGTH];
-    for r in 0..5 {
-        let mut d_log = length * jac[(r, LENGTH)];
-        for (i, k) in z[FIRST..].iter().enumerate() {
-            d_log -= k * jac[(r, FIRST + i)];
-            jac[(r, FIRST + i)] /= length;
+    // Column-major: column k is entries 5k..5k+5.
+    let m = jac.as_mut_slice();
+    let mut d_log: [f64; 5] = std::array::from_fn(|r| length * m[5 * LENGTH + r]);
+    for (i, k) in z[FIRST..].iter().enumerate() {
+        let col = &mut m[5 * (FIRST + i)..5 * (FIRST + i) + 5];
+        for r in 0..5 {
+            d_log[r] -= k * col[r];
+            col[r] /= length;
         }
-        jac[(r, LENGTH)] = d_log;
     }
+    m[5 * LENGTH..5 * LENGTH + 5].copy_from_slice(&d_log);
     jac
 }
 
@@ -178,9 +181,17 @@ pub(super) fn restored(
 /// `J Jᵀ` of a 5 × n Jacobian.
 fn gram(jac: &DMatrix<f64>) -> Matrix5<f64> {
     let mut a = Matrix5::zeros();
-    for col in jac.column_iter() {
-        let v = Vector5::from_fn(|r, _| col[r]);
-        a += v * v.transpose();
+    for col in jac.as_slice().chunks_exact(5) {
+        for r in 0..5 {
+            for s in r..5 {
+                a[(r, s)] += col[r] * col[s];
+            }
+        }
+    }
+    for r in 0..5 {
+        for s in 0..r {
+            a[(r, s)] = a[(s, r)];
+        }
     }
     a
 }

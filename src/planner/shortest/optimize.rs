@@ -381,8 +381,41 @@ fn reduced(
     (basis, w)
 }
 
-fn smallest(eigen: &Eigen) -> f64 {
-    eigen.values.iter().copied().fold(f64::INFINITY, f64::min)
+/// The smallest eigenvalue of the symmetric `w` (∞ if it is empty), by
+/// bisection on `σ` with `W − σI` positive definite exactly when `σ < λ_min`
+/// (its Cholesky factor exists), to within 10⁻¹⁵ of `‖W‖_F`: as accurate as
+/// an eigen-decomposition and far cheaper, for the evidence, which needs
+/// only this one.
+fn smallest(w: &DMatrix<f64>) -> f64 {
+    let n = w.nrows();
+    if n == 0 {
+        return f64::INFINITY;
+    }
+    let norm = w.norm();
+    let positive = |sigma: f64| {
+        let mut shifted = w.clone();
+        for i in 0..n {
+            shifted[(i, i)] -= sigma;
+        }
+        shifted.cholesky().is_some()
+    };
+    // Every eigenvalue lies in [−‖W‖_F, ‖W‖_F].
+    let (mut lo, mut hi) = (
+        -norm * (1.0 + 1e-12) - 1e-300,
+        norm * (1.0 + 1e-12) + 1e-300,
+    );
+    while hi - lo > 1e-15 * norm {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if positive(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Minimises `L` from a feasible `z` by Newton steps on the constraint
@@ -508,5 +541,5 @@ pub(super) fn evidence(z: &[f64], target: &impl Family) -> (f64, f64) {
     let js = scaled(jac, z);
     let (lambda, kkt) = multipliers(&js, &objective(z.len()));
     let (_, w) = reduced(z, target, &js, &lambda, Differences::Central);
-    (kkt, smallest(&Eigen::of(&w)))
+    (kkt, smallest(&w))
 }

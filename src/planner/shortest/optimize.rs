@@ -1,8 +1,9 @@
 //! The smallest length on the set of paths that reach the goal: feasible
 //! points by Gauss–Newton (minimum-norm steps), then Newton's method on the
 //! constraint manifold (the null space of the constraints' Jacobian) with
-//! the Hessian of the Lagrangian from central differences of its exact
-//! gradient, each step followed by a return to the manifold.
+//! the reduced Hessian of the Lagrangian from differences of its exact
+//! gradient (forward to steer, central for the evidence), each step
+//! followed by a return to the manifold (docs/MATH.md §10(b)).
 
 use super::arcs::{end, Target, FIRST, LENGTH};
 use crate::numeric::symmetric_eigen;

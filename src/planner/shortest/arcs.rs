@@ -54,16 +54,13 @@ pub(super) const FIRST: usize = 2;
 pub(super) const MAX_PIECES: usize = 64;
 
 /// One arc's chord `h (sinc x, (1 − cos x)/x)` (`x = κh`) started along
-/// `+x`, its derivatives in `κ` and in `h`, and its rotation `exp(h[w]×)`
-/// with `w = (0, 1, −κ)`: everything an arc needs, its sines computed once.
+/// `+x`, and its derivatives in `κ` and in `h`: the planar part of an arc
+/// (a body's arcs share it), its sines computed once.
 #[derive(Clone, Copy)]
 pub(super) struct Arc {
     pub chord: Vector2<f64>,
     pub d_kappa: Vector2<f64>,
     pub d_length: Vector2<f64>,
-    turn: Matrix3<f64>,
-    /// `J_l(h w)`.
-    jacobian: Matrix3<f64>,
     /// `(cos x, sin x)`: the heading's turn along the arc.
     pub spin: (f64, f64),
 }
@@ -86,15 +83,44 @@ pub(super) fn arc(k: f64, h: f64) -> Arc {
     } else {
         (s / x, (x * c - s) / (x * x))
     };
-    let (turn, jacobian) = exp_and_left_jacobian(&(Vector3::new(0.0, 1.0, -k) * h));
     Arc {
         chord: Vector2::new(sx, v) * h,
         d_kappa: Vector2::new(dsx, dv) * (h * h),
         d_length: Vector2::new(c, s),
-        turn,
-        jacobian,
         spin: (c, s),
     }
+}
+
+/// One arc's rotation `E = exp([v]×)`, `v = h (0, 1, −κ)`, and `J_l(v) e_z`
+/// (the one column of the left Jacobian that the curvature's derivative
+/// needs), in closed form from `[v]×² = v vᵀ − θ² I` (θ = |v|): with
+/// `a = (1 − cos θ)/θ²`, `b = (θ − sin θ)/θ³` (so3.rs),
+/// `E = I + sinc θ [v]× + a [v]×²` and `J_l e_z = (a h, −b κh², 1 − b h²)`.
+fn arc_turn(k: f64, h: f64) -> (Matrix3<f64>, Vector3<f64>) {
+    let (vy, vz) = (h, -k * h);
+    let t2 = vy * vy + vz * vz;
+    let (a, b, sinc) = if t2 < 1e-6 {
+        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0, 1.0 - t2 / 6.0)
+    } else {
+        let theta = t2.sqrt();
+        let (hs, hc) = sin_cos(0.5 * theta);
+        let s = 2.0 * hs * hc;
+        (2.0 * hs * hs / t2, (theta - s) / (t2 * theta), s / theta)
+    };
+    // [v]× = [[0, −v_z, v_y], [v_z, 0, 0], [−v_y, 0, 0]]; [v]×² = v vᵀ − θ² I.
+    let turn = Matrix3::new(
+        1.0 - a * t2,
+        -sinc * vz,
+        sinc * vy,
+        sinc * vz,
+        1.0 + a * (vy * vy - t2),
+        a * vy * vz,
+        -sinc * vy,
+        a * vy * vz,
+        1.0 + a * (vz * vz - t2),
+    );
+    let jz = Vector3::new(a * vy, b * vy * vz, 1.0 - b * vy * vy);
+    (turn, jz)
 }
 
 fn rz(a: f64) -> Matrix3<f64> {
@@ -115,28 +141,23 @@ pub(super) fn residual(z: &[f64], target: &Target) -> Vector5<f64> {
 
 /// Residual and, if asked, its exact Jacobian (5 × len(z)): rows `x, y`
 /// (radii), then the rotation's three (rad). At most [`MAX_PIECES`] arcs.
+///
+/// One pass along the arcs. The world-frame `δφ` of arc `i`'s exponent is
+/// carried through the later arcs `Sᵢ = E_N ⋯ E_{i+1} = P Pᵢᵀ` (`Pᵢ = Eᵢ ⋯ E₁`,
+/// rotations), so each column needs only `Pᵢᵀ` times a vector, known when
+/// the pass reaches arc `i`, and `R_z(θ_N) P` and `J_l⁻¹(log)` once at the
+/// end; likewise a chord's derivative turns every later chord, whose sum
+/// is the total less the sum so far.
 pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, DMatrix<f64>) {
     let n = (z.len() - FIRST).min(MAX_PIECES);
     let h = z[LENGTH] / n as f64;
     let kappa = &z[FIRST..FIRST + n];
-    // Headings at the start of each arc (theta[n] the last), the arcs, the
-    // product P = E_N ⋯ E₁ and the chords turned into the world.
-    let mut theta = [0.0; MAX_PIECES + 1];
-    theta[0] = z[0];
-    let mut arcs = [Arc {
-        chord: Vector2::zeros(),
-        d_kappa: Vector2::zeros(),
-        d_length: Vector2::zeros(),
-        turn: Matrix3::identity(),
-        jacobian: Matrix3::identity(),
-        spin: (1.0, 0.0),
-    }; MAX_PIECES];
-    // (cos, sin) of each heading, carried along by each arc's own turn (the
+    let perp = |v: Vector2<f64>| Vector2::new(-v.y, v.x);
+    // The headings' (cos, sin) carried along by each arc's own turn (the
     // same sines, so no more are needed; rounding grows by an ulp per arc).
-    let mut heading = [(1.0, 0.0); MAX_PIECES + 1];
     let (s0, c0) = sin_cos(z[0]);
-    heading[0] = (c0, s0);
-    let mut turned = [Vector2::zeros(); MAX_PIECES];
+    let mut heading = (c0, s0);
+    let mut theta_n = z[0];
     let (mut p, mut reach) = if target.lead > 0.0 {
         let t = target.lead;
         (
@@ -146,62 +167,69 @@ pub(super) fn end(z: &[f64], target: &Target, jacobian: bool) -> (Vector5<f64>, 
     } else {
         (Matrix3::identity(), Vector2::zeros())
     };
-    for i in 0..n {
-        arcs[i] = arc(kappa[i], h);
-        theta[i + 1] = theta[i] + h * kappa[i];
-        let ((c, s), (dc, ds)) = (heading[i], arcs[i].spin);
-        heading[i + 1] = (c * dc - s * ds, s * dc + c * ds);
-        p = arcs[i].turn * p;
-        turned[i] = turn2(heading[i], &arcs[i].chord);
-        reach += turned[i];
+    // With the Jacobian: column FIRST + i holds, until the end, the chord's
+    // own derivative less h·perp(the chords so far) and Pᵢᵀ J_l(h wᵢ) e_z;
+    // the L column's sums over the arcs.
+    let mut jac = DMatrix::zeros(if jacobian { 5 } else { 0 }, z.len());
+    let mut dl_pos = Vector2::zeros();
+    let mut dl_phi = Vector3::zeros();
+    let mut before = 0.0;
+    for (i, &k) in kappa.iter().enumerate() {
+        let arc = arc(k, h);
+        let (turn, jz) = arc_turn(k, h);
+        theta_n += h * k;
+        let turned = turn2(heading, &arc.chord);
+        p = turn * p;
+        if jacobian {
+            let own = turn2(heading, &arc.d_kappa) - perp(reach + turned) * h;
+            let carried = p.tr_mul(&jz);
+            jac.column_mut(FIRST + i)
+                .copy_from_slice(&[own.x, own.y, carried.x, carried.y, carried.z]);
+            // L (through h = L/N): every exponent grows, every heading turns.
+            dl_phi += p.tr_mul(&Vector3::new(0.0, 1.0, -k));
+            dl_pos += turn2(heading, &arc.d_length) + perp(turned) * before;
+            before += k;
+        }
+        reach += turned;
+        let ((c, s), (dc, ds)) = (heading, arc.spin);
+        heading = (c * dc - s * ds, s * dc + c * ds);
     }
-    let theta_n = theta[n];
     let world = rz(theta_n);
-    let delta = world * p * rz(-z[0]) * target.turn.transpose();
+    let ends = world * p;
+    let delta = ends * rz(-z[0]) * target.turn.transpose();
     let r = log(&delta);
     let pos = reach - target.offset;
     let res = Vector5::new(pos.x, pos.y, r.x, r.y, r.z);
     if !jacobian {
-        return (res, DMatrix::zeros(0, 0));
+        return (res, jac);
     }
-    let mut jac = DMatrix::zeros(5, z.len());
     let jinv = left_jacobian_inverse(&r);
     let ez = Vector3::z();
-    let perp = |v: Vector2<f64>| Vector2::new(-v.y, v.x);
-    let mut put = |col: usize, dp: Vector2<f64>, dphi: Vector3<f64>| {
+    let put = |jac: &mut DMatrix<f64>, col: usize, dp: Vector2<f64>, dphi: Vector3<f64>| {
         let dr = jinv * dphi;
-        jac[(0, col)] = dp.x;
-        jac[(1, col)] = dp.y;
-        jac[(2, col)] = dr.x;
-        jac[(3, col)] = dr.y;
-        jac[(4, col)] = dr.z;
+        jac.column_mut(col)
+            .copy_from_slice(&[dp.x, dp.y, dr.x, dr.y, dr.z]);
     };
     // θ₀ turns the whole path: positions by J, the rotation at both ends.
-    put(0, perp(reach), ez - world * p * ez);
-    // Backwards: suffix products Sᵢ = E_N ⋯ E_{i+1} (carried into the
-    // world by R_z(θ_N)) and suffix sums of the turned chords.
-    let mut carried = world;
-    let mut later = Vector2::zeros();
-    let mut dl_phi = Vector3::zeros();
-    let mut dl_pos = Vector2::zeros();
-    let total: f64 = kappa.iter().sum();
-    let mut before = total;
-    for i in (0..n).rev() {
-        before -= kappa[i];
-        let w = Vector3::new(0.0, 1.0, -kappa[i]);
-        // κᵢ: the later headings turn by h each (positions), the final
-        // heading by h, and Eᵢ's exponent by h (0, 0, −1).
-        let dphi = ez * h + carried * (arcs[i].jacobian * Vector3::new(0.0, 0.0, -h));
-        let dp = turn2(heading[i], &arcs[i].d_kappa) + perp(later) * h;
-        put(FIRST + i, dp, dphi);
-        // L (through h = L/N): every exponent grows, every heading turns.
-        dl_phi += carried * w;
-        dl_pos += turn2(heading[i], &arcs[i].d_length) + perp(turned[i]) * before;
-        later += turned[i];
-        carried *= arcs[i].turn;
+    put(&mut jac, 0, perp(reach), ez - ends * ez);
+    // κᵢ: the later headings turn by h each (positions), the final heading
+    // by h, and Eᵢ's exponent by h (0, 0, −1), carried by Sᵢ = P Pᵢᵀ.
+    let all = perp(reach) * h;
+    for i in 0..n {
+        let col = FIRST + i;
+        let c = jac.column(col);
+        let own = Vector2::new(c[0], c[1]);
+        let carried = Vector3::new(c[2], c[3], c[4]);
+        put(&mut jac, col, own + all, ez * h - ends * (carried * h));
     }
+    let total: f64 = kappa.iter().sum();
     let scale = 1.0 / n as f64;
-    put(LENGTH, dl_pos * scale, (ez * total + dl_phi) * scale);
+    put(
+        &mut jac,
+        LENGTH,
+        dl_pos * scale,
+        (ez * total + ends * dl_phi) * scale,
+    );
     (res, jac)
 }
 

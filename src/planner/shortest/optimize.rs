@@ -1,8 +1,9 @@
 //! The smallest length on the set of paths that reach the goal: feasible
 //! points by Gauss–Newton (minimum-norm steps), then Newton's method on the
 //! constraint manifold (the null space of the constraints' Jacobian) with
-//! the Hessian of the Lagrangian from central differences of its exact
-//! gradient, each step followed by a return to the manifold.
+//! the reduced Hessian of the Lagrangian from differences of its exact
+//! gradient (forward to steer, central for the evidence), each step
+//! followed by a return to the manifold (docs/MATH.md §10(b)).
 
 use super::arcs::{end, Target, FIRST, LENGTH};
 use crate::numeric::symmetric_eigen;
@@ -84,25 +85,28 @@ const MAX_RESTORE_STEP: f64 = 1.0;
 /// every size (its nilpotent approximation, `continuation`), where in `z`
 /// the step's norm weighs size against shape by `L⁴` and the steps of
 /// small goals go wrong.
-fn scaled(jac: &DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
+fn scaled(mut jac: DMatrix<f64>, z: &[f64]) -> DMatrix<f64> {
     let length = z[LENGTH];
-    let mut out = jac.clone();
-    for r in 0..5 {
-        let mut d_log = length * jac[(r, LENGTH)];
-        for (i, k) in z[FIRST..].iter().enumerate() {
-            d_log -= k * jac[(r, FIRST + i)];
-            out[(r, FIRST + i)] = jac[(r, FIRST + i)] / length;
+    // Column-major: column k is entries 5k..5k+5.
+    let m = jac.as_mut_slice();
+    let mut d_log: [f64; 5] = std::array::from_fn(|r| length * m[5 * LENGTH + r]);
+    for (i, k) in z[FIRST..].iter().enumerate() {
+        let col = &mut m[5 * (FIRST + i)..5 * (FIRST + i) + 5];
+        for r in 0..5 {
+            d_log[r] -= k * col[r];
+            col[r] /= length;
         }
-        out[(r, LENGTH)] = d_log;
     }
-    out
+    m[5 * LENGTH..5 * LENGTH + 5].copy_from_slice(&d_log);
+    jac
 }
 
 /// `z` moved by the scaled step `δζ`.
 fn step_scaled(z: &[f64], d: &[f64]) -> Vec<f64> {
     let length = z[LENGTH];
     let next = length * crate::numeric::exp(d[LENGTH]);
-    let mut out = vec![z[0] + d[0], next];
+    let mut out = Vec::with_capacity(z.len());
+    out.extend([z[0] + d[0], next]);
     out.extend(
         z[FIRST..]
             .iter()
@@ -118,19 +122,28 @@ fn step_scaled(z: &[f64], d: &[f64]) -> Vec<f64> {
 /// it can; `D` the diagonal of `J̃J̃ᵀ`, so that rows of different sizes are
 /// damped alike). Returns whether it got there.
 pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize) -> bool {
+    restored(z, target, max_iterations).is_some()
+}
+
+/// [`restore`], returning the scaled Jacobian `J̃` at the feasible point
+/// (the iteration's last evaluation, which Newton needs next).
+pub(super) fn restored(
+    z: &mut [f64],
+    target: &impl Family,
+    max_iterations: usize,
+) -> Option<DMatrix<f64>> {
     if z[LENGTH].is_nan() || z[LENGTH] <= 0.0 {
-        return false;
+        return None;
     }
     let mut mu = 1e-6;
     let (mut c, jac) = target.end(z, true);
-    let mut jac = scaled(&jac, z);
+    let mut jac = scaled(jac, z);
     let mut cost = c.norm_squared();
     for _ in 0..max_iterations {
         if c.amax() <= feasible(z[LENGTH]) {
-            return true;
+            return Some(jac);
         }
-        let a: Matrix5<f64> =
-            Matrix5::from_fn(|r, s| (0..z.len()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+        let a = gram(&jac);
         let mut damped = a;
         for d in 0..5 {
             damped[(d, d)] += mu * a[(d, d)].max(1e-300);
@@ -140,12 +153,10 @@ pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize
             continue;
         };
         let y = chol.solve(&c);
-        let mut step: Vec<f64> = (0..z.len())
-            .map(|k| -(0..5).map(|r| jac[(r, k)] * y[r]).sum::<f64>())
-            .collect();
+        let mut step: Vec<f64> = jac.column_iter().map(|col| -col.dot(&y)).collect();
         let norm = step.iter().map(|s| s * s).sum::<f64>().sqrt();
         if !norm.is_finite() {
-            return false;
+            return None;
         }
         let cap = target.max_restore_step();
         if norm > cap {
@@ -156,27 +167,46 @@ pub(super) fn restore(z: &mut [f64], target: &impl Family, max_iterations: usize
         let tcost = tc.norm_squared();
         if tcost < cost {
             z.copy_from_slice(&trial);
-            (c, jac, cost) = (tc, scaled(&tj, &trial), tcost);
+            (c, jac, cost) = (tc, scaled(tj, &trial), tcost);
             mu = (mu / 10.0).max(1e-15);
         } else {
             mu *= 10.0;
             if mu > 1e6 {
-                return false;
+                return None;
             }
         }
     }
-    c.amax() <= feasible(z[LENGTH])
+    (c.amax() <= feasible(z[LENGTH])).then_some(jac)
+}
+
+/// `J Jᵀ` of a 5 × n Jacobian.
+fn gram(jac: &DMatrix<f64>) -> Matrix5<f64> {
+    let mut a = Matrix5::zeros();
+    for col in jac.as_slice().chunks_exact(5) {
+        for r in 0..5 {
+            for s in r..5 {
+                a[(r, s)] += col[r] * col[s];
+            }
+        }
+    }
+    for r in 0..5 {
+        for s in 0..r {
+            a[(r, s)] = a[(s, r)];
+        }
+    }
+    a
 }
 
 /// An orthonormal basis of the null space of the 5 × n matrix `jac` (its
-/// rows independent): the last n − 5 columns of the full Householder QR of
-/// `jacᵀ`.
+/// rows independent): the last n − 5 columns of `Q = H₁ ⋯ H₅`, the
+/// Householder reflections of the QR of `jacᵀ`, formed as `H₁(⋯(H₅ E))`
+/// (`E` those columns of the identity; each `Hₖ` touches rows k.. only).
 fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
     let n = jac.ncols();
     let mut a = jac.transpose();
-    let mut q = DMatrix::<f64>::identity(n, n);
+    let mut reflections: Vec<(usize, DVector<f64>)> = Vec::with_capacity(5);
     for k in 0..5 {
-        let x = a.view((k, k), (n - k, 1)).clone_owned();
+        let x = a.view((k, k), (n - k, 1)).column(0).clone_owned();
         let alpha = -x[0].signum() * x.norm();
         let mut v = x;
         v[0] -= alpha;
@@ -185,7 +215,7 @@ fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
             continue;
         }
         v /= vn;
-        // A ← (I − 2vvᵀ) A on rows k.., Q ← Q (I − 2vvᵀ) on columns k...
+        // A ← (I − 2vvᵀ) A on rows k...
         for col in k..5 {
             let mut d = 0.0;
             for i in 0..n - k {
@@ -195,25 +225,29 @@ fn null_space(jac: &DMatrix<f64>) -> DMatrix<f64> {
                 a[(k + i, col)] -= 2.0 * v[i] * d;
             }
         }
-        for row in 0..n {
-            let mut d = 0.0;
-            for i in 0..n - k {
-                d += q[(row, k + i)] * v[i];
-            }
-            for i in 0..n - k {
-                q[(row, k + i)] -= 2.0 * d * v[i];
-            }
+        reflections.push((k, v));
+    }
+    let mut basis = DMatrix::<f64>::zeros(n, n - 5);
+    for j in 0..n - 5 {
+        basis[(5 + j, j)] = 1.0;
+    }
+    for (k, v) in reflections.iter().rev() {
+        for mut col in basis.column_iter_mut() {
+            let tail = &mut col.as_mut_slice()[*k..];
+            let d: f64 = tail.iter().zip(v.iter()).map(|(b, v)| b * v).sum();
+            tail.iter_mut()
+                .zip(v.iter())
+                .for_each(|(b, v)| *b -= 2.0 * d * v);
         }
     }
-    q.columns(5, n - 5).clone_owned()
+    basis
 }
 
 /// The multipliers `λ = −(JJᵀ)⁺J g` for an objective gradient `g` (least
 /// squares, so that they exist where the constraints' rows are dependent,
 /// as on a straight roll) and the KKT residual `‖g + Jᵀλ‖∞`.
 fn multipliers(jac: &DMatrix<f64>, g: &DVector<f64>) -> (Vector5<f64>, f64) {
-    let a: Matrix5<f64> =
-        Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+    let a = gram(jac);
     let b = Vector5::from_fn(|r, _| (0..jac.ncols()).map(|k| jac[(r, k)] * g[k]).sum());
     let lambda = match a.cholesky() {
         Some(c) if full_rank(&c) => -c.solve(&b),
@@ -266,8 +300,7 @@ fn rank(a: &Matrix5<f64>) -> usize {
 /// rank of `J` (the eigenvectors of `JᵀJ` with zero eigenvalue): for the
 /// evidence, which may be asked at a point where the rows are dependent.
 fn tangent(jac: &DMatrix<f64>) -> DMatrix<f64> {
-    let a: Matrix5<f64> =
-        Matrix5::from_fn(|r, s| (0..jac.ncols()).map(|k| jac[(r, k)] * jac[(s, k)]).sum());
+    let a = gram(jac);
     if rank(&a) == 5 {
         return null_space(jac);
     }
@@ -291,14 +324,14 @@ enum Differences {
 /// The gradient in `ζ` of the Lagrangian `L + λ·c` at `p`.
 fn lagrangian_gradient(p: &[f64], target: &impl Family, lambda: &DVector<f64>) -> DVector<f64> {
     let (_, jac) = target.end(p, true);
-    scaled(&jac, p).transpose() * lambda + objective(p.len())
+    scaled(jac, p).transpose() * lambda + objective(p.len())
 }
 
 /// The reduced Hessian `Zᵀ H Z` of the Lagrangian in the scaled unknowns
 /// `ζ` at a feasible `z` (`Z` an orthonormal basis of the tangent space of
 /// the constraints, `jac` their Jacobian in `ζ`), column by column from
 /// differences of the Lagrangian's exact gradient along each basis vector,
-/// and its eigen-decomposition. (At a KKT point the signs of its
+/// with the basis. (At a KKT point the signs of its
 /// eigenvalues do not depend on the coordinates: a congruence.)
 fn reduced(
     z: &[f64],
@@ -306,7 +339,7 @@ fn reduced(
     jac: &DMatrix<f64>,
     lambda: &Vector5<f64>,
     differences: Differences,
-) -> (DMatrix<f64>, Eigen) {
+) -> (DMatrix<f64>, DMatrix<f64>) {
     let basis = match differences {
         Differences::Forward => null_space(jac),
         Differences::Central => tangent(jac),
@@ -315,14 +348,7 @@ fn reduced(
     if m == 0 {
         // An isolated feasible point (only with fewer arcs than the levels
         // allow): nothing to curve.
-        let none = DMatrix::<f64>::zeros(0, 0);
-        return (
-            basis,
-            Eigen {
-                vectors: none,
-                values: vec![],
-            },
-        );
+        return (basis, DMatrix::zeros(0, 0));
     }
     let lambda = DVector::from_column_slice(lambda.as_slice());
     // ζ's entries are O(1) to O(N·max turn); the steps follow their size.
@@ -353,57 +379,93 @@ fn reduced(
         w.set_column(j, &column);
     }
     let w = (&w + w.transpose()) * 0.5;
-    (basis, Eigen::of(&w))
+    (basis, w)
 }
 
-fn smallest(eigen: &Eigen) -> f64 {
-    eigen.values.iter().copied().fold(f64::INFINITY, f64::min)
+/// The smallest eigenvalue of the symmetric `w` (∞ if it is empty), by
+/// bisection on `σ` with `W − σI` positive definite exactly when `σ < λ_min`
+/// (its Cholesky factor exists), to within 10⁻¹⁵ of `‖W‖_F`: as accurate as
+/// an eigen-decomposition and far cheaper, for the evidence, which needs
+/// only this one.
+fn smallest(w: &DMatrix<f64>) -> f64 {
+    let n = w.nrows();
+    if n == 0 {
+        return f64::INFINITY;
+    }
+    let norm = w.norm();
+    let positive = |sigma: f64| {
+        let mut shifted = w.clone();
+        for i in 0..n {
+            shifted[(i, i)] -= sigma;
+        }
+        shifted.cholesky().is_some()
+    };
+    // Every eigenvalue lies in [−‖W‖_F, ‖W‖_F].
+    let (mut lo, mut hi) = (
+        -norm * (1.0 + 1e-12) - 1e-300,
+        norm * (1.0 + 1e-12) + 1e-300,
+    );
+    while hi - lo > 1e-15 * norm {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if positive(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// Minimises `L` from a feasible `z` by Newton steps on the constraint
 /// manifold, in the scaled unknowns `ζ` (where small goals are as well
 /// conditioned as large ones; in `z` their `JJᵀ` is singular to rounding),
-/// until the KKT residual is below `kkt_tolerance`; an indefinite reduced Hessian is made positive by
-/// taking its eigenvalues' absolute values (bounded below), so every step
-/// descends.
+/// until the KKT residual is below `kkt_tolerance`; an indefinite reduced
+/// Hessian is made positive by taking its eigenvalues' absolute values
+/// (bounded below), so every step descends.
 pub(super) fn minimise(
     z: &[f64],
     target: &impl Family,
     max_iterations: usize,
     kkt_tolerance: f64,
 ) -> Option<Optimum> {
-    let mut z = z.to_vec();
+    minimise_from(z.to_vec(), None, target, max_iterations, kkt_tolerance)
+}
+
+/// [`minimise`] from a point [`restored`] returned, with its scaled
+/// Jacobian (`None`: evaluated here).
+pub(super) fn minimise_from(
+    mut z: Vec<f64>,
+    mut known: Option<DMatrix<f64>>,
+    target: &impl Family,
+    max_iterations: usize,
+    kkt_tolerance: f64,
+) -> Option<Optimum> {
     let mut iterations = 0;
+    let g = objective(z.len());
     loop {
-        let (c, jac) = target.end(&z, true);
-        // A residual of NaN (a path too long to roll) is not feasible.
-        if c.amax().is_nan() || c.amax() > feasible(z[LENGTH]) * 10.0 {
-            return None;
-        }
-        let js = scaled(&jac, &z);
-        let g = objective(z.len());
+        let js = match known.take() {
+            Some(js) => js,
+            None => {
+                let (c, jac) = target.end(&z, true);
+                // A residual of NaN (a path too long to roll) is not feasible.
+                if c.amax().is_nan() || c.amax() > feasible(z[LENGTH]) * 10.0 {
+                    return None;
+                }
+                scaled(jac, &z)
+            }
+        };
         let (lambda, kkt) = multipliers(&js, &g);
         if kkt <= kkt_tolerance || iterations >= max_iterations {
             return Some(Optimum { z, iterations });
         }
-        let (basis, eigen) = reduced(&z, target, &js, &lambda, Differences::Forward);
+        let (basis, w) = reduced(&z, target, &js, &lambda, Differences::Forward);
         iterations += 1;
         // Reduced gradient and the modified Newton step in the null space.
         let g_red = basis.transpose() * &g;
-        let largest = eigen.largest_magnitude().max(1e-300);
-        let vt_g = eigen.vectors.transpose() * &g_red;
-        // Directions of no curvature at all (a symmetry: a spin in place
-        // may start at any heading) get no step; the rest a Newton step on
-        // |λ|, so that every step descends.
-        let scaled_step = DVector::from_fn(vt_g.len(), |i, _| {
-            let l = eigen.values[i].abs();
-            if l <= 1e-9 * largest {
-                0.0
-            } else {
-                vt_g[i] / l
-            }
-        });
-        let d_red = -(&eigen.vectors * scaled_step);
+        let d_red = newton_step(&w, &g_red);
         let descent = g_red.dot(&d_red);
         let dz = &basis * d_red;
         let mut alpha = 1.0;
@@ -411,10 +473,10 @@ pub(super) fn minimise(
         for _ in 0..12 {
             let d: Vec<f64> = dz.iter().map(|v| v * alpha).collect();
             let mut trial = step_scaled(&z, &d);
-            if !restore(&mut trial, target, 30) {
+            let Some(tj) = restored(&mut trial, target, 30) else {
                 alpha *= 0.5;
                 continue;
-            }
+            };
             // Armijo on ln L; or, for the full step, a KKT residual halved
             // at a length within rounding of the last: in a valley as flat
             // as a small goal's (nearly a cyclic shift of the curvature, the
@@ -422,12 +484,12 @@ pub(super) fn minimise(
             // order terms of the return to the manifold outweigh the
             // predicted decrease, and Armijo alone would stall.
             let armijo = trial[LENGTH] <= z[LENGTH] * crate::numeric::exp(1e-4 * alpha * descent);
-            let polish = alpha == 1.0 && trial[LENGTH] <= z[LENGTH] * (1.0 + FLAT) && {
-                let (_, tj) = target.end(&trial, true);
-                multipliers(&scaled(&tj, &trial), &g).1 <= 0.5 * kkt
-            };
+            let polish = alpha == 1.0
+                && trial[LENGTH] <= z[LENGTH] * (1.0 + FLAT)
+                && multipliers(&tj, &g).1 <= 0.5 * kkt;
             if armijo || polish {
                 z = trial;
+                known = Some(tj);
                 moved = true;
                 break;
             }
@@ -439,13 +501,46 @@ pub(super) fn minimise(
     }
 }
 
+/// Relative curvature below which a direction counts as flat (a symmetry:
+/// a spin in place may start at any heading) and gets no Newton step.
+const FLAT_CURVATURE: f64 = 1e-9;
+
+/// The modified Newton step `−V|Λ|⁻¹Vᵀg` of the reduced Hessian
+/// `W = VΛVᵀ`, flat directions left out, so that every step descends.
+/// Where `W` is positive definite with `1/‖W⁻¹‖_F > FLAT_CURVATURE·‖W‖_F`
+/// (then every eigenvalue exceeds the cut: `λ_min ≥ 1/‖W⁻¹‖_F`,
+/// `λ_max ≤ ‖W‖_F`) the step is `−W⁻¹g`, from a Cholesky factor, with no
+/// eigen-decomposition.
+fn newton_step(w: &DMatrix<f64>, g: &DVector<f64>) -> DVector<f64> {
+    if w.nrows() == 0 {
+        return DVector::zeros(0);
+    }
+    if let Some(chol) = w.clone().cholesky() {
+        if 1.0 / chol.inverse().norm() > FLAT_CURVATURE * w.norm() {
+            return -chol.solve(g);
+        }
+    }
+    let eigen = Eigen::of(w);
+    let largest = eigen.largest_magnitude().max(1e-300);
+    let vt_g = eigen.vectors.transpose() * g;
+    let scaled_step = DVector::from_fn(vt_g.len(), |i, _| {
+        let l = eigen.values[i].abs();
+        if l <= FLAT_CURVATURE * largest {
+            0.0
+        } else {
+            vt_g[i] / l
+        }
+    });
+    -(&eigen.vectors * scaled_step)
+}
+
 /// The evidence at a final point, in the scaled unknowns `ζ` with the
 /// objective `ln L`: the KKT residual and the smallest eigenvalue of the
 /// reduced Hessian (central differences).
 pub(super) fn evidence(z: &[f64], target: &impl Family) -> (f64, f64) {
     let (_, jac) = target.end(z, true);
-    let js = scaled(&jac, z);
+    let js = scaled(jac, z);
     let (lambda, kkt) = multipliers(&js, &objective(z.len()));
-    let (_, eigen) = reduced(z, target, &js, &lambda, Differences::Central);
-    (kkt, smallest(&eigen))
+    let (_, w) = reduced(z, target, &js, &lambda, Differences::Central);
+    (kkt, smallest(&w))
 }

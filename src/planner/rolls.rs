@@ -20,9 +20,20 @@ use crate::numeric::{atan2, sin_cos};
 use nalgebra::Quaternion;
 use nalgebra::{UnitQuaternion, Vector2};
 
+type Complex = nalgebra::Complex<f64>;
+
 /// Most rolls of one sequence.
 pub(super) const MAX_ROLLS: usize = 4;
 const MAX_UNKNOWNS: usize = 2 * MAX_ROLLS;
+
+/// Residual (radii, rad) to which a trial step of a descent is projected:
+/// the planner polishes the minimum to its own tolerance afterwards, so a
+/// trial needs only enough to compare lengths (1e-9 of a radius against
+/// length differences the descents resolve to 1e-9 relative); the
+/// tighter 1e-11/1e-13 of before cost a Gauss–Newton iteration a step.
+const TRIAL_TOLERANCE_CURVE: f64 = 1e-9;
+/// The same for the four-roll descent, whose steps are larger.
+const TRIAL_TOLERANCE_FAMILY: f64 = 1e-8;
 
 /// A quaternion `[w, x, y, z]`.
 pub(super) type Quat = [f64; 4];
@@ -290,7 +301,7 @@ impl Rolls {
             for k in 0..m {
                 y[k] += step * t[k];
             }
-            let Some((y, local)) = self.project(y, 1e-11, 6, effort) else {
+            let Some((y, local)) = self.project(y, TRIAL_TOLERANCE_CURVE, 6, effort) else {
                 step *= 0.25;
                 continue;
             };
@@ -358,7 +369,7 @@ impl Rolls {
                 for k in 0..m {
                     y[k] += step * d[k] / size;
                 }
-                if let Some((p, lp)) = self.project(y, 1e-13, 8, effort) {
+                if let Some((p, lp)) = self.project(y, TRIAL_TOLERANCE_FAMILY, 8, effort) {
                     let l = self.length(&p);
                     if l < length - 1e-15 * length.max(1.0) {
                         (x, local, length, moved) = (p, lp, l, true);
@@ -415,17 +426,14 @@ fn modulus(z: nalgebra::Complex<f64>) -> f64 {
 }
 
 /// The rotation of three rolls of lengths `l` is `goal` for the headings
-/// `e^{iθ_k}` returned, one set per branch (`root` 0 or 1, `goal` taken
-/// with either sign): the closed form of docs/MATH.md §9(a). `None` where
-/// the lengths cannot make that rotation. Moduli by `sqrt`, correctly
-/// rounded on every target like `hypot`, and cheaper: the search calls
-/// this a few thousand times per plan.
-fn three_roll_phases(
-    half: [(f64, f64); 3],
-    goal: &Quat,
-    root: usize,
-) -> Option<[nalgebra::Complex<f64>; 3]> {
-    type C = nalgebra::Complex<f64>;
+/// `e^{iθ_k}` returned, one set per branch (the two roots of
+/// `P cos δ₁ + Q sin δ₁ = R`, `goal` taken with either sign): the closed
+/// form of docs/MATH.md §9(a), both roots from one evaluation of what they
+/// share. `None` where the lengths cannot make that rotation. Moduli by
+/// `sqrt`, correctly rounded on every target like `hypot`, and cheaper:
+/// the search calls this a few thousand times per plan.
+fn three_roll_phases(half: [(f64, f64); 3], goal: &Quat) -> [Option<[Complex; 3]>; 2] {
+    type C = Complex;
     let modulus = |z: C| (z.re * z.re + z.im * z.im).sqrt();
     let [(s1, c1), (s2, c2), (s3, c3)] = half;
     let g1 = C::new(goal[0], goal[3]);
@@ -436,50 +444,64 @@ fn three_roll_phases(
     // |gg + b E₁| = |c + d E₁|  ⇔  P cos δ₁ + Q sin δ₁ = R.
     let (p, q) = (2.0 * (b * gg.re - c * d), 2.0 * b * gg.im);
     let r = c * c + d * d - gg.norm_sqr() - b * b;
-    let m = (p * p + q * q).sqrt();
-    if m.is_nan() || m <= 1e-14 || r.abs() > m {
-        return None;
+    let m2 = p * p + q * q;
+    // |R| > m by a margin rounding cannot bridge: no root, found before
+    // the square root (the common case on the search's grid).
+    if m2.is_nan() || r * r > 1.000001 * m2 {
+        return [None, None];
+    }
+    let m = m2.sqrt();
+    if m <= 1e-14 || r.abs() > m {
+        return [None, None];
     }
     let x = r / m;
     let y = (1.0 - x * x).max(0.0).sqrt();
-    let e1 = C::new(p / m, q / m) * C::new(x, if root == 0 { y } else { -y });
-    let den = C::new(c, 0.0) + e1 * d;
-    if modulus(den) < 1e-14 {
-        return None;
-    }
-    let e2 = (gg + e1 * b) / den;
-    let alpha = C::new(c1 * c2, 0.0) - e1 * (s1 * s2);
-    let beta = C::new(c1 * s2, 0.0) + e1 * (s1 * c2);
-    let w = beta.conj() * c3 + e2 * alpha.conj() * s3;
-    // z₂ = x + i y = e^{iθ₂} w; where z₂ = 0 any θ₂ will do (the descent fixes it).
-    let z = g2 * w.conj();
-    let h2 = if modulus(z) > 1e-300 {
-        z / modulus(z)
-    } else {
-        C::new(1.0, 0.0)
+    let axis = C::new(p / m, q / m);
+    let alpha0 = C::new(c1 * c2, 0.0);
+    let beta0 = C::new(c1 * s2, 0.0);
+    let root = |y: f64| {
+        let e1 = axis * C::new(x, y);
+        let den = C::new(c, 0.0) + e1 * d;
+        if modulus(den) < 1e-14 {
+            return None;
+        }
+        let e2 = (gg + e1 * b) / den;
+        let alpha = alpha0 - e1 * (s1 * s2);
+        let beta = beta0 + e1 * (s1 * c2);
+        let w = beta.conj() * c3 + e2 * alpha.conj() * s3;
+        // z₂ = x + i y = e^{iθ₂} w; where z₂ = 0 any θ₂ will do (the descent fixes it).
+        let z = g2 * w.conj();
+        let h2 = if modulus(z) > 1e-300 {
+            z / modulus(z)
+        } else {
+            C::new(1.0, 0.0)
+        };
+        Some([h2 * e1.conj(), h2, h2 * e2 / modulus(e2)])
     };
-    Some([h2 * e1.conj(), h2, h2 * e2 / modulus(e2)])
+    [root(y), root(-y)]
 }
 
-/// The complex end point `Σ ℓ_k e^{iθ_k}` of three rolls of lengths `l`
-/// whose rotation is `goal` on branch `root` (docs/MATH.md §9(a)), with
+/// The complex end points `Σ ℓ_k e^{iθ_k}` of three rolls of lengths `l`
+/// whose rotation is `goal`, on the two roots (docs/MATH.md §9(a)), with
 /// `half[k] = (sin ℓ_k/2, cos ℓ_k/2)`; `None` where there is none.
-pub(super) fn three_roll_end(
+pub(super) fn three_roll_ends(
     half: [(f64, f64); 3],
     l: [f64; 3],
     goal: &Quat,
-    root: usize,
-) -> Option<Vector2<f64>> {
-    let [h1, h2, h3] = three_roll_phases(half, goal, root)?;
-    let end = h1 * l[0] + h2 * l[1] + h3 * l[2];
-    Some(Vector2::new(end.re, end.im))
+) -> [Option<Vector2<f64>>; 2] {
+    three_roll_phases(half, goal).map(|h| {
+        h.map(|[h1, h2, h3]| {
+            let end = h1 * l[0] + h2 * l[1] + h3 * l[2];
+            Vector2::new(end.re, end.im)
+        })
+    })
 }
 
 /// The headings `θ_k` of three rolls of lengths `l` whose rotation is
-/// `goal` on branch `root` (docs/MATH.md §9(a)).
+/// `goal` on branch `root` (0 or 1; docs/MATH.md §9(a)).
 pub(super) fn three_roll_headings(l: [f64; 3], goal: &Quat, root: usize) -> Option<[f64; 3]> {
     let half = l.map(|l| sin_cos(0.5 * l));
-    let h = three_roll_phases(half, goal, root)?;
+    let h = three_roll_phases(half, goal)[root]?;
     Some(h.map(|h| atan2(h.im, h.re)))
 }
 

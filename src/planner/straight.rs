@@ -29,7 +29,7 @@
 use super::assemble::{accept, direct_plan, empty_plan, exhausted};
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
 use super::plan::{Piece, Plan};
-use super::rolls::{three_roll_end, three_roll_headings, two_roll, Quat, Rolls, Unknowns};
+use super::rolls::{three_roll_ends, three_roll_headings, two_roll, Quat, Rolls, Unknowns};
 use crate::flows::Field;
 use crate::numeric::{atan2, sin_cos};
 use crate::rolling::{Maneuver, Roller, Segment};
@@ -211,19 +211,27 @@ fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
         })
         .collect();
     let signs: [Quat; 2] = [rolls.goal, rolls.goal.map(|g| -g)];
-    let mut candidates: Vec<(f64, usize, [f64; 3])> = Vec::new();
-    for &(l1, half1) in &grid {
-        for &(l2, half2) in &grid {
-            for &(l3, half3) in &grid {
+    let mut candidates: Vec<(f64, usize, [usize; 3])> = Vec::new();
+    // |Σ ℓ_k e^{iθ_k}| ≤ Σ ℓ_k: a point shorter than |Δ| by NEAR steps
+    // misses by at least that much, and is no candidate.
+    let shortest = rolls.target.norm() - NEAR * h;
+    for (i, &(l1, half1)) in grid.iter().enumerate() {
+        for (j, &(l2, half2)) in grid.iter().enumerate() {
+            for (k, &(l3, half3)) in grid.iter().enumerate() {
+                if l1 + l2 + l3 <= shortest {
+                    continue;
+                }
                 let l = [l1, l2, l3];
                 for (sheet, goal) in signs.iter().enumerate() {
-                    for root in 0..2 {
-                        let Some(end) = three_roll_end([half1, half2, half3], l, goal, root) else {
+                    let ends = three_roll_ends([half1, half2, half3], l, goal);
+                    for (root, end) in ends.into_iter().enumerate() {
+                        let Some(end) = end else {
                             continue;
                         };
                         let miss = (end - rolls.target).norm() / h;
                         if miss < NEAR {
-                            candidates.push((l1 + l2 + l3 + miss * h, 2 * sheet + root, l));
+                            let key = l1 + l2 + l3 + miss * h;
+                            candidates.push((key, 2 * sheet + root, [i, j, k]));
                         }
                     }
                 }
@@ -233,7 +241,8 @@ fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
     candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut taken: Vec<(usize, [f64; 3])> = Vec::new();
     let mut seeds = Vec::new();
-    for (_, branch, l) in candidates {
+    for (_, branch, c) in candidates {
+        let l = c.map(|i| grid[i].0);
         if seeds.len() >= CUBE_TRIES {
             break;
         }
@@ -256,32 +265,60 @@ fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
 fn three_rolls(rolls: &Rolls, refine: usize, tol: f64, effort: &mut Effort) -> Option<Found> {
     let mut minima: Vec<Unknowns> = Vec::new();
     let mut best: Option<Found> = None;
-    let faces = crossings(rolls, FAMILY_SAMPLES * refine);
-    let cube = cube_seeds(rolls, CUBE_STEPS * refine.min(2));
-    let face_count = faces.len();
+    let mut consider = |x: Unknowns, best: &mut Option<Found>, effort: &mut Effort| {
+        descend_from(rolls, x, tol, &mut minima, best, effort)
+    };
     let mut reached = 0;
-    for (i, x) in faces.into_iter().map(|(_, x)| x).chain(cube).enumerate() {
-        if i >= face_count && reached >= CUBE_SEEDS {
+    let steps = CUBE_STEPS * refine.min(2);
+    for x in cube_seeds(rolls, steps) {
+        if reached >= CUBE_SEEDS {
             break;
         }
-        effort.descents += 1;
-        let Some(m) = rolls.descend_curve(x, &minima, CURVE_STEPS, &mut effort.jacobians) else {
-            continue;
-        };
-        reached += usize::from(i >= face_count);
-        if minima.contains(&m) {
-            continue;
-        }
-        minima.push(m);
-        let Some((x, _)) = rolls.project(m, tol.min(1e-13), 20, &mut effort.jacobians) else {
-            continue;
-        };
-        let length = rolls.length(&x);
-        if best.is_none_or(|b| length < b.length) {
-            best = Some(Found { n: 3, x, length });
+        reached += usize::from(consider(x, &mut best, effort));
+    }
+    let outside = outside_bound(rolls);
+    if best.is_none_or(|b| b.length > outside) {
+        for (_, x) in crossings(rolls, FAMILY_SAMPLES * refine) {
+            consider(x, &mut best, effort);
         }
     }
     best
+}
+
+/// One descent along the three-roll family from `x`: its minimum joins
+/// `minima` and, if shorter, becomes `best`. Whether it reached the family.
+fn descend_from(
+    rolls: &Rolls,
+    x: Unknowns,
+    tol: f64,
+    minima: &mut Vec<Unknowns>,
+    best: &mut Option<Found>,
+    effort: &mut Effort,
+) -> bool {
+    effort.descents += 1;
+    let Some(m) = rolls.descend_curve(x, minima, CURVE_STEPS, &mut effort.jacobians) else {
+        return false;
+    };
+    if minima.contains(&m) {
+        return true;
+    }
+    minima.push(m);
+    if let Some((x, _)) = rolls.project(m, tol.min(1e-13), 20, &mut effort.jacobians) {
+        let length = rolls.length(&x);
+        if best.is_none_or(|b| length < b.length) {
+            *best = Some(Found { n: 3, x, length });
+        }
+    }
+    true
+}
+
+/// A lower bound on the length of three rolls with one of them at least a
+/// turn (outside the cube): with `ℓ_k = 2πm_k + ε_k`, `ε_k ∈ [0, 2π)`, the
+/// rolls `ε_k` make `±G`, so `Σε ≥ angle(G)`, and they end at
+/// `iΔ − 2πm e^{iθ_k}`, so `Σε ≥ 2π − |Δ|`: `L ≥ 2π + max(angle, 2π − |Δ|)`.
+fn outside_bound(rolls: &Rolls) -> f64 {
+    let angle = 2.0 * crate::numeric::acos(rolls.goal[0].abs().min(1.0));
+    TAU + angle.max(TAU - rolls.target.norm())
 }
 
 /// Becker's two-and-two, swept over the re-orientation family, then

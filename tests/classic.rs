@@ -65,6 +65,33 @@ fn the_three_roll_family_reaches_random_goals() {
     }
 }
 
+/// The rule: three rolls where the three-roll plan found is no longer
+/// than the best four-roll one, otherwise four; the plan is the shorter.
+#[test]
+fn straight_plans_three_rolls_unless_four_are_shorter() {
+    let (mut threes, mut fours) = (0, 0);
+    for goal in bench_goals(40, 23) {
+        let request = from_identity(goal, 1.0);
+        let s = straight_search(&request, 1);
+        let (three, four) = (s.three.expect("three rolls"), s.four.expect("four rolls"));
+        let p = straight(request);
+        let length = p.maneuver.path_length();
+        if three <= four {
+            threes += 1;
+            assert!(p.maneuver.segments.len() <= 3);
+            assert!(
+                (length - three).abs() <= 1e-9 * three,
+                "{length} vs {three}"
+            );
+        } else {
+            fours += 1;
+            assert!((length - four).abs() <= 1e-9 * four, "{length} vs {four}");
+        }
+    }
+    // Both classes occur on these goals.
+    assert!(threes > 0 && fours > 0, "{threes} three, {fours} four");
+}
+
 #[test]
 fn li_canny_reaches_every_hard_category() {
     let mut goals = vec![];

@@ -1,8 +1,11 @@
 //! Straight rolls of the unit ball (docs/MATH.md §9): the boundary
 //! equations of a sequence of rolls with their exact Jacobian, the
-//! closed-form rotation of three rolls of given lengths, the two-roll
-//! re-orientation family, and the descents that shorten a solution along
-//! its family. Used by the straight planner.
+//! closed-form rotation of three rolls of given lengths (both roots at
+//! once, and the distance the rolls go before their common heading), the
+//! two-roll re-orientation family, and the descents that shorten a
+//! solution along its family, each three-roll descent leaving its path so
+//! that a later one that reaches it stops there (docs/MATH.md §9(b)).
+//! Used by the straight planner.
 //!
 //! A roll is `(ℓ, θ)`: a rotation by `ℓ` (radii of path) about the
 //! horizontal axis `a = (cos θ, sin θ, 0)`, i.e. the unit quaternion
@@ -274,26 +277,39 @@ impl Rolls {
     /// Gauss–Newton; a step that passes the minimum (`D` changes sign)
     /// is followed by the secant step back, one that lengthens the plan
     /// by the minimum of the quadratic through `L` and `D`. Stops where
-    /// `|D|` < 1e-9, the step is below 1e-10, after `max_steps`, or on
-    /// coming within 0.02 (ℓ and θ) of one of the minima in `known`,
-    /// which is then returned: the rest of the way is known.
+    /// `|D|` < 1e-9, the step is below 1e-10 or after `max_steps`; or on
+    /// reaching the path of a descent in `known` (a point of the same
+    /// curve it passed through, [`Descent::passes_near`]): downhill from
+    /// there along the curve is the way that descent went, so its minimum
+    /// is returned without walking it again.
     pub fn descend_curve(
         &self,
         x: Unknowns,
-        known: &[Unknowns],
+        known: &[Descent],
         max_steps: usize,
         effort: &mut usize,
-    ) -> Option<Unknowns> {
+    ) -> Option<Descent> {
         let m = 2 * self.n;
         let (mut x, local) = self.project(x, 1e-11, 12, effort)?;
         let mut t = self.unit_tangent(&local, &self.gradient(&x))?.map(|v| -v);
         let mut slope = dot(&self.gradient(&x), &t, m);
         let mut length = self.length(&x);
         let mut step: f64 = 0.5;
+        let mut path = Vec::with_capacity(16);
+        let mut lengths = Vec::with_capacity(16);
         for _ in 0..max_steps {
-            if let Some(k) = known.iter().find(|k| near(k, &x, self.n, 0.02)) {
-                return Some(*k);
+            if let Some(k) = known.iter().find(|k| k.passes_near(&x, self.n)) {
+                path.push(x);
+                lengths.push(length);
+                return Some(Descent {
+                    path,
+                    lengths,
+                    minimum: k.minimum,
+                    minimum_length: k.minimum_length,
+                });
             }
+            path.push(x);
+            lengths.push(length);
             if slope > -1e-9 || step < 1e-10 {
                 break;
             }
@@ -341,7 +357,12 @@ impl Rolls {
             (x, length, t, slope) = (y, length_y, ty, slope_y);
             step = next.min(1.0);
         }
-        Some(x)
+        Some(Descent {
+            path,
+            lengths,
+            minimum: x,
+            minimum_length: length,
+        })
     }
 
     /// Shortens a solution along its family of any dimension
@@ -387,10 +408,80 @@ impl Rolls {
     }
 }
 
-/// Whether two solutions are within `r` in every length and heading.
-fn near(a: &Unknowns, b: &Unknowns, n: usize, r: f64) -> bool {
-    (0..n).all(|k| (a[k] - b[k]).abs() < r)
-        && (n..2 * n).all(|k| crate::numeric::wrap(a[k] - b[k]).abs() < r)
+/// One descent along the three-roll family: the points it passed
+/// through, downhill, and the minimum it reached.
+#[derive(Debug, Clone)]
+pub(super) struct Descent {
+    path: Vec<Unknowns>,
+    lengths: Vec<f64>,
+    pub minimum: Unknowns,
+    minimum_length: f64,
+}
+
+/// Distance (radii and rad) within which a point counts as on a descent's path:
+/// 0.02 plus the sagitta of a chord of length `c` on a curve of curvature
+/// up to 1, `c²/8`.
+const ON_PATH: f64 = 0.02;
+
+impl Descent {
+    /// Whether `x` (`n` rolls) lies on this descent's path: within
+    /// [`ON_PATH`] + `c²/8` of one of its chords `c` (the last one ends at
+    /// the minimum), headings compared modulo `2π`.
+    pub fn passes_near(&self, x: &Unknowns, n: usize) -> bool {
+        let m = 2 * n;
+        let length: f64 = x[..n].iter().map(|l| l.abs()).sum();
+        // Along the path the length falls from its first point to the
+        // minimum; a point off that range by more than the tolerance
+        // (which bounds the change of length, |∇L| = √n ≤ 2) is not on it.
+        let slack = 2.0 * (ON_PATH + 0.125);
+        if length > self.lengths[0] + slack || length < self.minimum_length - slack {
+            return false;
+        }
+        let diff = |a: &Unknowns, b: &Unknowns| -> Unknowns {
+            let mut d = [0.0; MAX_UNKNOWNS];
+            for k in 0..m {
+                d[k] = if k < n {
+                    b[k] - a[k]
+                } else {
+                    crate::numeric::wrap(b[k] - a[k])
+                };
+            }
+            d
+        };
+        let points = self.path.len();
+        for i in 0..points {
+            let a = &self.path[i];
+            let (b, lb) = if i + 1 < points {
+                (&self.path[i + 1], self.lengths[i + 1])
+            } else {
+                (&self.minimum, self.minimum_length)
+            };
+            // The chord's length is at most 1 (the largest step), so its
+            // sagitta is at most 1/8: lengths out of range by more than
+            // twice the tolerance rule the chord out.
+            if length > self.lengths[i] + slack || length < lb - slack {
+                continue;
+            }
+            let (ab, ax) = (diff(a, b), diff(a, x));
+            let c2 = dot(&ab, &ab, m);
+            let t = if c2 > 0.0 {
+                (dot(&ax, &ab, m) / c2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let off: f64 = (0..m)
+                .map(|k| {
+                    let v = ax[k] - t * ab[k];
+                    v * v
+                })
+                .sum();
+            let tol = ON_PATH + 0.125 * c2;
+            if off < tol * tol {
+                return true;
+            }
+        }
+        false
+    }
 }
 
 /// The Cholesky factor of `J Jᵀ + μI`, `μ` 1e-14 of its mean diagonal; a
@@ -425,19 +516,59 @@ fn modulus(z: nalgebra::Complex<f64>) -> f64 {
     crate::numeric::hypot(z.re, z.im)
 }
 
+/// The headings of three rolls on one branch of the closed form, relative
+/// to the second (`E₁ = e^{i(θ₂−θ₁)}`, `E₂ = e^{i(θ₃−θ₂)}`), and `z₂ / e^{iθ₂}`:
+/// the second heading is the phase of `G₂ / w` (docs/MATH.md §9(a)).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Relative {
+    e1: Complex,
+    e2: Complex,
+    w: Complex,
+}
+
+impl Relative {
+    /// `|Σ ℓ_k e^{iθ_k}|`: the distance the rolls go does not depend on
+    /// the common heading.
+    pub fn reach(&self, l: [f64; 3]) -> f64 {
+        let s = self.e1.conj() * l[0] + Complex::new(l[1], 0.0) + self.e2 * l[2];
+        (s.re * s.re + s.im * s.im).sqrt()
+    }
+
+    /// The headings `e^{iθ_k}` for the goal's `G₂ = x + i y`; where
+    /// `G₂ = 0` (a spin about the vertical) any `θ₂` will do (the descent
+    /// fixes it).
+    pub fn phases(&self, goal: &Quat) -> [Complex; 3] {
+        let modulus = |z: Complex| (z.re * z.re + z.im * z.im).sqrt();
+        let z = Complex::new(goal[1], goal[2]) * self.w.conj();
+        let h2 = if modulus(z) > 1e-300 {
+            z / modulus(z)
+        } else {
+            Complex::new(1.0, 0.0)
+        };
+        [h2 * self.e1.conj(), h2, h2 * self.e2]
+    }
+
+    /// `Σ ℓ_k e^{iθ_k}` as a point.
+    pub fn end(&self, l: [f64; 3], goal: &Quat) -> Vector2<f64> {
+        let [h1, h2, h3] = self.phases(goal);
+        let end = h1 * l[0] + h2 * l[1] + h3 * l[2];
+        Vector2::new(end.re, end.im)
+    }
+}
+
 /// The rotation of three rolls of lengths `l` is `goal` for the headings
-/// `e^{iθ_k}` returned, one set per branch (the two roots of
+/// of [`Relative`], one set per branch (the two roots of
 /// `P cos δ₁ + Q sin δ₁ = R`, `goal` taken with either sign): the closed
 /// form of docs/MATH.md §9(a), both roots from one evaluation of what they
-/// share. `None` where the lengths cannot make that rotation. Moduli by
-/// `sqrt`, correctly rounded on every target like `hypot`, and cheaper:
-/// the search calls this a few thousand times per plan.
-fn three_roll_phases(half: [(f64, f64); 3], goal: &Quat) -> [Option<[Complex; 3]>; 2] {
+/// share; `half[k] = (sin ℓ_k/2, cos ℓ_k/2)`. `None` where the lengths
+/// cannot make that rotation. Moduli by `sqrt`, correctly rounded on every
+/// target like `hypot`, and cheaper: the search calls this a few thousand
+/// times per plan.
+pub(super) fn three_roll_phases(half: [(f64, f64); 3], goal: &Quat) -> [Option<Relative>; 2] {
     type C = Complex;
     let modulus = |z: C| (z.re * z.re + z.im * z.im).sqrt();
     let [(s1, c1), (s2, c2), (s3, c3)] = half;
     let g1 = C::new(goal[0], goal[3]);
-    let g2 = C::new(goal[1], goal[2]);
     // z₁ = q_w + i q_z = a + b E₁ − E₂ (c + d E₁), E_k = e^{iδ_k}.
     let (a, b, c, d) = (c1 * c2 * c3, -s1 * s2 * c3, c1 * s2 * s3, s1 * c2 * s3);
     let gg = C::new(a, 0.0) - g1;
@@ -457,8 +588,6 @@ fn three_roll_phases(half: [(f64, f64); 3], goal: &Quat) -> [Option<[Complex; 3]
     let x = r / m;
     let y = (1.0 - x * x).max(0.0).sqrt();
     let axis = C::new(p / m, q / m);
-    let alpha0 = C::new(c1 * c2, 0.0);
-    let beta0 = C::new(c1 * s2, 0.0);
     let root = |y: f64| {
         let e1 = axis * C::new(x, y);
         let den = C::new(c, 0.0) + e1 * d;
@@ -466,42 +595,23 @@ fn three_roll_phases(half: [(f64, f64); 3], goal: &Quat) -> [Option<[Complex; 3]
             return None;
         }
         let e2 = (gg + e1 * b) / den;
-        let alpha = alpha0 - e1 * (s1 * s2);
-        let beta = beta0 + e1 * (s1 * c2);
+        let alpha = C::new(c1 * c2, 0.0) - e1 * (s1 * s2);
+        let beta = C::new(c1 * s2, 0.0) + e1 * (s1 * c2);
         let w = beta.conj() * c3 + e2 * alpha.conj() * s3;
-        // z₂ = x + i y = e^{iθ₂} w; where z₂ = 0 any θ₂ will do (the descent fixes it).
-        let z = g2 * w.conj();
-        let h2 = if modulus(z) > 1e-300 {
-            z / modulus(z)
-        } else {
-            C::new(1.0, 0.0)
-        };
-        Some([h2 * e1.conj(), h2, h2 * e2 / modulus(e2)])
+        Some(Relative {
+            e1,
+            e2: e2 / modulus(e2),
+            w,
+        })
     };
     [root(y), root(-y)]
-}
-
-/// The complex end points `Σ ℓ_k e^{iθ_k}` of three rolls of lengths `l`
-/// whose rotation is `goal`, on the two roots (docs/MATH.md §9(a)), with
-/// `half[k] = (sin ℓ_k/2, cos ℓ_k/2)`; `None` where there is none.
-pub(super) fn three_roll_ends(
-    half: [(f64, f64); 3],
-    l: [f64; 3],
-    goal: &Quat,
-) -> [Option<Vector2<f64>>; 2] {
-    three_roll_phases(half, goal).map(|h| {
-        h.map(|[h1, h2, h3]| {
-            let end = h1 * l[0] + h2 * l[1] + h3 * l[2];
-            Vector2::new(end.re, end.im)
-        })
-    })
 }
 
 /// The headings `θ_k` of three rolls of lengths `l` whose rotation is
 /// `goal` on branch `root` (0 or 1; docs/MATH.md §9(a)).
 pub(super) fn three_roll_headings(l: [f64; 3], goal: &Quat, root: usize) -> Option<[f64; 3]> {
     let half = l.map(|l| sin_cos(0.5 * l));
-    let h = three_roll_phases(half, goal)[root]?;
+    let h = three_roll_phases(half, goal)[root]?.phases(goal);
     Some(h.map(|h| atan2(h.im, h.re)))
 }
 
@@ -663,5 +773,58 @@ mod tests {
             }
             assert!(found > 0);
         }
+    }
+
+    /// `Relative::reach` is the modulus of the end point, which it finds
+    /// without the common heading.
+    #[test]
+    fn the_reach_is_the_distance_to_the_end() {
+        let mut rng = SplitMix64(12);
+        for _ in 0..50 {
+            let x = random(&mut rng, 3);
+            let q = product(&x, 3);
+            let q = q.quaternion();
+            let l = [x[0], x[1], x[2]];
+            let half = l.map(|l| sin_cos(0.5 * l));
+            for sign in [1.0, -1.0] {
+                let goal = [sign * q.w, sign * q.i, sign * q.j, sign * q.k];
+                for r in three_roll_phases(half, &goal).into_iter().flatten() {
+                    assert!((r.reach(l) - r.end(l, &goal).norm()).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    /// A descent started on the path of an earlier one stops at once with
+    /// its minimum, and one started elsewhere on another curve does not.
+    #[test]
+    fn a_descent_that_reaches_a_known_path_takes_its_minimum() {
+        let mut rng = SplitMix64(8);
+        let x = random(&mut rng, 3);
+        let mut end = Vector2::zeros();
+        for k in 0..3 {
+            let (s, c) = sin_cos(x[3 + k]);
+            end += Vector2::new(c, s) * x[k];
+        }
+        // Σ ℓ e^{iθ} = iΔ: `x` is a solution.
+        let rolls = Rolls::new(3, &product(&x, 3), Vector2::new(end.y, -end.x));
+        let mut effort = 0;
+        let mut seed = x;
+        seed[0] += 0.3;
+        let first = rolls
+            .descend_curve(seed, &[], 60, &mut effort)
+            .expect("reaches the family");
+        assert!(
+            first.path.len() >= 2,
+            "a descent of {} points",
+            first.path.len()
+        );
+        let known = [first.clone()];
+        let again = first.path[first.path.len() / 2];
+        let mut cost = 0;
+        let second = rolls.descend_curve(again, &known, 60, &mut cost).unwrap();
+        assert_eq!(second.minimum, first.minimum);
+        assert!(cost <= 2, "{cost} Jacobians to a known minimum");
+        assert!(!first.passes_near(&random(&mut rng, 3), 3));
     }
 }

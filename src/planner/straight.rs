@@ -3,20 +3,22 @@
 //! gives nothing shorter than the best four-roll plan found, four rolls.
 //!
 //! * **Three rolls** (six unknowns, five equations: a one-parameter
-//!   family, a set of curves). Where one roll is a whole number of turns,
-//!   `ℓ_k = 2πn`, it does not turn the ball, so the other two make the
-//!   rotation: they are the two-roll family of docs/MATH.md §9(c), one
-//!   parameter `ψ`, and the position leaves one scalar equation,
-//!   `|iΔ − (ℓ_a e^{iθ_a} + ℓ_b e^{iθ_b})| = 2πn`. Sampling `ψ` at
-//!   [`FAMILY_SAMPLES`]` · refine` points finds where the family crosses
-//!   those faces (sign changes), and from each crossing the length is
-//!   minimised along the curve (`Rolls::descend_curve`). Every piece of
-//!   the family that crosses a face is reached from its crossings, at
-//!   the resolution of a 1-D root scan. Pieces that cross none are
-//!   closed curves with every roll shorter than a turn: for them a
-//!   [`CUBE_STEPS`]³ grid of the cube `(0, 2π)³` of lengths (closed-form
-//!   headings, four branches) gives up to [`CUBE_SEEDS`] candidates near
-//!   the family, descended in the same way (docs/MATH.md §9(b)).
+//!   family, a set of curves; docs/MATH.md §9(b)). First the cube
+//!   `(0, 2π)³` of lengths: a [`CUBE_STEPS`]³ grid (cell centres; those
+//!   shorter than `|Δ|` by two steps skipped, they cannot end near it),
+//!   the closed-form headings of §9(a) on each of four branches, and
+//!   grid points whose position error is below [`NEAR`] steps are
+//!   candidates; up to [`CUBE_SEEDS`] of them, shortest first, are
+//!   descended along the family (`Rolls::descend_curve`). A descent that
+//!   reaches the path of an earlier one stops there and takes its minimum:
+//!   downhill along the curve from that point is the way already walked.
+//!   Then the plans with a roll of a whole turn or more, which the cube
+//!   leaves out, and which are at least `2π + max(angle(G), 2π − |Δ|)`
+//!   long ([`outside_bound`]): only where the cube found nothing shorter,
+//!   the family's crossings of the faces `ℓ_k = 2πn` (there the other two
+//!   rolls are the two-roll family of §9(c), one parameter `ψ`, sampled
+//!   at [`FAMILY_SAMPLES`]` · refine` points, and the position leaves one
+//!   scalar equation) are descended in the same way.
 //! * **Four rolls**: Becker's two-and-two (two rolls re-orient, two of
 //!   length 2πn translate without turning), the re-orientation swept over
 //!   its one-parameter family, then shortened along the three-parameter
@@ -29,7 +31,9 @@
 use super::assemble::{accept, direct_plan, empty_plan, exhausted};
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};
 use super::plan::{Piece, Plan};
-use super::rolls::{three_roll_ends, three_roll_headings, two_roll, Quat, Rolls, Unknowns};
+use super::rolls::{
+    three_roll_headings, three_roll_phases, two_roll, Descent, Quat, Rolls, Unknowns,
+};
 use crate::flows::Field;
 use crate::numeric::{atan2, sin_cos};
 use crate::rolling::{Maneuver, Roller, Segment};
@@ -59,8 +63,9 @@ const NEIGHBOURS: f64 = 1.5;
 const CURVE_STEPS: usize = 60;
 /// Samples of the two-roll re-orientation family (four rolls).
 const REORIENT_SAMPLES: usize = 64;
-/// Steps of the four-roll descent.
-const FAMILY_STEPS: usize = 80;
+/// Steps of the four-roll descent (80 gave the same plans on the bench
+/// goals once its trial steps were projected to 1e-8 only).
+const FAMILY_STEPS: usize = 40;
 /// Rolls shorter than this (radii) are left out when the plan still
 /// passes without them.
 const TINY_ROLL: f64 = 1e-9;
@@ -194,11 +199,10 @@ fn crossings(rolls: &Rolls, samples: usize) -> Vec<(f64, Unknowns)> {
 
 /// Points of the three-roll family near a grid of the cube `(0, 2π)³`
 /// of lengths (`steps` per side, cell centres, the four branches of the
-/// closed form of docs/MATH.md §9(a)), for the closed pieces of the family
-/// that cross no face `ℓ_k = 2πn`: candidates (position error below
+/// closed form of docs/MATH.md §9(a)): candidates (position error below
 /// [`NEAR`] steps) shortest first (length plus error), at most
 /// [`CUBE_TRIES`], none within [`NEIGHBOURS`] steps of one taken before on
-/// the same branch. Empty where `|Δ| ≥ 6π`: no such piece reaches.
+/// the same branch. Empty where `|Δ| ≥ 6π`: no point of the cube reaches.
 fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
     let h = TAU / steps as f64;
     if rolls.target.norm() >= 3.0 * TAU {
@@ -214,7 +218,8 @@ fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
     let mut candidates: Vec<(f64, usize, [usize; 3])> = Vec::new();
     // |Σ ℓ_k e^{iθ_k}| ≤ Σ ℓ_k: a point shorter than |Δ| by NEAR steps
     // misses by at least that much, and is no candidate.
-    let shortest = rolls.target.norm() - NEAR * h;
+    let distance = rolls.target.norm();
+    let shortest = distance - NEAR * h;
     for (i, &(l1, half1)) in grid.iter().enumerate() {
         for (j, &(l2, half2)) in grid.iter().enumerate() {
             for (k, &(l3, half3)) in grid.iter().enumerate() {
@@ -223,11 +228,17 @@ fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
                 }
                 let l = [l1, l2, l3];
                 for (sheet, goal) in signs.iter().enumerate() {
-                    let ends = three_roll_ends([half1, half2, half3], l, goal);
-                    for (root, end) in ends.into_iter().enumerate() {
-                        let Some(end) = end else {
+                    let branches = three_roll_phases([half1, half2, half3], goal);
+                    for (root, relative) in branches.into_iter().enumerate() {
+                        let Some(relative) = relative else {
                             continue;
                         };
+                        // The miss is at least ||end| − |Δ||, which needs no
+                        // common heading: most points end there.
+                        if (relative.reach(l) - distance).abs() >= NEAR * h {
+                            continue;
+                        }
+                        let end = relative.end(l, goal);
                         let miss = (end - rolls.target).norm() / h;
                         if miss < NEAR {
                             let key = l1 + l2 + l3 + miss * h;
@@ -260,13 +271,14 @@ fn cube_seeds(rolls: &Rolls, steps: usize) -> Vec<Unknowns> {
 }
 
 /// The shortest three-roll plan the search of docs/MATH.md §9(b) finds:
-/// a descent along the family from every face crossing and from the
-/// candidates of the cube.
+/// descents along the family from the candidates of the cube, then, only
+/// where a plan with a whole turn could still be shorter
+/// ([`outside_bound`]), from every face crossing.
 fn three_rolls(rolls: &Rolls, refine: usize, tol: f64, effort: &mut Effort) -> Option<Found> {
-    let mut minima: Vec<Unknowns> = Vec::new();
+    let mut descents: Vec<Descent> = Vec::new();
     let mut best: Option<Found> = None;
     let mut consider = |x: Unknowns, best: &mut Option<Found>, effort: &mut Effort| {
-        descend_from(rolls, x, tol, &mut minima, best, effort)
+        descend_from(rolls, x, tol, &mut descents, best, effort)
     };
     let mut reached = 0;
     let steps = CUBE_STEPS * refine.min(2);
@@ -285,24 +297,27 @@ fn three_rolls(rolls: &Rolls, refine: usize, tol: f64, effort: &mut Effort) -> O
     best
 }
 
-/// One descent along the three-roll family from `x`: its minimum joins
-/// `minima` and, if shorter, becomes `best`. Whether it reached the family.
+/// One descent along the three-roll family from `x`: it joins `descents`
+/// (its path stops later ones) and its minimum, if shorter, becomes
+/// `best`. Whether it reached the family.
 fn descend_from(
     rolls: &Rolls,
     x: Unknowns,
     tol: f64,
-    minima: &mut Vec<Unknowns>,
+    descents: &mut Vec<Descent>,
     best: &mut Option<Found>,
     effort: &mut Effort,
 ) -> bool {
     effort.descents += 1;
-    let Some(m) = rolls.descend_curve(x, minima, CURVE_STEPS, &mut effort.jacobians) else {
+    let Some(d) = rolls.descend_curve(x, descents, CURVE_STEPS, &mut effort.jacobians) else {
         return false;
     };
-    if minima.contains(&m) {
+    let m = d.minimum;
+    let known = descents.iter().any(|k| k.minimum == m);
+    descents.push(d);
+    if known {
         return true;
     }
-    minima.push(m);
     if let Some((x, _)) = rolls.project(m, tol.min(1e-13), 20, &mut effort.jacobians) {
         let length = rolls.length(&x);
         if best.is_none_or(|b| length < b.length) {
@@ -313,9 +328,12 @@ fn descend_from(
 }
 
 /// A lower bound on the length of three rolls with one of them at least a
-/// turn (outside the cube): with `ℓ_k = 2πm_k + ε_k`, `ε_k ∈ [0, 2π)`, the
-/// rolls `ε_k` make `±G`, so `Σε ≥ angle(G)`, and they end at
-/// `iΔ − 2πm e^{iθ_k}`, so `Σε ≥ 2π − |Δ|`: `L ≥ 2π + max(angle, 2π − |Δ|)`.
+/// turn long, outside the cube (docs/MATH.md §9(b)). With
+/// `|ℓ_k| = 2πm_k + ε_k`, `ε_k ∈ [0, 2π)`, a roll of `2πm` more turns the
+/// ball the same up to sign, so the rolls `ε_k` make `±G` and
+/// `Σε ≥ angle(G)` (angles add at most); with `Σm = 1` they end at
+/// `iΔ − 2π e^{iθ_k}`, so `Σε ≥ 2π − |Δ|`; with `Σm ≥ 2`, `L ≥ 4π` anyway.
+/// Hence `L ≥ 2π + max(angle(G), 2π − |Δ|)`.
 fn outside_bound(rolls: &Rolls) -> f64 {
     let angle = 2.0 * crate::numeric::acos(rolls.goal[0].abs().min(1.0));
     TAU + angle.max(TAU - rolls.target.norm())
@@ -413,20 +431,49 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
     }
     for found in choices {
         // A descent that ends at a roll's kink (|ℓ| → 0) leaves a roll of
-        // nearly no length: the plan without it, if it still passes.
+        // nearly no length: the plan without it, solved again on the
+        // family of the rolls left (from within TINY_ROLL of it), else
+        // as it is with the roll set to zero, if that still passes.
         let mut pruned = found;
         for k in 0..found.n {
             if found.x[k].abs() < TINY_ROLL {
                 pruned.x[k] = 0.0;
             }
         }
-        for f in [pruned, found] {
+        let candidates = [resolved(request, &pruned, &mut effort), Some(pruned), Some(found)];
+        for f in candidates.into_iter().flatten() {
             if let Some(p) = finish(request, &f, iterations) {
                 return Ok(p);
             }
         }
     }
     Err(exhausted(request))
+}
+
+/// `found` without its rolls of zero length, projected again onto the
+/// family of the rolls left (five equations in `2n'` unknowns, `n' = 3`:
+/// a kink of the four-roll family is a three-roll plan); `None` if no roll
+/// was left out, fewer than three are left, or it does not converge.
+fn resolved(request: &PlanRequest, found: &Found, effort: &mut Effort) -> Option<Found> {
+    let kept: Vec<usize> = (0..found.n).filter(|&k| found.x[k] != 0.0).collect();
+    let n = kept.len();
+    if n == found.n || n < 3 {
+        return None;
+    }
+    let mut x = [0.0; 8];
+    for (i, &k) in kept.iter().enumerate() {
+        x[i] = found.x[k];
+        x[n + i] = found.x[found.n + k];
+    }
+    let (rotation, delta) = relative(request);
+    let rolls = Rolls::new(n, &rotation, delta);
+    let tol = (1e-3 * request.options.tolerance).min(1e-13);
+    let (x, _) = rolls.project(x, tol, 20, &mut effort.jacobians)?;
+    Some(Found {
+        n,
+        x,
+        length: rolls.length(&x),
+    })
 }
 
 /// The world segments of `found` for `request`, accepted by executing them.
@@ -534,12 +581,79 @@ mod tests {
         let only_faces = crossings(&rolls, FAMILY_SAMPLES)
             .into_iter()
             .filter_map(|(_, x)| rolls.descend_curve(x, &[], CURVE_STEPS, &mut effort.jacobians))
-            .map(|m| rolls.length(&m))
+            .map(|d| rolls.length(&d.minimum))
             .fold(f64::INFINITY, f64::min);
         assert!(only_faces > known + 1e-6, "faces alone: {only_faces}");
         let three = straight_search(&req, 1).three.expect("a three-roll plan");
         assert!(three <= known + 1e-9, "three {three}, known {known}");
         let p = plan(&req).expect("plans");
         assert!(p.maneuver.path_length() <= known + 1e-9);
+    }
+
+    /// Three rolls `x` (headings after lengths) and the goal they reach
+    /// from the identity, as a request's relative problem.
+    fn reached(x: &Unknowns) -> Rolls {
+        let mut end = Vector2::zeros();
+        for k in 0..3 {
+            let (s, c) = sin_cos(x[3 + k]);
+            end += Vector2::new(c, s) * x[k];
+        }
+        // Σ ℓ e^{iθ} = iΔ.
+        let delta = Vector2::new(end.y, -end.x);
+        Rolls::new(3, &super::super::rolls::product(x, 3), delta)
+    }
+
+    /// The bound that lets the search skip the faces is a lower bound: no
+    /// three rolls with one of a whole turn or more are shorter.
+    #[test]
+    fn no_plan_with_a_whole_turn_is_shorter_than_the_outside_bound() {
+        let mut rng = crate::numeric::SplitMix64(21);
+        for i in 0..2000 {
+            let mut x = [0.0; 8];
+            for k in 0..3 {
+                x[k] = TAU * rng.next_f64();
+                x[3 + k] = TAU * rng.next_f64();
+            }
+            // One roll (or, every fourth sample, two) of at least a turn.
+            x[i % 3] += TAU * (1.0 + (i % 2) as f64 * rng.next_f64());
+            if i % 4 == 0 {
+                x[(i + 1) % 3] += TAU;
+            }
+            let rolls = reached(&x);
+            let length = rolls.length(&x);
+            assert!(
+                length >= outside_bound(&rolls) - 1e-9,
+                "sample {i}: length {length}, bound {}",
+                outside_bound(&rolls)
+            );
+        }
+    }
+
+    /// The bound is not empty: a goal whose plans all lie in the cube and
+    /// beat it needs no face (the search's usual case), and a far goal,
+    /// which the cube cannot reach, is planned from the faces.
+    #[test]
+    fn the_faces_are_searched_only_where_the_cube_can_be_beaten() {
+        let near_goal = [1.0, 1.5, 2.0, 0.3, 2.0, -1.0, 0.0, 0.0];
+        let rolls = reached(&near_goal);
+        let mut effort = Effort::default();
+        let found = three_rolls(&rolls, 1, 1e-12, &mut effort).expect("three rolls");
+        assert!(found.length <= 4.5 + 1e-9 && found.length < outside_bound(&rolls));
+        // Every descent was one of the cube's: none from the faces, which
+        // would have had seeds.
+        let cube = cube_seeds(&rolls, CUBE_STEPS).len();
+        assert!(
+            effort.descents <= cube,
+            "{} descents, {cube} cube seeds",
+            effort.descents
+        );
+        assert!(!crossings(&rolls, FAMILY_SAMPLES).is_empty());
+        // |Δ| ≥ 6π: no cube candidates at all, the faces plan it.
+        let turn = nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), 1.0);
+        let far = Rolls::new(3, &turn, Vector2::new(30.0, 4.0));
+        assert!(cube_seeds(&far, CUBE_STEPS).is_empty());
+        let mut effort = Effort::default();
+        let found = three_rolls(&far, 1, 1e-12, &mut effort).expect("three rolls");
+        assert!(found.length >= crate::numeric::hypot(30.0, 4.0) - 1e-9);
     }
 }

@@ -440,7 +440,11 @@ pub(super) fn plan(request: &PlanRequest) -> Result<Plan, PlanError> {
                 pruned.x[k] = 0.0;
             }
         }
-        let candidates = [resolved(request, &pruned, &mut effort), Some(pruned), Some(found)];
+        let candidates = [
+            resolved(request, &pruned, &mut effort),
+            Some(pruned),
+            Some(found),
+        ];
         for f in candidates.into_iter().flatten() {
             if let Some(p) = finish(request, &f, iterations) {
                 return Ok(p);

@@ -1,8 +1,9 @@
 //! The shortest planner for bodies of revolution: seeded goals reached on
 //! spheroids and an egg (world-frame execution and rigid-body RK4), G1
 //! corners, unit speed, never longer than the `auto` plan, determinism,
-//! `segments` refused, the sphere's fast path, and the flagged `auto` plan
-//! where the family is not planned (a user profile, a far goal).
+//! `segments` refused, the sphere's fast path, far goals (a straight lead),
+//! and the flagged `auto` plan where the family is not planned (a user
+//! profile).
 // Reference values from the platform's own libm (std's f64 methods): a
 // second implementation beside the library's pure-Rust one.
 #![allow(clippy::disallowed_methods)]
@@ -191,14 +192,41 @@ fn a_profile_gets_the_auto_plan_flagged() {
     assert_eq!(p.optimality.unwrap().family, "auto");
 }
 
+/// Far goals (beyond `SHORTEST_BODY_REACH` sizes) get a G1 plan with a
+/// straight lead: before, they got the `auto` plan flagged.
 #[test]
-fn a_far_goal_gets_the_auto_plan_flagged() {
-    let goal = Configuration {
-        position: Vector2::new(30.0, 0.0),
-        orientation: UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.7, 0.0)),
-    };
-    let p = plan_and_check(&prolate(), Configuration::identity(), goal);
-    assert_eq!(p.optimality.unwrap().family, "auto");
+fn a_far_goal_gets_a_g1_plan_with_a_straight_lead() {
+    let goals = [
+        (
+            prolate(),
+            Vector2::new(30.0, 0.0),
+            Vector3::new(0.0, 0.7, 0.0),
+        ),
+        (
+            oblate(),
+            Vector2::new(-25.0, 31.0),
+            Vector3::new(0.4, -0.2, 1.1),
+        ),
+        (
+            egg(),
+            Vector2::new(12.0, -55.0),
+            Vector3::new(-0.9, 0.3, 0.5),
+        ),
+    ];
+    for (shape, position, axis) in goals {
+        let size = shared_surface(&shape).unwrap().size;
+        let goal = Configuration {
+            position: position * size,
+            orientation: UnitQuaternion::from_scaled_axis(axis),
+        };
+        let p = plan_and_check(&shape, Configuration::identity(), goal);
+        let o = p.optimality.unwrap();
+        assert_eq!(o.family, "g1-arcs", "{shape:?}");
+        assert!(o.reduced_hessian_min_eigenvalue > 0.0, "{shape:?}");
+        // The lead is one straight segment, the first.
+        assert_eq!(p.maneuver.segments[0].turn_rate, 0.0);
+        assert!(p.maneuver.segments[0].length() / size > 10.0);
+    }
 }
 
 #[test]

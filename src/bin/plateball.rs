@@ -23,10 +23,11 @@ use std::time::Instant;
 pub(crate) const USAGE: &str = "usage:
   plateball plan                     plan requests (JSON Lines on stdin) -> maneuvers
   plateball check [FILE]             re-integrate maneuvers (RK4) and print end errors
-  plateball bench [--n N] [--seed S] [--shape JSON [--check]] [--planner NAME [--pieces P]] [--sweep-check]
+  plateball bench [--n N] [--seed S] [--shape JSON [--check] [--far]] [--planner NAME [--pieces P]] [--sweep-check]
                                      plan a seeded goal set and print timing figures
                                      (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
                                      --check: with --shape, the independent RK4 check of every plan;
+                                     --far: with --shape, goals 20 to 60 body sizes away;
                                      --sweep-check: straight's three-roll sweep against one 16x finer)
   plateball bench --scenes [--n N] [--seed S] [--emit-requests]
                                      plan seeded scenes (workspaces, posts, corridors, pockets;
@@ -152,6 +153,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
     let mut planner = PlannerKind::Auto;
     let mut sweep_check = false;
     let mut rk4_check = false;
+    let mut far = false;
     let mut pieces = None;
     let mut scenes = false;
     let mut it = args.iter();
@@ -170,6 +172,10 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         }
         if flag == "--check" {
             rk4_check = true;
+            continue;
+        }
+        if flag == "--far" {
+            far = true;
             continue;
         }
         let value = it
@@ -215,10 +221,10 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         return emit_requests(n, seed, shape);
     }
     if let Some(shape) = shape {
-        return bench_body(n, seed, shape, planner, pieces, rk4_check);
+        return bench_body(n, seed, shape, planner, pieces, rk4_check, far);
     }
-    if rk4_check {
-        return Err(io::Error::other("--check: only with --shape"));
+    if rk4_check || far {
+        return Err(io::Error::other("--check, --far: only with --shape"));
     }
     if sweep_check {
         return bench_sweep(n, seed);
@@ -417,7 +423,9 @@ fn emit_requests(n: usize, seed: u64, shape: Option<Shape>) -> io::Result<bool> 
 /// timing and reported apart. With `--planner shortest` also the ratio of
 /// lengths to the `auto` plan (a shortest plan carries it) and the range
 /// of the optimality evidence; with `--check` the independent RK4 check of
-/// every plan (untimed).
+/// every plan (untimed); with `--far` each goal contact moved along its
+/// direction to 20 + 40·frac(0.618·i) body sizes from the start (the
+/// orientations kept).
 fn bench_body(
     n: usize,
     seed: u64,
@@ -425,6 +433,7 @@ fn bench_body(
     planner: PlannerKind,
     pieces: Option<usize>,
     rk4_check: bool,
+    far: bool,
 ) -> io::Result<bool> {
     let started = Instant::now();
     let surface = shared_surface(&shape).map_err(|e| io::Error::other(e.to_string()))?;
@@ -439,7 +448,12 @@ fn bench_body(
     let (mut worst_rk4, mut rk4_failed) = (0.0f64, 0usize);
     let (mut fallbacks, mut execute_us) = (0usize, vec![]);
     let mut successes = 0usize;
-    for (start, goal) in body_bench_pairs(n, seed, size) {
+    for (i, (start, mut goal)) in body_bench_pairs(n, seed, size).into_iter().enumerate() {
+        if far {
+            let d = goal.position - start.position;
+            let want = (20.0 + 40.0 * (0.618_033_988_749_895 * i as f64).fract()) * size;
+            goal.position = start.position + d * (want / d.norm().max(1e-300));
+        }
         let mut request = PlanRequest::for_shape(start, goal, shape.clone());
         request.options.planner = planner;
         let started = Instant::now();
@@ -483,6 +497,7 @@ fn bench_body(
     lengths.sort_by(f64::total_cmp);
     let mut report = timing_report(n, successes, &times);
     report["shape"] = json!(shape);
+    report["far"] = json!(far);
     report["planner"] = json!(planner.name());
     report["median_path_sizes"] = json!(percentile(&lengths, 0.5));
     report["plate_stops"] = json!(stops);

@@ -10,21 +10,25 @@
 use super::super::assemble::{accept, direct_plan, exhausted};
 use super::super::options::{PlanError, PlanRequest, PlannerKind, Timing};
 use super::super::plan::{Optimality, Plan};
+use super::super::plan_on_surface;
 use super::arcs::{Target, FIRST, LENGTH};
 use super::body_arcs::{BodyTarget, Curvature, STEP};
 use super::optimize::{self, Optimum, FEASIBLE};
 use super::{arc_segments, merged_arcs, optimality, refine, same_minimum, seeds, Z};
 use crate::flows::Field;
+use crate::numeric::{atan2, sin_cos};
 use crate::rolling::{Maneuver, Segment};
 use crate::surface::Surface;
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector2};
 use std::sync::Arc;
 
-/// Goals farther than this (body sizes) from the start get the `auto`
-/// plan ([`fallback`]): the arcs, integrated, would turn the body through
-/// hundreds of radians, and the far plans of the ball (a straight lead)
-/// have no closed form for a body.
+/// Goals farther than this (body sizes) from the start get a straight lead
+/// towards the goal before the arcs (docs/MATH.md §10(g)): equal arcs over
+/// tens of sizes each roll the body through radians apiece and cannot bend
+/// where a far plan must.
 pub const SHORTEST_BODY_REACH: f64 = 20.0;
+/// The length (sizes) a far goal's arcs cover after the lead.
+const LOCAL: f64 = 10.0;
 
 /// The shortest plan for `surface` within the family of `pieces` G1 arcs;
 /// `request` is validated, its radius the body's size, and `reference` is
@@ -42,26 +46,35 @@ pub(super) fn plan(
         return Ok(fallback(reference));
     };
     let offset = (request.goal.position - request.start.position) / size;
-    if offset.norm() > SHORTEST_BODY_REACH {
-        return Ok(fallback(reference));
-    }
     let reference_length = reference.maneuver.path_length();
     let goal = *request.goal.orientation.to_rotation_matrix().matrix();
-    let target = BodyTarget {
+    let mut target = BodyTarget {
         offset,
         start: request.start.orientation,
         goal,
         curvature,
         bound: surface.max_curvature() * size,
         step: STEP,
+        lead: 0.0,
     };
     if offset.amax() <= FEASIBLE && request.start.rotation_distance(&request.goal) <= FEASIBLE {
         // Already there (to far below any tolerance): no path at all.
         return assemble(request, &surface, vec![], None, 0).ok_or_else(|| exhausted(request));
     }
-    // The ball's seeds read only the offset of a target.
-    let flat = Target::new(offset, Matrix3::identity());
-    let seeds = seeds::seeds(&reference.maneuver, &flat, size);
+    // A far goal: the seeds are the `auto` plan from the end of the lead.
+    let mut local = reference.maneuver.clone();
+    let distance = offset.norm();
+    if distance > SHORTEST_BODY_REACH {
+        target.lead = distance - LOCAL;
+        match after_lead(request, &surface, atan2(offset.y, offset.x), target.lead) {
+            Some(m) => local = m,
+            None => return Ok(fallback(reference)),
+        }
+    }
+    // The ball's seeds read only the offset and lead of a target.
+    let mut flat = Target::new(offset, Matrix3::identity());
+    flat.lead = target.lead;
+    let seeds = seeds::seeds(&local, &flat, size);
     // The shortest accepted plan of the family no longer than the `auto`
     // one; if there is none, the `auto` plan itself, flagged.
     let best = search(seeds, &target, pieces, |o| {
@@ -71,9 +84,30 @@ pub(super) fn plan(
     Ok(best.unwrap_or_else(|| fallback(reference)))
 }
 
+/// The `auto` plan from the end of a straight lead of `lead` sizes at
+/// `heading` to the same goal (its path seeds the arcs after the lead):
+/// the lead executed in the world frame, as the plan will be.
+fn after_lead(
+    request: &PlanRequest,
+    surface: &Arc<Surface>,
+    heading: f64,
+    lead: f64,
+) -> Option<Maneuver> {
+    let (s, c) = sin_cos(heading);
+    let segment = Segment {
+        duration: lead,
+        velocity: Vector2::new(c, s) * surface.size,
+        turn_rate: 0.0,
+    };
+    let mut rest = request.clone();
+    rest.options.planner = PlannerKind::Auto;
+    rest.start = Maneuver::body(surface.clone(), request.start, vec![segment]).end();
+    Some(plan_on_surface(&rest, surface.clone()).ok()?.maneuver)
+}
+
 /// The `auto` plan, returned by the shortest planner when it finds no G1
-/// plan of its family no longer than it, for a goal beyond
-/// [`SHORTEST_BODY_REACH`], or for a user profile: its evidence says so,
+/// plan of its family no longer than it, or for a user profile: its
+/// evidence says so,
 /// with family `"auto"`, no pieces, and no KKT residual or eigenvalue
 /// (NaN, `null` in JSON). Its planner stays the alternating one, its
 /// segments `g₁` arcs and `g₂` lines with corners (not smooth).
@@ -180,7 +214,8 @@ fn finish(
 ) -> Option<Plan> {
     let size = surface.size;
     let timing = request.options.timing.unwrap_or(Timing::Length);
-    let flat = Target::new(target.offset, Matrix3::identity());
+    let mut flat = Target::new(target.offset, Matrix3::identity());
+    flat.lead = target.lead;
     let segments = arc_segments(&merged_arcs(&optimum.z, &flat), size, timing);
     let optimality = optimality(optimum, target, reference_length);
     assemble(

@@ -186,6 +186,9 @@ pub(super) struct BodyTarget {
     /// Extrapolation step (rad of turn): [`STEP`] for the final family,
     /// larger for a coarse model of the search.
     pub step: f64,
+    /// A straight roll of this length (sizes, ≥ 0) at the initial heading
+    /// before the arcs: fixed, not an unknown (far goals, `bodies`).
+    pub lead: f64,
 }
 
 /// The heading-frame axis field: `a`, `Ω` and `DΩ` (rows) at `q`.
@@ -333,7 +336,12 @@ impl Family for BodyTarget {
         let h = z[LENGTH] / n as f64;
         let kappa = &z[FIRST..FIRST + n];
         let steps: Vec<usize> = kappa.iter().map(|&k| self.steps(h, k)).collect();
-        let total = steps.iter().fold(0usize, |a, &s| a.saturating_add(s));
+        let lead_steps = if self.lead > 0.0 {
+            self.steps(self.lead, 0.0)
+        } else {
+            0
+        };
+        let total = steps.iter().fold(lead_steps, |a, &s| a.saturating_add(s));
         if h.is_nan() || h <= 0.0 || total > MAX_STEPS {
             return unreachable(z.len(), jacobian);
         }
@@ -343,7 +351,8 @@ impl Family for BodyTarget {
         heading[0] = (c0, s0);
         let mut turned = [Vector2::zeros(); MAX_PIECES];
         let mut chords = Vec::with_capacity(n);
-        let mut reach = Vector2::zeros();
+        // The lead runs straight along the first arc's heading.
+        let mut reach = Vector2::new(c0, s0) * self.lead;
         let mut theta = z[0];
         for i in 0..n {
             let a = arc(kappa[i], h);
@@ -358,6 +367,15 @@ impl Family for BodyTarget {
         let (hs, hc) = sin_cos(0.5 * z[0]);
         let q0 = UnitQuaternion::from_quaternion(Quaternion::new(hc, 0.0, 0.0, -hs)) * self.start;
         let mut q = [q0.w, q0.i, q0.j, q0.k];
+        let mut lead_map = Matrix3::identity();
+        if lead_steps > 0 {
+            if jacobian {
+                let e = self.roll_with_tangents(q, self.lead, 0.0, lead_steps);
+                (q, lead_map) = (e.q, e.m);
+            } else {
+                q = self.roll(q, self.lead, 0.0, lead_steps);
+            }
+        }
         let mut ends = Vec::with_capacity(if jacobian { n } else { 0 });
         for i in 0..n {
             if jacobian {
@@ -410,7 +428,9 @@ impl Family for BodyTarget {
             after += turned[i];
             later *= e.m;
         }
-        // θ₀ turns the start of the heading frame (ξ₀ = −e_z) and the end.
+        // θ₀ turns the start of the heading frame (ξ₀ = −e_z), carried
+        // through the lead too, and the end.
+        later *= lead_map;
         put(0, perp(reach), ez - later * ez);
         let scale = 1.0 / n as f64;
         put(LENGTH, dl_pos * scale, (ez * total + dl_phi) * scale);
@@ -458,6 +478,7 @@ mod tests {
             curvature: Curvature::of(surface).unwrap(),
             bound: surface.max_curvature() * surface.size,
             step: STEP,
+            lead: 0.0,
         };
         (z, target)
     }
@@ -489,16 +510,25 @@ mod tests {
         }
     }
 
+    /// Every body without a lead, and one with (a far goal's).
+    fn cases() -> Vec<(Shape, f64)> {
+        let mut out: Vec<(Shape, f64)> = shapes().into_iter().map(|s| (s, 0.0)).collect();
+        out.push((shapes()[1].clone(), 3.5));
+        out
+    }
+
     #[test]
     fn the_end_state_is_what_the_executor_rolls_to() {
-        for shape in shapes() {
+        for (shape, lead) in cases() {
             let s = Arc::new(Surface::new(&shape).unwrap());
             let (z, target) = sample(&s);
+            let target = BodyTarget { lead, ..target };
             let start = Configuration {
                 position: Vector2::new(3.0, 1.0),
                 orientation: target.start,
             };
-            let flat = Target::new(target.offset, Matrix3::identity());
+            let mut flat = Target::new(target.offset, Matrix3::identity());
+            flat.lead = lead;
             let segments = arcs(&z, &flat)
                 .into_iter()
                 .map(|(heading, h, k)| Segment {
@@ -520,9 +550,10 @@ mod tests {
 
     #[test]
     fn jacobian_matches_central_differences() {
-        for shape in shapes() {
+        for (shape, lead) in cases() {
             let s = Surface::new(&shape).unwrap();
             let (z, target) = sample(&s);
+            let target = BodyTarget { lead, ..target };
             let (r0, jac) = target.end(&z, true);
             assert_eq!(r0, target.end(&z, false).0);
             let h = 1e-6;

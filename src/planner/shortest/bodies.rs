@@ -27,8 +27,9 @@ use std::sync::Arc;
 /// tens of sizes each roll the body through radians apiece and cannot bend
 /// where a far plan must.
 pub const SHORTEST_BODY_REACH: f64 = 20.0;
-/// The length (sizes) a far goal's arcs cover after the lead.
-const LOCAL: f64 = 10.0;
+/// The lengths (sizes) a far goal's arcs cover after the lead, tried in
+/// turn until one gives a plan.
+const LOCALS: [f64; 2] = [10.0, 16.0];
 
 /// The shortest plan for `surface` within the family of `pieces` G1 arcs;
 /// `request` is validated, its radius the body's size, and `reference` is
@@ -61,26 +62,39 @@ pub(super) fn plan(
         // Already there (to far below any tolerance): no path at all.
         return assemble(request, &surface, vec![], None, 0).ok_or_else(|| exhausted(request));
     }
-    // A far goal: the seeds are the `auto` plan from the end of the lead.
-    let mut local = reference.maneuver.clone();
     let distance = offset.norm();
-    if distance > SHORTEST_BODY_REACH {
-        target.lead = distance - LOCAL;
-        match after_lead(request, &surface, atan2(offset.y, offset.x), target.lead) {
-            Some(m) => local = m,
-            None => return Ok(fallback(reference)),
+    // A far goal: the seeds are the `auto` plan from the end of the lead;
+    // if no plan is found after it, a shorter lead leaves the arcs more
+    // room.
+    let locals: &[f64] = if distance > SHORTEST_BODY_REACH {
+        &LOCALS
+    } else {
+        &[0.0]
+    };
+    let mut best = None;
+    for &rest in locals {
+        let mut local = reference.maneuver.clone();
+        if rest > 0.0 {
+            target.lead = distance - rest;
+            match after_lead(request, &surface, atan2(offset.y, offset.x), target.lead) {
+                Some(m) => local = m,
+                None => continue,
+            }
+        }
+        // The ball's seeds read only the offset and lead of a target.
+        let mut flat = Target::new(offset, Matrix3::identity());
+        flat.lead = target.lead;
+        let seeds = seeds::seeds(&local, &flat, size);
+        // The shortest accepted plan of the family no longer than the
+        // `auto` one; if there is none, the `auto` plan itself, flagged.
+        best = search(seeds, &target, pieces, |o| {
+            let plan = finish(request, &surface, &target, &o, reference_length)?;
+            (plan.maneuver.path_length() <= reference_length).then_some(plan)
+        });
+        if best.is_some() {
+            break;
         }
     }
-    // The ball's seeds read only the offset and lead of a target.
-    let mut flat = Target::new(offset, Matrix3::identity());
-    flat.lead = target.lead;
-    let seeds = seeds::seeds(&local, &flat, size);
-    // The shortest accepted plan of the family no longer than the `auto`
-    // one; if there is none, the `auto` plan itself, flagged.
-    let best = search(seeds, &target, pieces, |o| {
-        let plan = finish(request, &surface, &target, &o, reference_length)?;
-        (plan.maneuver.path_length() <= reference_length).then_some(plan)
-    });
     Ok(best.unwrap_or_else(|| fallback(reference)))
 }
 

@@ -87,12 +87,12 @@ pub use lie::{
     TIP_OFFSET,
 };
 pub use planner::{
-    bench_scenes, plan, plan_on_surface, plan_shortest, planar_bound, scene_margin,
-    straight_search, study_segments, Axis, ChartKind, ChartName, Continuation, GoalResult,
-    Optimality, Piece, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Refusal, SceneCase,
-    SceneFamily, SegmentStudy, StraightSearch, StudyGrid, Tally, Timing, DEFAULT_MAX_ITERATIONS,
-    DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT, MAX_POSITION_RADII,
-    MAX_TOLERANCE, MIN_ITERATIONS, MIN_MARGIN, MIN_TOLERANCE, PASSAGE_WIDTH,
+    bench_body_scenes, bench_scenes, plan, plan_on_surface, plan_shortest, planar_bound,
+    scene_margin, straight_search, study_segments, Axis, ChartKind, ChartName, Continuation,
+    GoalResult, Optimality, Piece, Plan, PlanError, PlanOptions, PlanRequest, PlannerKind, Refusal,
+    SceneCase, SceneFamily, SegmentStudy, StraightSearch, StudyGrid, Tally, Timing,
+    DEFAULT_MAX_ITERATIONS, DEFAULT_POLE_MARGIN, DEFAULT_TOLERANCE, MAX_ITERATIONS, MAX_LIMIT,
+    MAX_POSITION_RADII, MAX_TOLERANCE, MIN_ITERATIONS, MIN_MARGIN, MIN_TOLERANCE, PASSAGE_WIDTH,
     RELATIVE_POSITION_FLOOR, SHORTEST_PIECES, STUDY_TOLERANCE,
 };
 pub use rolling::{

@@ -28,9 +28,11 @@ pub(crate) const USAGE: &str = "usage:
                                      (--pieces: the shortest planner's family of 8, 16, 32 or 64 arcs;
                                      --check: with --shape, the independent RK4 check of every plan;
                                      --sweep-check: straight's three-roll sweep against one 16x finer)
-  plateball bench --scenes [--n N] [--seed S] [--emit-requests]
+  plateball bench --scenes [--n N] [--seed S] [--shape JSON] [--emit-requests]
                                      plan seeded scenes (workspaces, posts, corridors, pockets;
                                      feasible and not) and print success, refusals, timing, length
+                                     (--shape: a body of size 1 in boxes, posts, corridors, an L-turn
+                                     and the refusals, its circumradius the margin)
   plateball study segments [--threads T] [--out DIR]
                                      the segment-count study (N = 5, 6, 7, 9) on the full grid:
                                      DIR/segments.json and DIR/segments.svg (DIR: docs)
@@ -209,7 +211,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         )));
     }
     if scenes {
-        return scenes::bench(n, seed, emit);
+        return scenes::bench(n, seed, emit, shape);
     }
     if emit {
         return emit_requests(n, seed, shape);

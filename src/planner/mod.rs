@@ -35,7 +35,8 @@ pub use options::{
 };
 pub use plan::{ChartKind, ChartName, Optimality, Piece, Plan};
 pub use scene::{
-    bench_scenes, planar_bound, scene_margin, SceneCase, SceneFamily, MIN_MARGIN, PASSAGE_WIDTH,
+    bench_body_scenes, bench_scenes, planar_bound, scene_margin, SceneCase, SceneFamily,
+    MIN_MARGIN, PASSAGE_WIDTH,
 };
 pub use shortest::SHORTEST_PIECES;
 pub use straight::{straight_search, StraightSearch};

@@ -2,9 +2,9 @@
 
 use super::percentile;
 use plateball::{
-    bench_scenes, check_path, plan, planar_bound, random_orientation, scene_margin, ConfigDoc,
-    Configuration, FreeSpace, Obstacle, PlanError, PlanRequest, RequestDoc, Scene, Stroke,
-    Workspace, DEFAULT_TOLERANCE,
+    bench_body_scenes, bench_scenes, check_path, plan, planar_bound, random_orientation,
+    scene_margin, shared_surface, ConfigDoc, Configuration, FreeSpace, Obstacle, PlanError,
+    PlanRequest, RequestDoc, Scene, Shape, Stroke, Workspace, DEFAULT_TOLERANCE,
 };
 use serde_json::{json, Value};
 use std::io::{self, BufWriter, Write};
@@ -15,8 +15,23 @@ use std::time::Instant;
 /// its path keeps the scene (closed-form check, to rounding); an
 /// infeasible one when it is refused with the expected reason (and
 /// obstacle). Lengths are compared with the shortest planar path.
-pub(crate) fn bench(n: usize, seed: u64, emit: bool) -> io::Result<bool> {
-    let cases = bench_scenes(n, seed);
+pub(crate) fn bench(n: usize, seed: u64, emit: bool, shape: Option<Shape>) -> io::Result<bool> {
+    let cases = match &shape {
+        None => bench_scenes(n, seed),
+        Some(s) => bench_body_scenes(n, seed, s),
+    };
+    if cases.is_empty() {
+        return Err(io::Error::other("--shape: no scene cases for this shape"));
+    }
+    // Lengths in the roller's unit: the ball's radius, the body's size.
+    let unit = match &shape {
+        None => 1.0,
+        Some(s) => {
+            shared_surface(s)
+                .map_err(|e| io::Error::other(e.to_string()))?
+                .size
+        }
+    };
     if emit {
         let mut out = BufWriter::new(io::stdout().lock());
         for c in &cases {
@@ -25,7 +40,7 @@ pub(crate) fn bench(n: usize, seed: u64, emit: bool) -> io::Result<bool> {
                 start: ConfigDoc::from(&r.start),
                 goal: ConfigDoc::from(&r.goal),
                 radius: None,
-                shape: None,
+                shape: r.shape.clone(),
                 segments: None,
                 planner: None,
                 seed: None,
@@ -64,7 +79,7 @@ pub(crate) fn bench(n: usize, seed: u64, emit: bool) -> io::Result<bool> {
         let ok = match (&c.expected, &result) {
             (None, Ok(p)) => {
                 feasible += 1;
-                let r = c.request.radius;
+                let r = unit;
                 let scene = c.request.scene.as_ref().expect("a scene case");
                 let margin = scene_margin(&c.request).ok().flatten().unwrap_or(r);
                 let strokes: Vec<Stroke> = p
@@ -163,7 +178,8 @@ pub(crate) fn bench(n: usize, seed: u64, emit: bool) -> io::Result<bool> {
         "max_end_error": worst_error,
         "min_clearance_radii": least_clearance,
         "by_family": by_family,
-        "correction_by_width": correction_by_width(seed)?,
+        "shape": shape,
+        "correction_by_width": if shape.is_none() { correction_by_width(seed)? } else { Value::Null },
         "failures": failures,
     });
     println!("{report}");

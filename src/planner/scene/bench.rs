@@ -11,6 +11,7 @@ use crate::numeric::{sin_cos, SplitMix64};
 use crate::planner::options::{PlanRequest, Refusal};
 use crate::rolling::Roller;
 use crate::scene::{point_segment, shortest_path, FreeSpace, Obstacle, Scene, Workspace};
+use crate::shape::Shape;
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use std::f64::consts::PI;
 
@@ -150,6 +151,13 @@ fn compatible_goal(request: &PlanRequest) -> Option<UnitQuaternion<f64>> {
     Some(end.orientation)
 }
 
+/// What the cases are dealt for: the ball of radius 1, or a body (its
+/// default margin, its circumradius, is `margin`).
+struct Dealt<'a> {
+    shape: Option<&'a Shape>,
+    margin: f64,
+}
+
 fn case(
     family: SceneFamily,
     start: Configuration,
@@ -157,8 +165,12 @@ fn case(
     workspace: Option<Workspace>,
     obstacles: Vec<Obstacle>,
     expected: Option<Refusal>,
+    dealt: &Dealt,
 ) -> Option<SceneCase> {
-    let mut request = PlanRequest::new(start, goal, 1.0);
+    let mut request = match dealt.shape {
+        None => PlanRequest::new(start, goal, 1.0),
+        Some(shape) => PlanRequest::for_shape(start, goal, shape.clone()),
+    };
     request.scene = Some(Scene::new(workspace, obstacles, None).ok()?);
     Some(SceneCase {
         family,
@@ -169,11 +181,21 @@ fn case(
     })
 }
 
-fn deal(family: SceneFamily, i: usize, d: &mut Dealer) -> Option<SceneCase> {
-    let m = 1.0; // the default margin: the ball's radius
+fn deal(family: SceneFamily, i: usize, d: &mut Dealer, dealt: &Dealt) -> Option<SceneCase> {
+    let m = dealt.margin; // the default margin: the ball's radius, a body's circumradius
+    let case = |family, start, goal, ws, obstacles, expected| {
+        case(family, start, goal, ws, obstacles, expected, dealt)
+    };
     match family {
         SceneFamily::Box => {
-            let (w, h) = (d.u(2.4, 6.0), d.u(2.4, 6.0));
+            // A body's turns in place need a strip about a quarter of its
+            // meridian long: its boxes are 4–8 a side.
+            let (lo, hi) = if dealt.shape.is_some() {
+                (4.0, 8.0)
+            } else {
+                (2.4, 6.0)
+            };
+            let (w, h) = (d.u(lo, hi), d.u(lo, hi));
             let start = {
                 let p = (d.u(-w / 2.0, w / 2.0), d.u(-h / 2.0, h / 2.0));
                 d.at(p.0, p.1)
@@ -378,7 +400,7 @@ fn deal(family: SceneFamily, i: usize, d: &mut Dealer) -> Option<SceneCase> {
             let gap = if family == SceneFamily::Crack {
                 2.0 * m + 1e-9
             } else {
-                d.u(0.8, 1.95)
+                d.u(0.8, 1.95) * m
             };
             let ws = boxed(-5.0, -4.0, 5.0, 4.0);
             let (start, goal) = (
@@ -428,6 +450,10 @@ fn deal(family: SceneFamily, i: usize, d: &mut Dealer) -> Option<SceneCase> {
 /// pocket families every other goal takes the orientation rolling along
 /// the shortest planar path gives.
 pub fn bench_scenes(n: usize, seed: u64) -> Vec<SceneCase> {
+    let ball = Dealt {
+        shape: None,
+        margin: 1.0,
+    };
     let mut out = Vec::with_capacity(n);
     let mut i = 0usize;
     while out.len() < n {
@@ -437,7 +463,7 @@ pub fn bench_scenes(n: usize, seed: u64) -> Vec<SceneCase> {
             seed ^ 0x005C_E4E5_u64.wrapping_mul(i as u64 + 1) ^ (family as u64) << 48,
         ));
         i += 1;
-        let Some(mut c) = deal(family, round, &mut d) else {
+        let Some(mut c) = deal(family, round, &mut d, &ball) else {
             continue;
         };
         let wants = matches!(
@@ -451,6 +477,58 @@ pub fn bench_scenes(n: usize, seed: u64) -> Vec<SceneCase> {
             }
         }
         out.push(c);
+    }
+    out
+}
+
+/// The families [`bench_body_scenes`] deals: a box, posts, corridors of
+/// free width 0.2–2 and an L-turn of 0.3–2 for the contact point, and the
+/// refusals (a wall, a crack, a goal in a post, a start outside).
+const BODY_FAMILIES: [SceneFamily; 8] = [
+    SceneFamily::Box,
+    SceneFamily::Posts,
+    SceneFamily::Corridor,
+    SceneFamily::LTurn,
+    SceneFamily::Wall,
+    SceneFamily::Crack,
+    SceneFamily::GoalInPost,
+    SceneFamily::StartOutside,
+];
+
+/// `n` seeded cases for a body of revolution, dealt round the families
+/// box, posts, corridor, L-turn, wall, crack, goal in a post and start
+/// outside as [`bench_scenes`] deals them for the ball, with the
+/// body's default margin (its circumradius) in place of the ball's radius
+/// and lengths in body sizes (the shapes of the benchmark have size 1).
+pub fn bench_body_scenes(n: usize, seed: u64, shape: &Shape) -> Vec<SceneCase> {
+    let probe = {
+        let mut r = PlanRequest::for_shape(
+            Configuration::identity(),
+            Configuration::identity(),
+            shape.clone(),
+        );
+        r.scene = Scene::new(None, vec![], None).ok();
+        r
+    };
+    let Ok(Some(margin)) = scene_margin(&probe) else {
+        return vec![];
+    };
+    let body = Dealt {
+        shape: Some(shape),
+        margin,
+    };
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0usize;
+    while out.len() < n && i < 100 * n + 100 {
+        let family = BODY_FAMILIES[i % BODY_FAMILIES.len()];
+        let round = i / BODY_FAMILIES.len();
+        let mut d = Dealer(SplitMix64(
+            seed ^ 0x00B0_D1E5_u64.wrapping_mul(i as u64 + 1) ^ (family as u64) << 48,
+        ));
+        i += 1;
+        if let Some(c) = deal(family, round, &mut d, &body) {
+            out.push(c);
+        }
     }
     out
 }

@@ -1,52 +1,115 @@
-//! Bodies of revolution in a scene (docs/MATH.md §11e). A body rolls
-//! exactly only along its `g₁` arcs and `g₂` lines, so it cannot follow an
-//! arbitrary free path as the ball does; instead the body planner plans
-//! legs between waypoints of the free path (each leg from the state the
-//! last one reached, so the end is exact), and a leg whose path leaves the
-//! free space is halved, down to a sixteenth. A leg's plan wanders about
-//! one body size, so bodies get plans where the free space leaves about
-//! that much room round the path; elsewhere the request is refused.
+//! Bodies of revolution in a scene (docs/MATH.md §11(e)): the contact
+//! point rolls exactly along the free path, as the ball's does, and the
+//! orientation left over is removed by a closed train of thin loops at a
+//! site with room.
+//!
+//! A segment prescribes the contact point's path on the plate (a line or
+//! an arc); the body's orientation follows from it, in closed form along
+//! its `g₁` arcs and `g₂` lines and integrated otherwise (`rolling`,
+//! §10(g)). So the course of the free path is rolled as it is, whatever the
+//! corridor's width. What is left differs from the ball's in one way: a
+//! body's rolling is not right-invariant, so the rotation a correction
+//! must make depends on where it is made. At a site, the orientation that
+//! the rest of the course takes to the goal is found by rolling the rest
+//! backwards from the goal (rolling without slip or spin retraces itself
+//! when the contact path is reversed), and the train
+//! ([`super::train::body_train`]) turns the body from the orientation it
+//! arrives with to that one, its loops' widths solved on the executed
+//! turn. A train needs a free strip about a quarter of the body's
+//! meridian long (its roll-out tips the body by a quarter turn); its width
+//! only sets how many loops it takes.
 
-use super::{fits, unsolved, PlanError, Step, CORRECTION};
+use super::correct::{around, rooms, run, sites};
+use super::train::{body_train, Room, Turner, COARSE_STEP, EXTRAPOLATION_STEP};
+use super::{finish, unsolved, PlanError, Step, CORRECTION};
 use crate::config::Configuration;
+use crate::flows::Field;
 use crate::planner::options::PlanRequest;
 use crate::planner::plan::{Piece, Plan};
-use crate::planner::plan_on_surface;
-use crate::rolling::{Maneuver, Roller};
+use crate::rolling::{Roller, Segment};
 use crate::scene::{FreeSpace, Piece as PathPiece};
 use crate::surface::Surface;
-use nalgebra::Vector2;
+use nalgebra::{Rotation2, UnitQuaternion, Vector2};
 use std::sync::Arc;
 
-/// Leg length (body sizes) to start from, and how often a leg may halve.
-const LEG: f64 = 2.0;
-const HALVINGS: usize = 4;
+/// How often a correction that the train cannot make at once is split in
+/// two (each half from the orientation the first reached).
+const SPLITS: usize = 2;
 
-/// The point at arc length `s` along the course.
-fn point_at(course: &[PathPiece], mut s: f64) -> Vector2<f64> {
-    for p in course {
-        let l = p.length();
-        if s <= l && l > 0.0 {
-            return p.split((s / l).clamp(0.0, 1.0)).0.end();
+/// The step that rolls a body along a piece of the free path: the ball's,
+/// with the amplitude in body sizes (the arc is no latitude flow).
+fn roll_step(request: &PlanRequest, piece: &PathPiece, unit: f64) -> Step {
+    let mut step = super::correct::roll_step(request, piece, unit);
+    step.piece.phi = piece.length() / unit;
+    step
+}
+
+/// The steps with their arcs' amplitudes in body sizes (the ball's
+/// `roll_step` gives a latitude flow's).
+fn in_sizes(steps: Vec<Step>, unit: f64) -> Vec<Step> {
+    steps
+        .into_iter()
+        .map(|s| Step {
+            piece: Piece {
+                phi: if s.piece.field == Field::G1 {
+                    s.segment.length() / unit
+                } else {
+                    s.piece.phi
+                },
+                ..s.piece
+            },
+            ..s
+        })
+        .collect()
+}
+
+/// The reverse of `steps`: the same contact path traced backwards.
+fn reversed(steps: &[Step]) -> Vec<Step> {
+    steps
+        .iter()
+        .rev()
+        .map(|s| {
+            let t = s.segment.duration;
+            let k = s.segment.turn_rate;
+            Step {
+                segment: Segment {
+                    duration: t,
+                    velocity: -(Rotation2::new(k * t) * s.segment.velocity),
+                    turn_rate: -k,
+                },
+                piece: s.piece,
+            }
+        })
+        .collect()
+}
+
+/// A train (or two, or four) at `at` that turns the body by `c`, within
+/// one of the site's rooms.
+fn correction(
+    rooms: &[Room],
+    turners: (&Turner, &Turner),
+    at: &Configuration,
+    c: &UnitQuaternion<f64>,
+    splits: usize,
+) -> Option<Vec<Vector2<f64>>> {
+    for room in rooms {
+        if let Some(ds) = body_train(room, turners, at, c) {
+            return Some(ds);
         }
-        s -= l;
     }
-    course.last().map_or(Vector2::zeros(), |p| p.end())
+    if splits == 0 {
+        return None;
+    }
+    let half = UnitQuaternion::from_scaled_axis(c.scaled_axis() * 0.5);
+    let first = correction(rooms, turners, at, &half, splits - 1)?;
+    let mid = Configuration {
+        orientation: turners.1.roll(at, &first),
+        ..*at
+    };
+    let rest = c * at.orientation * mid.orientation.inverse();
+    let second = correction(rooms, turners, &mid, &rest, splits - 1)?;
+    Some(first.into_iter().chain(second).collect())
 }
-
-/// How the orientation goes from the start's to the goal's over the legs.
-#[derive(Debug, Clone, Copy)]
-enum Schedule {
-    /// Slerp in proportion to arc length.
-    Even,
-    /// The start's orientation kept up to the arc-length fraction given
-    /// (the roomiest point of the free path), the goal's from there on:
-    /// the whole turn is made where there is most room.
-    At(f64),
-}
-
-/// Points of the free path sampled for the roomiest one.
-const ROOM_SAMPLES: usize = 64;
 
 pub(super) fn plan(
     request: &PlanRequest,
@@ -54,134 +117,39 @@ pub(super) fn plan(
     course: &[PathPiece],
     surface: Arc<Surface>,
 ) -> Result<Plan, PlanError> {
-    let total: f64 = course.iter().map(|p| p.length()).sum();
-    let roomiest = (0..=ROOM_SAMPLES)
-        .map(|i| i as f64 / ROOM_SAMPLES as f64)
-        .max_by(|a, b| {
-            let c = |f: f64| free.point(&point_at(course, f * total)).value;
-            c(*a).total_cmp(&c(*b))
-        })
-        .unwrap_or(0.0);
-    let mut last = None;
-    for schedule in [Schedule::Even, Schedule::At(roomiest)] {
-        match legs(request, free, course, surface.clone(), schedule) {
-            Ok(p) => return Ok(p),
-            Err(e) => last = Some(e),
-        }
+    let unit = surface.size;
+    let roller = Roller::Body(surface);
+    let coarse = Turner::new(&roller, COARSE_STEP);
+    let fine = Turner::new(&roller, EXTRAPOLATION_STEP);
+    let along: Vec<Step> = course.iter().map(|p| roll_step(request, p, unit)).collect();
+    if let Some(p) = finish(request, free, roller.clone(), along.clone(), 0, 1) {
+        return Ok(p);
     }
-    Err(last.unwrap_or_else(|| unsolved(request, "no schedule")))
-}
-
-/// The legs of the body planner through the free path, its orientation
-/// following `schedule`.
-fn legs(
-    request: &PlanRequest,
-    free: &FreeSpace,
-    course: &[PathPiece],
-    surface: Arc<Surface>,
-    schedule: Schedule,
-) -> Result<Plan, PlanError> {
-    let size = surface.size;
-    let total: f64 = course.iter().map(|p| p.length()).sum();
-    let legs = ((total / (LEG * size)).ceil() as usize).max(1);
-    let mut at = request.start;
-    let mut steps: Vec<Step> = vec![];
-    let (mut iterations, mut attempts) = (0, 0);
-    let roller = Roller::Body(surface.clone());
-    // Waypoints as arc-length fractions; a failing leg gets a midpoint.
-    let mut marks: Vec<f64> = (1..=legs).map(|i| i as f64 / legs as f64).collect();
-    if let Schedule::At(f) = schedule {
-        if f > 0.0 && f < 1.0 {
-            // Reached with the start's orientation, then turned in place.
-            let k = marks.partition_point(|m| *m < f);
-            marks.insert(k, f);
-            if marks.get(k + 1) != Some(&f) {
-                marks.insert(k, f);
-            }
-        }
-    }
-    let mut from = 0.0;
-    let mut turned = false;
-    let mut depth = vec![0usize; marks.len()];
-    while let Some(&to) = marks.first() {
-        let last = marks.len() == 1;
-        let goal = if last {
-            request.goal
-        } else {
-            Configuration {
-                position: point_at(course, to * total),
-                orientation: match schedule {
-                    Schedule::Even => request
-                        .start
-                        .orientation
-                        .slerp(&request.goal.orientation, to),
-                    Schedule::At(f) if to < f || (to == f && !turned) => request.start.orientation,
-                    Schedule::At(_) => request.goal.orientation,
-                },
-            }
+    let end = run(&roller, request.start, &along);
+    let theta = (request.goal.orientation * end.orientation.inverse()).angle();
+    for site in sites(free, course, request.start.position, theta, unit) {
+        let (prefix, suffix) = around(request, course, &site, unit);
+        let (prefix, suffix) = (in_sizes(prefix, unit), in_sizes(suffix, unit));
+        let at = run(&roller, request.start, &prefix);
+        // The orientation the rest takes to the goal: the rest rolled
+        // backwards from the goal.
+        let want = run(&roller, request.goal, &reversed(&suffix));
+        let c = want.orientation * at.orientation.inverse();
+        let rooms = rooms(free, &site, unit);
+        let Some(ds) = correction(&rooms, (&coarse, &fine), &at, &c, SPLITS) else {
+            continue;
         };
-        let mut leg = request.clone();
-        leg.scene = None;
-        leg.start = at;
-        leg.goal = goal;
-        let mut found = None;
-        for seed in 0..3u64 {
-            leg.options.seed = request.options.seed.wrapping_add(seed);
-            if let Ok(p) = plan_on_surface(&leg, surface.clone()) {
-                iterations += p.iterations;
-                attempts += p.attempts;
-                if fits(free, &p.maneuver) {
-                    found = Some(p);
-                    break;
-                }
-            }
-        }
-        match found {
-            Some(p) => {
-                let pieces = if p.pieces.len() == p.maneuver.segments.len() {
-                    p.pieces.clone()
-                } else {
-                    super::correct::pieces_of(&p)
-                };
-                for (segment, piece) in p.maneuver.segments.iter().zip(pieces) {
-                    steps.push(Step {
-                        segment: *segment,
-                        piece: Piece {
-                            step: Some(CORRECTION),
-                            ..piece
-                        },
-                    });
-                }
-                let m = Maneuver {
-                    roller: roller.clone(),
-                    start: at,
-                    segments: p.maneuver.segments.clone(),
-                };
-                at = m.end_closed().unwrap_or(goal);
-                marks.remove(0);
-                depth.remove(0);
-                turned |= matches!(schedule, Schedule::At(f) if to == f);
-                from = to;
-            }
-            None if depth[0] < HALVINGS => {
-                let d = depth[0] + 1;
-                depth[0] = d;
-                marks.insert(0, 0.5 * (from + to));
-                depth.insert(0, d);
-            }
-            None => {
-                return Err(unsolved(
-                    request,
-                    "the body planner's legs leave the free space (bodies get plans where it \
-                     leaves about a body size round the path)",
-                ))
-            }
+        let loops = ds
+            .iter()
+            .map(|d| super::straight(request, *d, unit, CORRECTION));
+        let all: Vec<Step> = prefix.iter().copied().chain(loops).chain(suffix).collect();
+        if let Some(p) = finish(request, free, roller.clone(), all, 0, 1) {
+            return Ok(p);
         }
     }
-    super::finish(request, free, roller, steps, iterations, attempts).ok_or_else(|| {
-        unsolved(
-            request,
-            "the body's legs did not join exactly (a bug; please report)",
-        )
-    })
+    Err(unsolved(
+        request,
+        "no place along the way leaves a free strip long enough for the body's turns in place \
+         (about a quarter of its meridian)",
+    ))
 }

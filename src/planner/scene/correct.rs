@@ -48,7 +48,7 @@ const ROOM_REACH: f64 = 8.0;
 /// Where a correction goes: before piece `piece` of the path, cut at
 /// `fraction`, after a detour from `on_path` through `route` to `at`.
 #[derive(Debug, Clone)]
-struct Site {
+pub(super) struct Site {
     piece: usize,
     fraction: f64,
     on_path: Vector2<f64>,
@@ -88,7 +88,7 @@ pub(super) fn roll_step(request: &PlanRequest, piece: &PathPiece, r: f64) -> Ste
     }
 }
 
-fn run(roller: &Roller, from: Configuration, steps: &[Step]) -> Configuration {
+pub(super) fn run(roller: &Roller, from: Configuration, steps: &[Step]) -> Configuration {
     steps.iter().fold(from, |c, s| {
         roller.advance(&s.segment, &c, s.segment.duration)
     })
@@ -116,7 +116,7 @@ fn estimate(theta: f64, room: f64, detour: f64, r: f64) -> f64 {
 
 /// The candidate sites, cheapest (by [`estimate`]) first: points of the
 /// path, each as it is and moved up the clearance.
-fn sites(
+pub(super) fn sites(
     free: &FreeSpace,
     course: &[PathPiece],
     start: Vector2<f64>,
@@ -189,9 +189,16 @@ struct Through {
     correction: UnitQuaternion<f64>,
 }
 
-fn through(request: &PlanRequest, course: &[PathPiece], site: &Site) -> Through {
-    let r = request.radius;
-    let roller = Roller::Ball(r);
+/// The steps before and after the correction at `site`: the course up to
+/// the site and the detour out (`prefix`), the detour back and the rest of
+/// the course (`suffix`); `unit` is the ball's radius or the body's size.
+pub(super) fn around(
+    request: &PlanRequest,
+    course: &[PathPiece],
+    site: &Site,
+    unit: f64,
+) -> (Vec<Step>, Vec<Step>) {
+    let r = unit;
     let (mut before, mut after) = (vec![], vec![]);
     for (j, p) in course.iter().enumerate() {
         match j.cmp(&site.piece) {
@@ -223,6 +230,13 @@ fn through(request: &PlanRequest, course: &[PathPiece], site: &Site) -> Through 
         from = *q;
     }
     suffix.extend(after.iter().map(|p| roll_step(request, p, r)));
+    (prefix, suffix)
+}
+
+fn through(request: &PlanRequest, course: &[PathPiece], site: &Site) -> Through {
+    let r = request.radius;
+    let roller = Roller::Ball(r);
+    let (prefix, suffix) = around(request, course, site, r);
     let at = run(&roller, request.start, &prefix);
     let rest = run(
         &roller,
@@ -347,7 +361,7 @@ fn local(
 /// and directions close to those, each at a few widths below the site's
 /// room; the widest whose length admits the tilted group of a train comes
 /// first.
-fn rooms(free: &FreeSpace, site: &Site, r: f64) -> Vec<Room> {
+pub(super) fn rooms(free: &FreeSpace, site: &Site, r: f64) -> Vec<Room> {
     if site.room <= 0.0 {
         return vec![];
     }
@@ -490,5 +504,8 @@ pub(super) fn plan_ball(
             return Ok(p);
         }
     }
-    Err(unsolved(request, "no site with room for the correction"))
+    Err(unsolved(
+        request,
+        "no place along the way leaves room for the turns in place",
+    ))
 }

@@ -29,7 +29,7 @@ mod correct;
 mod path;
 mod train;
 
-pub use bench::{bench_scenes, planar_bound, SceneCase, SceneFamily};
+pub use bench::{bench_body_scenes, bench_scenes, planar_bound, SceneCase, SceneFamily};
 
 use super::assemble::{accept, direct_plan};
 use super::options::{PlanError, PlanRequest, PlannerKind, Refusal, MAX_POSITION_RADII};
@@ -61,9 +61,6 @@ const ROUNDING: f64 = 1e-12;
 /// and the plan is returned without looking for a shorter one round the
 /// obstacles.
 const OPEN: f64 = 1.0;
-/// Clearances (body sizes) of the courses a body's legs are tried along,
-/// roomiest first; the tightest course is the last resort.
-const BODY_CLEARANCES: [f64; 3] = [0.5, 0.2, 0.05];
 /// Most segments a scene plan may have.
 const MAX_SEGMENTS: usize = 20_000;
 
@@ -260,27 +257,7 @@ pub(super) fn plan(
     };
     let planned = match roller {
         Roller::Ball(_) => correct::plan_ball(request, &free, &course),
-        Roller::Body(surface) => {
-            // A body's legs wander off the path: a course with room round
-            // it first, the tightest last.
-            let mut result = None;
-            for clear in BODY_CLEARANCES {
-                let Ok(c) = path::course_clear_by(&free, request, unit, clear * unit) else {
-                    continue;
-                };
-                match body::plan(request, &free, &c, surface.clone()) {
-                    Ok(p) => {
-                        result = Some(Ok(p));
-                        break;
-                    }
-                    Err(e) => result = Some(Err(e)),
-                }
-            }
-            match result {
-                Some(r) => r,
-                None => body::plan(request, &free, &course, surface),
-            }
-        }
+        Roller::Body(surface) => body::plan(request, &free, &course, surface),
     };
     match (planned, plain) {
         (Ok(s), Some(p)) if p.maneuver.path_length() <= s.maneuver.path_length() => Ok(p),
@@ -322,7 +299,12 @@ fn finish(
         start: request.start,
         segments,
     };
-    let end = maneuver.end_closed()?;
+    // A body's segments along the course and in its trains are neither
+    // latitude arcs nor meridian lines: they are integrated (§10(g)).
+    let end = match maneuver.roller {
+        Roller::Ball(_) => maneuver.end_closed()?,
+        Roller::Body(_) => maneuver.end(),
+    };
     let errors = accept(&end, &request.goal, unit, request.options.tolerance)?;
     if !fits(free, &maneuver) {
         return None;
@@ -341,17 +323,20 @@ fn finish(
     })
 }
 
-/// The error of a scene the planner could not solve within its limits:
-/// only reachable through regions so narrow that the corrections would
-/// need more than [`MAX_SEGMENTS`] segments.
+/// The refusal of a scene whose start and goal the free space joins but
+/// where no place along the way leaves room for the orientation
+/// correction: `what` says what was missing, in plain words.
 fn unsolved(request: &PlanRequest, what: &str) -> PlanError {
-    let _ = request;
+    let body = match &request.shape {
+        None | Some(Shape::Sphere { .. }) => "ball",
+        Some(_) => "body",
+    };
     refuse(
         Refusal::TooNarrow,
         None,
         format!(
-            "obstacles: {what}: the free space along the way is too narrow to turn the body \
-             within {MAX_SEGMENTS} segments"
+            "obstacles: the free space joins start and goal, but {what}: the {body} cannot be \
+             turned to the goal orientation on the way"
         ),
     )
 }

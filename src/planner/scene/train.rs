@@ -20,7 +20,10 @@
 //! `2θr²/b + 2θr²/a` plus `2πr` for the tilted group: it grows as `1/w`
 //! when the free width `w ≈ 2b` shrinks.
 
+use crate::config::Configuration;
 use crate::numeric::{acos, atan2, sin};
+use crate::planner::shortest::StraightRolls;
+use crate::rolling::{Roller, Segment};
 use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -52,6 +55,23 @@ const MAX_SIDE: f64 = 1.0;
 /// Newton iterations, and the residual (rad) that counts as solved.
 const ITERATIONS: usize = 40;
 const SOLVED: f64 = 1e-14;
+/// The residual (rad) that counts as solved for a body, whose turns are
+/// integrated (docs/MATH.md §10(g): within about 1e-14 of the exact flow).
+const SOLVED_BODY: f64 = 1e-12;
+/// Largest turn (rad) of one loop of a body's train: small loops keep
+/// the executed turn near the linear model the widths start from.
+const MAX_LOOP_TURN: f64 = 0.2;
+/// Extrapolation step (rad of turn) of a body's straight rolls: the
+/// executor's, and the coarse model's (order 12: within about 1e-9 of the
+/// exact turn), in which the widths are solved before they are refined.
+pub(super) const EXTRAPOLATION_STEP: f64 = 0.25;
+pub(super) const COARSE_STEP: f64 = 1.0;
+/// The coarse model's residual (rad) that hands over to the fine one.
+const COARSE_SOLVED: f64 = 1e-8;
+/// How many times its first count of loops a group of a body's train may
+/// grow to while its widths are solved: more means the solve is running
+/// away (a split correction does better).
+const MAX_GROWTH: usize = 4;
 /// Where `sin β` is below this the Euler angles are too ill-conditioned.
 const SINGULAR: f64 = 0.3;
 
@@ -61,6 +81,21 @@ fn roll(d: &Vector2<f64>, r: f64) -> UnitQuaternion<f64> {
 }
 
 impl Room {
+    /// The same room, turned so that its longer side is `behind`: the
+    /// tilted group goes there.
+    fn longer_behind(&self) -> Room {
+        if self.ahead > self.behind {
+            Room {
+                along: -self.along,
+                ahead: self.behind,
+                behind: self.ahead,
+                ..*self
+            }
+        } else {
+            *self
+        }
+    }
+
     fn across(&self) -> Vector2<f64> {
         Vector2::new(-self.along.y, self.along.x)
     }
@@ -100,22 +135,22 @@ fn total(room: &Room, groups: &[Group], r: f64) -> UnitQuaternion<f64> {
         .fold(UnitQuaternion::identity(), |h, g| room.turn(g, r) * h)
 }
 
-/// Solves the widths of `groups[fixed..]` so that the groups together
-/// turn the ball by `target`; `None` if Newton's method fails or a width
-/// leaves the room.
+/// Solves the widths of `groups[fixed..fixed + 3]` so that `residual`
+/// (the rotation vector of the groups' turn against the target) vanishes
+/// to `solved` rad; `None` if Newton's method fails or a width leaves the
+/// room (`width`, the loops' widest).
 fn solve(
-    room: &Room,
     groups: &mut [Group],
     fixed: usize,
-    target: &UnitQuaternion<f64>,
-    r: f64,
+    width: f64,
+    scale: f64,
+    solved: f64,
+    residual: &dyn Fn(&[Group]) -> Vector3<f64>,
 ) -> Option<()> {
-    let residual = |gs: &[Group]| (total(room, gs, r) * target.inverse()).scaled_axis();
-    let width = 2.0 * room.half_width;
     let mut e = residual(groups);
     for _ in 0..ITERATIONS {
-        if e.norm() < SOLVED {
-            return groups[fixed..]
+        if e.norm() < solved {
+            return groups[fixed..fixed + 3]
                 .iter()
                 .all(|g| g.b.abs() <= width)
                 .then_some(());
@@ -123,24 +158,24 @@ fn solve(
         let mut jac = Matrix3::zeros();
         for i in 0..3 {
             let mut probe = groups.to_vec();
-            let h = 1e-7 * groups[fixed + i].b.abs().max(1e-3 * r);
+            let h = 1e-7 * groups[fixed + i].b.abs().max(1e-3 * scale);
             probe[fixed + i].b += h;
             jac.set_column(i, &((residual(&probe) - e) / h));
         }
         let step = jac.try_inverse()? * (-e);
-        let mut scale = 1.0;
+        let mut damping = 1.0;
         loop {
             let mut trial = groups.to_vec();
             for i in 0..3 {
-                trial[fixed + i].b += scale * step[i];
+                trial[fixed + i].b += damping * step[i];
             }
             let et = residual(&trial);
-            if et.norm() < e.norm() || scale < 1e-3 {
+            if et.norm() < e.norm() || damping < 1e-3 {
                 groups.copy_from_slice(&trial);
                 e = et;
                 break;
             }
-            scale *= 0.5;
+            damping *= 0.5;
         }
         if !groups
             .iter()
@@ -152,6 +187,107 @@ fn solve(
     None
 }
 
+/// The widths of a body's `groups[fixed..fixed + 3]` (see [`solve`]): a
+/// Newton–Broyden iteration on the `coarse` residual (a finite-difference
+/// Jacobian at the start and whenever the loops change, rank-one updates
+/// in between), then on the `fine` one from where it ended. A group whose
+/// loops grow wider than `widest` takes more loops instead, the same
+/// area in all. `None` if it fails or a width leaves the room (`width`).
+fn solve_body(
+    groups: &mut [Group],
+    fixed: usize,
+    (widest, width): (f64, f64),
+    scale: f64,
+    coarse: &dyn Fn(&[Group]) -> Vector3<f64>,
+    fine: &dyn Fn(&[Group]) -> Vector3<f64>,
+) -> Option<()> {
+    let unknowns = |gs: &[Group]| Vector3::new(gs[fixed].b, gs[fixed + 1].b, gs[fixed + 2].b);
+    let set = |gs: &mut [Group], x: &Vector3<f64>| {
+        for i in 0..3 {
+            gs[fixed + i].b = x[i];
+        }
+    };
+    let jacobian = |gs: &[Group], e: &Vector3<f64>, residual: &dyn Fn(&[Group]) -> Vector3<f64>| {
+        let mut jac = Matrix3::zeros();
+        for i in 0..3 {
+            let mut probe = gs.to_vec();
+            let h = 1e-7 * gs[fixed + i].b.abs().max(1e-3 * scale);
+            probe[fixed + i].b += h;
+            jac.set_column(i, &((residual(&probe) - e) / h));
+        }
+        jac
+    };
+    // The last Jacobian found, kept for the fine model (the two differ by
+    // about 1e-9).
+    let (mut jac, mut last) = (None, None);
+    for (residual, solved, iterations) in
+        [(coarse, COARSE_SOLVED, ITERATIONS), (fine, SOLVED_BODY, 8)]
+    {
+        let mut e = residual(groups);
+        let mut x = unknowns(groups);
+        let first: Vec<usize> = groups.iter().map(|g| g.count.max(8)).collect();
+        for _ in 0..iterations {
+            if e.norm() < solved {
+                break;
+            }
+            let j = match jac {
+                Some(j) => j,
+                None => jacobian(groups, &e, residual),
+            };
+            let step = j.try_inverse()? * (-e);
+            let mut damping = 1.0;
+            let (xt, et) = loop {
+                let xt = x + step * damping;
+                let mut trial = groups.to_vec();
+                set(&mut trial, &xt);
+                let et = residual(&trial);
+                if et.norm() < e.norm() || damping < 1e-2 {
+                    break (xt, et);
+                }
+                damping *= 0.5;
+            };
+            let (dx, de) = (xt - x, et - e);
+            // A step that hardly helped: a fresh Jacobian next time.
+            let updated = (dx.norm_squared() > 0.0)
+                .then(|| j + (de - j * dx) * dx.transpose() / dx.norm_squared());
+            jac = updated.filter(|_| et.norm() < 0.5 * e.norm());
+            last = updated;
+            set(groups, &xt);
+            x = xt;
+            e = et;
+            let mut grown = false;
+            for g in groups[fixed..fixed + 3].iter_mut() {
+                if g.b.is_finite() && g.b.abs() > widest {
+                    let count = (g.count as f64 * g.b.abs() / (0.7 * widest)).ceil() as usize;
+                    g.b *= g.count as f64 / count as f64;
+                    g.count = count;
+                    grown = true;
+                }
+            }
+            if grown {
+                x = unknowns(groups);
+                e = residual(groups);
+                (jac, last) = (None, None);
+            }
+            if !groups
+                .iter()
+                .zip(&first)
+                .all(|(g, n)| g.b.is_finite() && g.count <= MAX_GROWTH * n)
+            {
+                return None;
+            }
+        }
+        if e.norm() >= solved {
+            return None;
+        }
+        jac = last;
+    }
+    groups[fixed..fixed + 3]
+        .iter()
+        .all(|g| g.b.abs() <= width)
+        .then_some(())
+}
+
 /// Straight rolls (displacements) from the room's centre back to it that
 /// turn the ball by `target` (world frame), or `None` when the room is too
 /// short for the tilted group or the solve fails.
@@ -160,17 +296,7 @@ pub(super) fn train(
     target: &UnitQuaternion<f64>,
     r: f64,
 ) -> Option<Vec<Vector2<f64>>> {
-    // The tilted group goes to the longer side: make that `behind`.
-    let room = &if room.ahead > room.behind {
-        Room {
-            along: -room.along,
-            ahead: room.behind,
-            behind: room.ahead,
-            ..*room
-        }
-    } else {
-        *room
-    };
+    let room = &room.longer_behind();
     let offset = FRAC_PI_2 * r;
     let tilted_a = (2.0 * (0.95 * room.behind - offset)).min(MAX_SIDE * r);
     let spin_a = (2.0 * 0.95 * room.ahead).min(MAX_SIDE * r);
@@ -215,7 +341,233 @@ pub(super) fn train(
         groups.push(group(0.0, spin_a, euler.0));
         groups.push(group(-offset, tilted_a, euler.1));
         groups.push(group(0.0, spin_a, euler.2));
-        if solve(room, &mut groups, fixed, target, r).is_some() {
+        let residual = |gs: &[Group]| (total(room, gs, r) * target.inverse()).scaled_axis();
+        if solve(
+            &mut groups,
+            fixed,
+            2.0 * room.half_width,
+            r,
+            SOLVED,
+            &residual,
+        )
+        .is_some()
+        {
+            return Some(groups.iter().flat_map(|g| room.group(g)).collect());
+        }
+    }
+    None
+}
+
+/// How a body's turn under straight rolls is found: by the heading-frame
+/// field with the body's closed-form or tabled curvatures (the executor's
+/// scheme and step, docs/MATH.md §10(g)), or, for a user profile, by the
+/// executor itself.
+pub(super) enum Turner {
+    /// The heading-frame field, and the body's size.
+    Field(StraightRolls, f64),
+    /// The executor.
+    Executed(Roller),
+}
+
+impl Turner {
+    /// For `roller`, at extrapolation step `step` (rad of turn).
+    pub(super) fn new(roller: &Roller, step: f64) -> Turner {
+        roller
+            .surface()
+            .and_then(|s| StraightRolls::new(s, step).map(|f| Turner::Field(f, s.size)))
+            .unwrap_or_else(|| Turner::Executed(roller.clone()))
+    }
+
+    fn unit(&self) -> f64 {
+        match self {
+            Turner::Field(_, size) => *size,
+            Turner::Executed(r) => r.unit(),
+        }
+    }
+
+    /// The orientation after straight rolls by `ds` from `at`.
+    pub(super) fn roll(&self, at: &Configuration, ds: &[Vector2<f64>]) -> UnitQuaternion<f64> {
+        match self {
+            Turner::Field(f, _) => ds.iter().fold(at.orientation, |q, d| f.roll(&q, d)),
+            Turner::Executed(roller) => {
+                ds.iter()
+                    .fold(*at, |c, d| {
+                        let segment = Segment {
+                            duration: 1.0,
+                            velocity: *d,
+                            turn_rate: 0.0,
+                        };
+                        roller.advance(&segment, &c, 1.0)
+                    })
+                    .orientation
+            }
+        }
+    }
+
+    /// The turn (world frame, left-multiplying) that straight rolls by
+    /// `ds` give the body from `at`: rolled, since a body's rolling is not
+    /// right-invariant.
+    fn turn(&self, at: &Configuration, ds: &[Vector2<f64>]) -> UnitQuaternion<f64> {
+        self.roll(at, ds) * at.orientation.inverse()
+    }
+}
+
+/// The roll-out (world units, towards `−along`) after which the body's
+/// turn has tipped the vertical by a quarter turn, at most `longest`.
+fn quarter_offset(room: &Room, turner: &Turner, at: &Configuration, longest: f64) -> Option<f64> {
+    let s = turner.unit();
+    let tipped = |o: f64| (turner.turn(at, &[-room.along * o]) * Vector3::z()).z;
+    let (mut lo, mut hi) = (0.0, 0.0);
+    let mut o = 0.0;
+    while tipped(hi) > 0.0 {
+        lo = o;
+        o += 0.1 * s;
+        if o > longest {
+            return None;
+        }
+        hi = o;
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if tipped(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// `(α, β, γ)` with `target = R_s(γ) R_n(β) R_s(α)`, the generalised
+/// Euler angles about a spin axis `s` and a tilt axis `n` (made
+/// orthogonal to `s`), `β ∈ [0, π]`.
+fn euler_about(
+    s: &Vector3<f64>,
+    n: &Vector3<f64>,
+    target: &UnitQuaternion<f64>,
+) -> (f64, f64, f64) {
+    let e3 = s.normalize();
+    let e1 = (n - e3 * n.dot(&e3)).normalize();
+    let e2 = e3.cross(&e1);
+    let frame = Matrix3::from_columns(&[e1, e2, e3]);
+    let m = frame.transpose() * target.to_rotation_matrix().matrix() * frame;
+    let beta = acos(m[(2, 2)].clamp(-1.0, 1.0));
+    (
+        atan2(m[(2, 0)], m[(2, 1)]),
+        beta,
+        atan2(m[(0, 2)], -m[(1, 2)]),
+    )
+}
+
+/// Straight rolls (displacements) from the room's centre back to it that
+/// turn a body at `at` by `target` (world frame): the ball's three groups
+/// (docs/MATH.md §11(d)), with what a body needs instead of the ball's
+/// constants. A loop's turn is about the vertical at a rate of the
+/// Gaussian curvature times its area, which varies over the body, and the
+/// roll-out that tips the vertical by a quarter turn depends on the
+/// curvature along the way: both are measured here by executing small
+/// probes from `at`, and the widths are then solved by Newton's method on
+/// the executed turn. The position is exact (the loops close); `None` when
+/// the room is too short for the roll-out or the solve fails.
+pub(super) fn body_train(
+    room: &Room,
+    (turner, fine): (&Turner, &Turner),
+    at: &Configuration,
+    target: &UnitQuaternion<f64>,
+) -> Option<Vec<Vector2<f64>>> {
+    let room = &room.longer_behind();
+    let s = turner.unit();
+    let spin_a = (2.0 * 0.95 * room.ahead).min(MAX_SIDE * s);
+    let width = (2.0 * 0.8 * room.half_width).min(MAX_SIDE * s);
+    if spin_a < 0.05 * s || width <= 0.0 {
+        return None;
+    }
+    let longest = 0.95 * room.behind - 0.025 * s;
+    // The tilted group's loop length after a roll-out by `o`.
+    let tilted_a = |o: f64| (2.0 * (0.95 * room.behind - o)).min(MAX_SIDE * s);
+    let turn = |gs: &[Group]| {
+        let ds: Vec<Vector2<f64>> = gs.iter().flat_map(|g| room.group(g)).collect();
+        turner.turn(at, &ds)
+    };
+    let turn_fine = |gs: &[Group]| {
+        let ds: Vec<Vector2<f64>> = gs.iter().flat_map(|g| room.group(g)).collect();
+        fine.turn(at, &ds)
+    };
+    for refine in [1.0, 0.5, 0.25] {
+        let w = width * refine;
+        // A thin probe loop's turn from `from`: its axis (signed: positive
+        // width) and its rate per unit area.
+        let probe = |from: &Configuration, centroid: f64, a: f64| {
+            let b = 1e-3 * w;
+            let g = Group {
+                centroid,
+                a,
+                b,
+                count: 1,
+            };
+            let v = turner.turn(from, &room.group(&g)).scaled_axis();
+            v.try_normalize(1e-300)
+                .map(|axis| (axis, v.norm() / (a * b)))
+        };
+        let group = |centroid: f64, a: f64, gain: f64, angle: f64| {
+            let count = ((angle.abs() / (gain * a * w * 0.8)).ceil() as usize)
+                .max((angle.abs() / MAX_LOOP_TURN).ceil() as usize)
+                .max(1);
+            Group {
+                centroid,
+                a,
+                b: angle / (gain * count as f64 * a),
+                count,
+            }
+        };
+        // The tilted group from `from`: its roll-out, loop length, axis
+        // and gain; `None` when the room is too short for it.
+        let tilted = |from: &Configuration| {
+            let o = quarter_offset(room, turner, from, longest)?;
+            let a = tilted_a(o) * refine;
+            if a < 0.05 * s {
+                return None;
+            }
+            let (axis, gain) = probe(from, -o, a)?;
+            Some((o, a, axis, gain))
+        };
+        let a_spin = spin_a * refine;
+        let mut groups = vec![];
+        let mut rest = *target;
+        let mut from = *at;
+        let (mut spin_axis, mut spin_gain) = probe(at, 0.0, a_spin)?;
+        let (o, a, tilt_axis, tilt_gain) = tilted(at)?;
+        let euler = euler_about(&spin_axis, &tilt_axis, &rest);
+        if sin(euler.1) < SINGULAR {
+            // A quarter turn about the tilt axis first, then what is left.
+            let quarter = group(-o, a, tilt_gain, FRAC_PI_2);
+            let q = turner.turn(at, &room.group(&quarter));
+            rest *= q.inverse();
+            groups.push(quarter);
+            from.orientation = q * at.orientation;
+            (spin_axis, spin_gain) = probe(&from, 0.0, a_spin)?;
+        }
+        // The tilted group starts from the orientation the first spin
+        // leaves, which its roll-out depends on: a few rounds of fixed
+        // point, the spin taken about its axis.
+        let mut before = from;
+        let mut last = None;
+        for _ in 0..3 {
+            let (o, a, axis, gain) = tilted(&before)?;
+            let euler = euler_about(&spin_axis, &axis, &rest);
+            before.orientation =
+                UnitQuaternion::from_scaled_axis(spin_axis * euler.0) * from.orientation;
+            last = Some((o, a, gain, euler));
+        }
+        let (o, a, tilt_gain, euler) = last?;
+        let fixed = groups.len();
+        groups.push(group(0.0, a_spin, spin_gain, euler.0));
+        groups.push(group(-o, a, tilt_gain, euler.1));
+        groups.push(group(0.0, a_spin, spin_gain, euler.2));
+        let coarse = |gs: &[Group]| (turn(gs) * target.inverse()).scaled_axis();
+        let fine = |gs: &[Group]| (turn_fine(gs) * target.inverse()).scaled_axis();
+        let widths = (0.9 * 2.0 * room.half_width, 2.0 * room.half_width);
+        if solve_body(&mut groups, fixed, widths, s, &coarse, &fine).is_some() {
             return Some(groups.iter().flat_map(|g| room.group(g)).collect());
         }
     }
@@ -306,5 +658,63 @@ mod tests {
         };
         let (wide, narrow) = (length(1.0), length(0.2));
         assert!(narrow > 2.0 * wide, "{wide} {narrow}");
+    }
+
+    #[test]
+    fn a_body_train_turns_a_body_in_a_corridor() {
+        use crate::shape::Shape;
+        use crate::surface::shared_surface;
+        for shape in [
+            Shape::Spheroid {
+                equatorial: 1.0,
+                polar: 1.5,
+            },
+            Shape::Egg {
+                equatorial: 1.0,
+                polar: 1.3,
+                taper: 0.2,
+            },
+        ] {
+            let roller = Roller::Body(shared_surface(&shape).unwrap());
+            let turners = (
+                &Turner::new(&roller, COARSE_STEP),
+                &Turner::new(&roller, EXTRAPOLATION_STEP),
+            );
+            let room = Room {
+                along: Vector2::new(0.6, 0.8),
+                ahead: 3.0,
+                behind: 3.0,
+                half_width: 0.15,
+            };
+            let mut rng = SplitMix64(5);
+            for _ in 0..3 {
+                let at = Configuration {
+                    position: Vector2::new(1.0, -2.0),
+                    orientation: random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64()),
+                };
+                let target = random_orientation(rng.next_f64(), rng.next_f64(), rng.next_f64());
+                let ds = body_train(&room, turners, &at, &target).expect("a train");
+                // Executed by the executor itself: the turn asked for.
+                let end = ds.iter().fold(at, |c, d| {
+                    let s = Segment {
+                        duration: 1.0,
+                        velocity: *d,
+                        turn_rate: 0.0,
+                    };
+                    roller.advance(&s, &c, 1.0)
+                });
+                let want = target * at.orientation;
+                assert!(end.orientation.angle_to(&want) < 1e-10, "{shape:?}");
+                // Closed, and inside the room.
+                assert!((end.position - at.position).norm() < 1e-12);
+                let mut p = Vector2::zeros();
+                for d in &ds {
+                    p += d;
+                    let s = p.dot(&room.along);
+                    assert!(s <= room.ahead + 1e-12 && -s <= room.behind + 1e-12);
+                    assert!(p.dot(&room.across()).abs() <= room.half_width + 1e-12);
+                }
+            }
+        }
     }
 }

@@ -286,6 +286,55 @@ impl BodyTarget {
     }
 }
 
+/// Straight rolls of a body's contact point by the heading-frame field of
+/// this module (`κ = 0`): what the executor does for a straight segment
+/// that is no meridian line, with the same scheme and step, but reading
+/// the body's closed-form or tabled curvatures instead of its chart. The
+/// scene planner's trains of loops are solved with it.
+#[derive(Debug, Clone)]
+pub(in crate::planner) struct StraightRolls {
+    target: BodyTarget,
+    size: f64,
+}
+
+impl StraightRolls {
+    /// For `surface` at extrapolation step `step` (rad of turn); `None` for
+    /// a user profile (see [`Curvature::of`]).
+    pub(in crate::planner) fn new(surface: &Surface, step: f64) -> Option<Self> {
+        let size = surface.size;
+        Some(StraightRolls {
+            target: BodyTarget {
+                offset: Vector2::zeros(),
+                start: UnitQuaternion::identity(),
+                goal: Matrix3::identity(),
+                curvature: Curvature::of(surface)?,
+                bound: surface.max_curvature() * size,
+                step,
+            },
+            size,
+        })
+    }
+
+    /// The orientation after rolling the contact point straight by `d`
+    /// (world units) from `q`.
+    pub(in crate::planner) fn roll(
+        &self,
+        q: &UnitQuaternion<f64>,
+        d: &Vector2<f64>,
+    ) -> UnitQuaternion<f64> {
+        let length = d.norm() / self.size;
+        if length == 0.0 {
+            return *q;
+        }
+        let heading = atan2(d.y, d.x);
+        let turn = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a);
+        let h = (turn(-heading) * q).into_inner();
+        let n = self.target.steps(length, 0.0);
+        let e = self.target.roll([h.w, h.i, h.j, h.k], length, 0.0, n);
+        turn(heading) * UnitQuaternion::new_normalize(Quaternion::new(e[0], e[1], e[2], e[3]))
+    }
+}
+
 /// `q̇ = ½ (0, Ω) ⊗ q`.
 fn rate(o: &Vector3<f64>, q: &[f64]) -> [f64; 4] {
     let (w, v) = (q[0], Vector3::new(q[1], q[2], q[3]));

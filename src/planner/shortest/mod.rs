@@ -13,6 +13,8 @@ mod continuation;
 mod optimize;
 mod seeds;
 
+pub(in crate::planner) use body_arcs::StraightRolls;
+
 use super::assemble::{accept, direct_plan, exhausted};
 use super::ball;
 use super::options::{PlanError, PlanRequest, PlannerKind, Timing};

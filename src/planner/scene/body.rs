@@ -90,24 +90,35 @@ fn correction(
     turners: (&Turner, &Turner),
     at: &Configuration,
     c: &UnitQuaternion<f64>,
+) -> Option<Vec<Vector2<f64>>> {
+    rooms
+        .iter()
+        .find_map(|room| within(room, turners, at, c, SPLITS))
+}
+
+/// A train in `room` that turns the body by `c`, or two for its halves
+/// (each from the orientation the first reached), `splits` times over.
+fn within(
+    room: &Room,
+    turners: (&Turner, &Turner),
+    at: &Configuration,
+    c: &UnitQuaternion<f64>,
     splits: usize,
 ) -> Option<Vec<Vector2<f64>>> {
-    for room in rooms {
-        if let Some(ds) = body_train(room, turners, at, c) {
-            return Some(ds);
-        }
+    if let Some(ds) = body_train(room, turners, at, c) {
+        return Some(ds);
     }
     if splits == 0 {
         return None;
     }
     let half = UnitQuaternion::from_scaled_axis(c.scaled_axis() * 0.5);
-    let first = correction(rooms, turners, at, &half, splits - 1)?;
+    let first = within(room, turners, at, &half, splits - 1)?;
     let mid = Configuration {
         orientation: turners.1.roll(at, &first),
         ..*at
     };
     let rest = c * at.orientation * mid.orientation.inverse();
-    let second = correction(rooms, turners, &mid, &rest, splits - 1)?;
+    let second = within(room, turners, &mid, &rest, splits - 1)?;
     Some(first.into_iter().chain(second).collect())
 }
 
@@ -136,7 +147,7 @@ pub(super) fn plan(
         let want = run(&roller, request.goal, &reversed(&suffix));
         let c = want.orientation * at.orientation.inverse();
         let rooms = rooms(free, &site, unit);
-        let Some(ds) = correction(&rooms, (&coarse, &fine), &at, &c, SPLITS) else {
+        let Some(ds) = correction(&rooms, (&coarse, &fine), &at, &c) else {
             continue;
         };
         let loops = ds

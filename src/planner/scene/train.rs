@@ -72,6 +72,10 @@ const COARSE_SOLVED: f64 = 1e-8;
 /// grow to while its widths are solved: more means the solve is running
 /// away (a split correction does better).
 const MAX_GROWTH: usize = 4;
+/// Newton–Broyden iterations of a body's coarse solve, and the most
+/// evaluations of its turn one solve may spend.
+const BODY_ITERATIONS: usize = 30;
+const MAX_EVALUATIONS: usize = 150;
 /// Where `sin β` is below this the Euler angles are too ill-conditioned.
 const SINGULAR: f64 = 0.3;
 
@@ -187,12 +191,16 @@ fn solve(
     None
 }
 
+/// A train's residual: the rotation vector of its turn against the target.
+type Residual<'a> = dyn Fn(&[Group]) -> Vector3<f64> + 'a;
+
 /// The widths of a body's `groups[fixed..fixed + 3]` (see [`solve`]): a
 /// Newton–Broyden iteration on the `coarse` residual (a finite-difference
 /// Jacobian at the start and whenever the loops change, rank-one updates
 /// in between), then on the `fine` one from where it ended. A group whose
 /// loops grow wider than `widest` takes more loops instead, the same
-/// area in all. `None` if it fails or a width leaves the room (`width`).
+/// area in all. `None` if it fails, a width leaves the room (`width`) or
+/// the `spent` evaluations pass [`MAX_EVALUATIONS`].
 fn solve_body(
     groups: &mut [Group],
     fixed: usize,
@@ -200,6 +208,7 @@ fn solve_body(
     scale: f64,
     coarse: &dyn Fn(&[Group]) -> Vector3<f64>,
     fine: &dyn Fn(&[Group]) -> Vector3<f64>,
+    spent: &std::cell::Cell<usize>,
 ) -> Option<()> {
     let unknowns = |gs: &[Group]| Vector3::new(gs[fixed].b, gs[fixed + 1].b, gs[fixed + 2].b);
     let set = |gs: &mut [Group], x: &Vector3<f64>| {
@@ -220,9 +229,17 @@ fn solve_body(
     // The last Jacobian found, kept for the fine model (the two differ by
     // about 1e-9).
     let (mut jac, mut last) = (None, None);
-    for (residual, solved, iterations) in
-        [(coarse, COARSE_SOLVED, ITERATIONS), (fine, SOLVED_BODY, 8)]
-    {
+    let counted = |f: &dyn Fn(&[Group]) -> Vector3<f64>, gs: &[Group]| {
+        spent.set(spent.get() + 1);
+        f(gs)
+    };
+    let coarse = |gs: &[Group]| counted(coarse, gs);
+    let fine = |gs: &[Group]| counted(fine, gs);
+    let phases: [(&Residual, f64, usize); 2] = [
+        (&coarse, COARSE_SOLVED, BODY_ITERATIONS),
+        (&fine, SOLVED_BODY, 8),
+    ];
+    for (residual, solved, iterations) in phases {
         let mut e = residual(groups);
         let mut x = unknowns(groups);
         let first: Vec<usize> = groups.iter().map(|g| g.count.max(8)).collect();
@@ -269,10 +286,11 @@ fn solve_body(
                 e = residual(groups);
                 (jac, last) = (None, None);
             }
-            if !groups
-                .iter()
-                .zip(&first)
-                .all(|(g, n)| g.b.is_finite() && g.count <= MAX_GROWTH * n)
+            if spent.get() > MAX_EVALUATIONS
+                || !groups
+                    .iter()
+                    .zip(&first)
+                    .all(|(g, n)| g.b.is_finite() && g.count <= MAX_GROWTH * n)
             {
                 return None;
             }
@@ -493,7 +511,14 @@ pub(super) fn body_train(
         let ds: Vec<Vector2<f64>> = gs.iter().flat_map(|g| room.group(g)).collect();
         fine.turn(at, &ds)
     };
+    // Every evaluation rolls the whole train: a budget of them for all
+    // refinements, beyond which the solve is running away (a split
+    // correction does better).
+    let spent = std::cell::Cell::new(0usize);
     for refine in [1.0, 0.5, 0.25] {
+        if spent.get() > MAX_EVALUATIONS {
+            return None;
+        }
         let w = width * refine;
         // A thin probe loop's turn from `from`: its axis (signed: positive
         // width) and its rate per unit area.
@@ -566,8 +591,11 @@ pub(super) fn body_train(
         groups.push(group(0.0, a_spin, spin_gain, euler.2));
         let coarse = |gs: &[Group]| (turn(gs) * target.inverse()).scaled_axis();
         let fine = |gs: &[Group]| (turn_fine(gs) * target.inverse()).scaled_axis();
-        let widths = (0.9 * 2.0 * room.half_width, 2.0 * room.half_width);
-        if solve_body(&mut groups, fixed, widths, s, &coarse, &fine).is_some() {
+        let widths = (
+            0.9 * (2.0 * room.half_width).min(MAX_SIDE * s),
+            2.0 * room.half_width,
+        );
+        if solve_body(&mut groups, fixed, widths, s, &coarse, &fine, &spent).is_some() {
             return Some(groups.iter().flat_map(|g| room.group(g)).collect());
         }
     }

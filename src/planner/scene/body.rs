@@ -20,7 +20,7 @@
 //! only sets how many loops it takes.
 
 use super::correct::{around, rooms, run, sites};
-use super::train::{body_train, Room, Turner, COARSE_STEP, EXTRAPOLATION_STEP};
+use super::train::{body_train, long_enough, Room, Turner, COARSE_STEP, EXTRAPOLATION_STEP};
 use super::{finish, unsolved, PlanError, Step, CORRECTION};
 use crate::config::Configuration;
 use crate::flows::Field;
@@ -138,6 +138,9 @@ pub(super) fn plan(
     }
     let end = run(&roller, request.start, &along);
     let theta = (request.goal.orientation * end.orientation.inverse()).angle();
+    // Whether some site had a room long enough for a train: what a refusal
+    // says was missing.
+    let mut long = false;
     for site in sites(free, course, request.start.position, theta, unit) {
         let (prefix, suffix) = around(request, course, &site, unit);
         let (prefix, suffix) = (in_sizes(prefix, unit), in_sizes(suffix, unit));
@@ -147,6 +150,7 @@ pub(super) fn plan(
         let want = run(&roller, request.goal, &reversed(&suffix));
         let c = want.orientation * at.orientation.inverse();
         let rooms = rooms(free, &site, unit);
+        long |= rooms.iter().any(|r| long_enough(r, &coarse, &at));
         let Some(ds) = correction(&rooms, (&coarse, &fine), &at, &c) else {
             continue;
         };
@@ -160,7 +164,12 @@ pub(super) fn plan(
     }
     Err(unsolved(
         request,
-        "no place along the way leaves a free strip long enough for the body's turns in place \
-         (about a quarter of its meridian)",
+        if long {
+            "the free space along the way is so narrow that the loops turning the body in place \
+             would be too many"
+        } else {
+            "no place along the way leaves a free strip long enough for the body's turns in place \
+             (about a quarter of its meridian)"
+        },
     ))
 }

@@ -17,8 +17,10 @@
 //!    plan for the in-place goal, or `k` repeats of its plan for the
 //!    `k`-th root (a maneuver of size ε wanders about 1.5 ε^{1/3}), or in a
 //!    corridor a train of thin loops of straight rolls.
-//! 4. **Bodies** (`body`): legs of the body planner through waypoints of
-//!    the free path, halved where a leg leaves the free space.
+//! 4. **Bodies** (`body`): the same free path rolled exactly (a segment
+//!    prescribes the contact path; the orientation is integrated), and the
+//!    rotation left removed at a site by a train of loops solved on the
+//!    body's executed turn (`train::body_train`).
 //!
 //! Every returned plan is executed in closed form and its path checked
 //! against the scene in closed form (`crate::scene::check_path`).

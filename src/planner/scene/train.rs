@@ -477,6 +477,15 @@ fn euler_about(
     )
 }
 
+/// Whether `room` is long enough for a body's train from `at`: the
+/// roll-out that tips the body by a quarter turn, and loops beyond it.
+pub(super) fn long_enough(room: &Room, turner: &Turner, at: &Configuration) -> bool {
+    let room = &room.longer_behind();
+    let s = turner.unit();
+    quarter_offset(room, turner, at, 0.95 * room.behind - 0.025 * s)
+        .is_some_and(|o| 2.0 * (0.95 * room.behind - o) >= 0.05 * s && room.ahead >= 0.025 * s)
+}
+
 /// Straight rolls (displacements) from the room's centre back to it that
 /// turn a body at `at` by `target` (world frame): the ball's three groups
 /// (docs/MATH.md §11(d)), with what a body needs instead of the ball's

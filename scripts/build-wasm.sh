@@ -20,8 +20,10 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # curvature tables) about 45 KB / 9 KB more (measured 577 KB / 258 KB in
 # all after wasm-opt -Oz); the scene planner (free space, exact path
 # checks, the tangent roadmap, corrections and trains of loops) about 94 KB /
-# 37 KB more (measured 688 KB / 305 KB in all).
-MAX_RAW=700000
+# 37 KB more (measured 688 KB / 305 KB in all); bodies in scenes (their
+# trains of loops solved on the executed turn) about 13 KB / 4 KB more
+# (measured 701 KB / 309 KB in all).
+MAX_RAW=720000
 MAX_GZIP=320000
 
 target_dir="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown"

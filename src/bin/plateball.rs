@@ -29,9 +29,11 @@ pub(crate) const USAGE: &str = "usage:
                                      --check: with --shape, the independent RK4 check of every plan;
                                      --far: with --shape, goals 20 to 60 body sizes away;
                                      --sweep-check: straight's three-roll sweep against one 16x finer)
-  plateball bench --scenes [--n N] [--seed S] [--emit-requests]
+  plateball bench --scenes [--n N] [--seed S] [--shape JSON] [--emit-requests]
                                      plan seeded scenes (workspaces, posts, corridors, pockets;
                                      feasible and not) and print success, refusals, timing, length
+                                     (--shape: a body of size 1 in boxes, posts, corridors, an L-turn
+                                     and the refusals, its circumradius the margin)
   plateball study segments [--threads T] [--out DIR]
                                      the segment-count study (N = 5, 6, 7, 9) on the full grid:
                                      DIR/segments.json and DIR/segments.svg (DIR: docs)
@@ -215,7 +217,7 @@ fn cmd_bench(args: &[String]) -> io::Result<bool> {
         )));
     }
     if scenes {
-        return scenes::bench(n, seed, emit);
+        return scenes::bench(n, seed, emit, shape);
     }
     if emit {
         return emit_requests(n, seed, shape);

@@ -313,6 +313,7 @@ impl StraightRolls {
                 curvature: Curvature::of(surface)?,
                 bound: surface.max_curvature() * size,
                 step,
+                lead: 0.0,
             },
             size,
         })

@@ -365,6 +365,43 @@ pub fn extrapolated_step<const D: usize>(
     table[EXTRAPOLATION_LEVELS - 1]
 }
 
+/// Solves `A x = b` for a symmetric positive definite 5 × 5 `A` by its
+/// Cholesky factor `A = L Lᵀ` (lower triangle read); `None` where a pivot is
+/// not positive, as nalgebra's `cholesky()` refuses. Written out because
+/// nalgebra's square root comes from `libm` (`libm-force`), which on wasm32
+/// is a software loop that made a tenth of the alternating planner's time
+/// there; `f64::sqrt` is one correctly rounded instruction on every target.
+pub fn cholesky_solve5(
+    a: &nalgebra::Matrix5<f64>,
+    b: &nalgebra::Vector5<f64>,
+) -> Option<nalgebra::Vector5<f64>> {
+    let mut l = [[0.0; 5]; 5];
+    for j in 0..5 {
+        let d = l[j][..j].iter().fold(a[(j, j)], |d, x| d - x * x);
+        // NaN refused too.
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        let d = d.sqrt();
+        l[j][j] = d;
+        for i in j + 1..5 {
+            let x = (l[i][..j].iter().zip(&l[j][..j])).fold(a[(i, j)], |x, (p, q)| x - p * q);
+            l[i][j] = x / d;
+        }
+    }
+    // L y = b, then Lᵀ x = y, in place.
+    let mut y = [0.0; 5];
+    for i in 0..5 {
+        let x = (l[i][..i].iter().zip(&y[..i])).fold(b[i], |x, (p, q)| x - p * q);
+        y[i] = x / l[i][i];
+    }
+    for i in (0..5).rev() {
+        let x = (i + 1..5).fold(y[i], |x, k| x - l[k][i] * y[k]);
+        y[i] = x / l[i][i];
+    }
+    Some(nalgebra::Vector5::from(y))
+}
+
 /// Eigenvalues and orthonormal eigenvectors of the symmetric `n × n`
 /// matrix `a` (row-major), by cyclic Jacobi rotations: `(values, vectors)`,
 /// `vectors[k n + i]` the `k`-th entry of the `i`-th eigenvector (so the
@@ -562,5 +599,25 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn cholesky_solve5_agrees_with_nalgebra_and_refuses_what_it_refuses() {
+        let mut rng = SplitMix64(7);
+        for _ in 0..200 {
+            let m = nalgebra::Matrix5::from_fn(|_, _| rng.next_f64() - 0.5);
+            let a = m * m.transpose() + nalgebra::Matrix5::identity() * 1e-3;
+            let b = nalgebra::Vector5::from_fn(|_, _| rng.next_f64() - 0.5);
+            let x = cholesky_solve5(&a, &b).unwrap();
+            let y = a.cholesky().unwrap().solve(&b);
+            assert!((x - y).amax() <= 1e-9 * y.amax().max(1.0), "{x} {y}");
+            assert!((a * x - b).amax() <= 1e-9);
+        }
+        let indefinite =
+            nalgebra::Matrix5::from_diagonal(&nalgebra::Vector5::new(1.0, 2.0, -1.0, 3.0, 4.0));
+        assert!(indefinite.cholesky().is_none());
+        assert!(cholesky_solve5(&indefinite, &nalgebra::Vector5::zeros()).is_none());
+        let nan = nalgebra::Matrix5::from_element(f64::NAN);
+        assert!(cholesky_solve5(&nan, &nalgebra::Vector5::zeros()).is_none());
     }
 }

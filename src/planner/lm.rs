@@ -7,7 +7,7 @@
 //! that a seed does not jump to a far solution family.
 
 use crate::flows::{Dynamics, Field, State, PSI, U};
-use crate::numeric::wrap;
+use crate::numeric::{cholesky_solve5, wrap};
 use nalgebra::{Matrix5, Vector5};
 
 /// Iterations over which progress is measured to detect a stall.
@@ -188,11 +188,10 @@ impl Problem {
             for d in 0..5 {
                 a[(d, d)] += damping;
             }
-            let Some(chol) = a.cholesky() else {
+            let Some(y) = cholesky_solve5(&a, &fs) else {
                 mu *= 10.0;
                 continue;
             };
-            let y = chol.solve(&fs);
             let mut step = [0.0; MAX_UNKNOWNS];
             for (c, x) in step[..n].iter_mut().enumerate() {
                 *x = -(0..5).map(|r| js[r][c] * y[r]).sum::<f64>();

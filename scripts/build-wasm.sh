@@ -22,7 +22,9 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 # checks, the tangent roadmap, corrections and trains of loops) about 94 KB /
 # 37 KB more (measured 688 KB / 305 KB in all); bodies in scenes (their
 # trains of loops solved on the executed turn) about 13 KB / 4 KB more
-# (measured 701 KB / 309 KB in all).
+# (measured 701 KB / 309 KB in all); the straight planner's pruned search
+# and the bodies' far-goal leads about 9 KB / 7 KB more (measured 710 KB /
+# 316 KB in all).
 MAX_RAW=720000
 MAX_GZIP=320000
 

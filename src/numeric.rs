@@ -365,41 +365,40 @@ pub fn extrapolated_step<const D: usize>(
     table[EXTRAPOLATION_LEVELS - 1]
 }
 
-/// Solves `A x = b` for a symmetric positive definite 5 × 5 `A` by its
-/// Cholesky factor `A = L Lᵀ` (lower triangle read); `None` where a pivot is
-/// not positive, as nalgebra's `cholesky()` refuses. Written out because
-/// nalgebra's square root comes from `libm` (`libm-force`), which on wasm32
-/// is a software loop that made a tenth of the alternating planner's time
-/// there; `f64::sqrt` is one correctly rounded instruction on every target.
-pub fn cholesky_solve5(
-    a: &nalgebra::Matrix5<f64>,
-    b: &nalgebra::Vector5<f64>,
-) -> Option<nalgebra::Vector5<f64>> {
+/// The lower Cholesky factor `L` of a symmetric 5 × 5 `a` (`a = L Lᵀ`,
+/// lower triangle read), each pivot's square root chosen by `pivot` from
+/// what is left on the diagonal: `None` there stops the factorisation
+/// (e.g. `|d| (d > 0.0).then(|| d.sqrt())` refuses a matrix that is not
+/// positive definite, NaN included); a floor keeps dependent rows solvable.
+/// Written out because nalgebra's square root comes from `libm`
+/// (`libm-force`), a software loop on wasm32 that made a tenth of the
+/// alternating planner's time there; `f64::sqrt` is correctly rounded, one
+/// instruction, on every target.
+pub fn cholesky5(a: &[[f64; 5]; 5], pivot: impl Fn(f64) -> Option<f64>) -> Option<[[f64; 5]; 5]> {
     let mut l = [[0.0; 5]; 5];
     for j in 0..5 {
-        let d = l[j][..j].iter().fold(a[(j, j)], |d, x| d - x * x);
-        // NaN refused too.
-        if d.is_nan() || d <= 0.0 {
-            return None;
-        }
-        let d = d.sqrt();
-        l[j][j] = d;
+        let d = l[j][..j].iter().fold(a[j][j], |d, x| d - x * x);
+        l[j][j] = pivot(d)?;
         for i in j + 1..5 {
-            let x = (l[i][..j].iter().zip(&l[j][..j])).fold(a[(i, j)], |x, (p, q)| x - p * q);
-            l[i][j] = x / d;
+            let x = (l[i][..j].iter().zip(&l[j][..j])).fold(a[i][j], |x, (p, q)| x - p * q);
+            l[i][j] = x / l[j][j];
         }
     }
-    // L y = b, then Lᵀ x = y, in place.
-    let mut y = [0.0; 5];
+    Some(l)
+}
+
+/// `x` with `L Lᵀ x = b`, for `l` from [`cholesky5`].
+pub fn cholesky5_solve(l: &[[f64; 5]; 5], b: &[f64; 5]) -> [f64; 5] {
+    let mut y = *b;
     for i in 0..5 {
-        let x = (l[i][..i].iter().zip(&y[..i])).fold(b[i], |x, (p, q)| x - p * q);
+        let x = (l[i][..i].iter().zip(&y[..i])).fold(y[i], |x, (p, q)| x - p * q);
         y[i] = x / l[i][i];
     }
     for i in (0..5).rev() {
         let x = (i + 1..5).fold(y[i], |x, k| x - l[k][i] * y[k]);
         y[i] = x / l[i][i];
     }
-    Some(nalgebra::Vector5::from(y))
+    y
 }
 
 /// Eigenvalues and orthonormal eigenvectors of the symmetric `n × n`
@@ -601,14 +600,25 @@ mod tests {
         }
     }
 
+    fn positive(d: f64) -> Option<f64> {
+        (d > 0.0).then(|| d.sqrt())
+    }
+
     #[test]
-    fn cholesky_solve5_agrees_with_nalgebra_and_refuses_what_it_refuses() {
+    fn cholesky5_agrees_with_nalgebra_and_refuses_what_it_refuses() {
         let mut rng = SplitMix64(7);
+        let rows = |m: &nalgebra::Matrix5<f64>| {
+            std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+        };
         for _ in 0..200 {
             let m = nalgebra::Matrix5::from_fn(|_, _| rng.next_f64() - 0.5);
             let a = m * m.transpose() + nalgebra::Matrix5::identity() * 1e-3;
-            let b = nalgebra::Vector5::from_fn(|_, _| rng.next_f64() - 0.5);
-            let x = cholesky_solve5(&a, &b).unwrap();
+            let b: [f64; 5] = std::array::from_fn(|_| rng.next_f64() - 0.5);
+            let x = nalgebra::Vector5::from(cholesky5_solve(
+                &cholesky5(&rows(&a), positive).unwrap(),
+                &b,
+            ));
+            let b = nalgebra::Vector5::from(b);
             let y = a.cholesky().unwrap().solve(&b);
             assert!((x - y).amax() <= 1e-9 * y.amax().max(1.0), "{x} {y}");
             assert!((a * x - b).amax() <= 1e-9);
@@ -616,8 +626,10 @@ mod tests {
         let indefinite =
             nalgebra::Matrix5::from_diagonal(&nalgebra::Vector5::new(1.0, 2.0, -1.0, 3.0, 4.0));
         assert!(indefinite.cholesky().is_none());
-        assert!(cholesky_solve5(&indefinite, &nalgebra::Vector5::zeros()).is_none());
-        let nan = nalgebra::Matrix5::from_element(f64::NAN);
-        assert!(cholesky_solve5(&nan, &nalgebra::Vector5::zeros()).is_none());
+        assert!(cholesky5(&rows(&indefinite), positive).is_none());
+        assert!(cholesky5(&[[f64::NAN; 5]; 5], positive).is_none());
+        // A floor on the pivots factors a singular matrix all the same.
+        let floored = cholesky5(&[[1.0; 5]; 5], |d| Some(d.max(1e-6).sqrt())).unwrap();
+        assert!(floored.iter().enumerate().all(|(i, r)| r[i] >= 1e-3));
     }
 }

@@ -7,7 +7,7 @@
 //! that a seed does not jump to a far solution family.
 
 use crate::flows::{Dynamics, Field, State, PSI, U};
-use crate::numeric::{cholesky_solve5, wrap};
+use crate::numeric::{cholesky5, cholesky5_solve, wrap};
 use nalgebra::{Matrix5, Vector5};
 
 /// Iterations over which progress is measured to detect a stall.
@@ -188,10 +188,12 @@ impl Problem {
             for d in 0..5 {
                 a[(d, d)] += damping;
             }
-            let Some(y) = cholesky_solve5(&a, &fs) else {
+            let rows = std::array::from_fn(|r| std::array::from_fn(|c| a[(r, c)]));
+            let Some(l) = cholesky5(&rows, |d| (d > 0.0).then(|| d.sqrt())) else {
                 mu *= 10.0;
                 continue;
             };
+            let y = Vector5::from(cholesky5_solve(&l, &fs.into()));
             let mut step = [0.0; MAX_UNKNOWNS];
             for (c, x) in step[..n].iter_mut().enumerate() {
                 *x = -(0..5).map(|r| js[r][c] * y[r]).sum::<f64>();

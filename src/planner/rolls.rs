@@ -18,7 +18,7 @@
 //! Jacobian a few hundred times, and neither allocation nor a general
 //! factorisation belongs in that loop.
 
-use crate::numeric::{atan2, sin_cos};
+use crate::numeric::{atan2, cholesky5, cholesky5_solve, sin_cos};
 #[cfg(test)]
 use nalgebra::Quaternion;
 use nalgebra::{UnitQuaternion, Vector2};
@@ -102,21 +102,7 @@ pub(super) struct Local {
 impl Local {
     /// `(J Jᵀ)⁻¹ r`.
     fn solve(&self, r: &Residual) -> Residual {
-        let l = &self.chol;
-        let mut y = *r;
-        for i in 0..5 {
-            for k in 0..i {
-                y[i] -= l[i][k] * y[k];
-            }
-            y[i] /= l[i][i];
-        }
-        for i in (0..5).rev() {
-            for k in i + 1..5 {
-                y[i] -= l[k][i] * y[k];
-            }
-            y[i] /= l[i][i];
-        }
-        y
+        cholesky5_solve(&self.chol, r)
     }
 
     fn transpose_times(&self, y: &Residual) -> Unknowns {
@@ -495,19 +481,12 @@ fn damped_cholesky(jac: &[[f64; MAX_UNKNOWNS]; 5], m: usize) -> [[f64; 5]; 5] {
     }
     let trace: f64 = (0..5).map(|d| a[d][d]).sum();
     let mu = 1e-14 * (trace / 5.0).max(1e-300);
-    let mut l = [[0.0; 5]; 5];
-    for j in 0..5 {
-        let d = l[j][..j].iter().fold(a[j][j] + mu, |d, v| d - v * v);
-        l[j][j] = if d > mu { d.sqrt() } else { mu.sqrt() };
-        for i in j + 1..5 {
-            let v = l[i][..j]
-                .iter()
-                .zip(&l[j][..j])
-                .fold(a[i][j], |v, (p, q)| v - p * q);
-            l[i][j] = v / l[j][j];
-        }
+    for (d, row) in a.iter_mut().enumerate() {
+        row[d] += mu;
     }
-    l
+    let floor = mu.sqrt();
+    cholesky5(&a, |d| Some(if d > mu { d.sqrt() } else { floor }))
+        .expect("a floored pivot never stops the factorisation")
 }
 
 /// `|z|` by the crate's own `hypot` (num-complex's `norm` calls the

@@ -272,6 +272,27 @@ fn aspect(a: f64, c: f64) -> Result<(), ShapeError> {
     }
 }
 
+/// The analytic bodies the unit tests share: a prolate and an oblate
+/// spheroid and an egg, each of size 1.
+#[cfg(test)]
+pub(crate) fn test_bodies() -> [Shape; 3] {
+    [
+        Shape::Spheroid {
+            equatorial: 1.0,
+            polar: 2.0,
+        },
+        Shape::Spheroid {
+            equatorial: 1.0,
+            polar: 0.5,
+        },
+        Shape::Egg {
+            equatorial: 1.0,
+            polar: 1.3,
+            taper: 0.2,
+        },
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,10 +6,12 @@
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{
-    check_path, plan, random_orientation, scene_margin, Configuration, FreeSpace, Maneuver,
-    Obstacle, Plan, PlanError, PlanRequest, Refusal, Scene, Shape, Stroke, Workspace,
-    DEFAULT_TOLERANCE,
+    check_path, plan, random_orientation, scene_margin, Configuration, FreeSpace, Obstacle, Plan,
+    PlanError, PlanRequest, Refusal, Scene, Shape, Workspace, DEFAULT_TOLERANCE,
 };
+
+mod common;
+use common::{rect, strokes};
 
 const PROLATE: Shape = Shape::Spheroid {
     equatorial: 1.0,
@@ -20,27 +22,10 @@ const OBLATE: Shape = Shape::Spheroid {
     polar: 0.5,
 };
 
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
-    Obstacle::Polygon {
-        points: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
-    }
-}
-
 fn request(shape: &Shape, start: Configuration, goal: Configuration, scene: Scene) -> PlanRequest {
     let mut r = PlanRequest::for_shape(start, goal, shape.clone());
     r.scene = Some(scene);
     r
-}
-
-fn strokes(m: &Maneuver) -> Vec<Stroke> {
-    m.segments
-        .iter()
-        .map(|s| Stroke {
-            velocity: s.velocity,
-            turn_rate: s.turn_rate,
-            duration: s.duration,
-        })
-        .collect()
 }
 
 /// The plan, executed in the world frame, reaches the goal within the

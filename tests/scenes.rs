@@ -8,9 +8,12 @@
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
 use plateball::{
     bench_scenes, check_path, check_record, plan, plan_record, random_orientation, Configuration,
-    FreeSpace, Maneuver, Obstacle, Plan, PlanError, PlanRequest, PlannerKind, Refusal, Scene,
-    SceneFamily, Stroke, Workspace, DEFAULT_TOLERANCE,
+    FreeSpace, Obstacle, Plan, PlanError, PlanRequest, PlannerKind, Refusal, Scene, SceneFamily,
+    Workspace, DEFAULT_TOLERANCE,
 };
+
+mod common;
+use common::{rect, strokes};
 use proptest::prelude::*;
 
 fn at(x: f64, y: f64) -> Configuration {
@@ -20,27 +23,10 @@ fn at(x: f64, y: f64) -> Configuration {
     }
 }
 
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
-    Obstacle::Polygon {
-        points: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
-    }
-}
-
 fn request(start: Configuration, goal: Configuration, scene: Scene) -> PlanRequest {
     let mut r = PlanRequest::new(start, goal, 1.0);
     r.scene = Some(scene);
     r
-}
-
-fn strokes(m: &Maneuver) -> Vec<Stroke> {
-    m.segments
-        .iter()
-        .map(|s| Stroke {
-            velocity: s.velocity,
-            turn_rate: s.turn_rate,
-            duration: s.duration,
-        })
-        .collect()
 }
 
 /// The plan reaches the goal within the tolerance and keeps the scene

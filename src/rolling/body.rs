@@ -293,22 +293,7 @@ mod tests {
     /// plan is at most 1e-10; here per long, turning segment far below).
     #[test]
     fn extrapolated_segments_match_a_fine_rigid_body_rk4() {
-        let shapes = [
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 2.0,
-            },
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 0.5,
-            },
-            Shape::Egg {
-                equatorial: 1.0,
-                polar: 1.3,
-                taper: 0.2,
-            },
-        ];
-        for shape in shapes {
+        for shape in crate::shape::test_bodies() {
             let s = Surface::new(&shape).unwrap();
             let start = Configuration {
                 position: Vector2::new(0.5, -1.0),

@@ -469,25 +469,12 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn shapes() -> Vec<Shape> {
-        vec![
-            Shape::Sphere { radius: 0.7 },
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 2.0,
-            },
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 0.5,
-            },
-            Shape::Egg {
-                equatorial: 1.0,
-                polar: 1.3,
-                taper: 0.2,
-            },
-            Shape::Profile {
-                radii: vec![1.2, 1.1, 1.0, 0.95, 1.0, 1.1, 1.3],
-            },
-        ]
+        let mut shapes = vec![Shape::Sphere { radius: 0.7 }];
+        shapes.extend(crate::shape::test_bodies());
+        shapes.extend([Shape::Profile {
+            radii: vec![1.2, 1.1, 1.0, 0.95, 1.0, 1.1, 1.3],
+        }]);
+        shapes
     }
 
     #[test]

@@ -2,7 +2,9 @@
 #![allow(dead_code)]
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3};
-use plateball::{integrate_rk4, plan, Configuration, Plan, PlanRequest, Shape};
+use plateball::{
+    integrate_rk4, plan, Configuration, Maneuver, Obstacle, Plan, PlanRequest, Shape, Stroke,
+};
 
 /// Plans, then checks the end by world-frame execution and by RK4.
 pub fn plan_and_verify(request: &PlanRequest) -> Plan {
@@ -63,4 +65,23 @@ pub fn egg() -> Shape {
         polar: 1.3,
         taper: 0.2,
     }
+}
+
+/// The rectangle `[x0, x1] × [y0, y1]` as a polygon obstacle.
+pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
+    Obstacle::Polygon {
+        points: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+    }
+}
+
+/// A maneuver's segments as the plate's strokes (what `check_path` reads).
+pub fn strokes(m: &Maneuver) -> Vec<Stroke> {
+    m.segments
+        .iter()
+        .map(|s| Stroke {
+            velocity: s.velocity,
+            turn_rate: s.turn_rate,
+            duration: s.duration,
+        })
+        .collect()
 }

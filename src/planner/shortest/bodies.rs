@@ -7,15 +7,14 @@
 //! by executing the plan in the world frame: the executor integrates these
 //! segments too (`rolling`), to within rounding of the exact flow.
 
-use super::super::assemble::{accept, direct_plan, exhausted};
+use super::super::assemble::exhausted;
 use super::super::options::{PlanError, PlanRequest, PlannerKind, Timing};
 use super::super::plan::{Optimality, Plan};
 use super::super::plan_on_surface;
 use super::arcs::{Target, FIRST, LENGTH};
 use super::body_arcs::{BodyTarget, Curvature, STEP};
 use super::optimize::{self, Optimum, FEASIBLE};
-use super::{arc_segments, merged_arcs, optimality, refine, same_minimum, seeds, Z};
-use crate::flows::Field;
+use super::{accepted, arc_segments, merged_arcs, optimality, refine, same_minimum, seeds, Z};
 use crate::numeric::{atan2, sin_cos};
 use crate::rolling::{Maneuver, Segment};
 use crate::surface::Surface;
@@ -252,20 +251,15 @@ fn assemble(
     optimality: Option<Optimality>,
     iterations: usize,
 ) -> Option<Plan> {
-    let size = surface.size;
     let maneuver = Maneuver::body(surface.clone(), request.start, segments);
     let end = maneuver.end();
-    let errors = accept(&end, &request.goal, size, request.options.tolerance)?;
-    Some(Plan {
+    accepted(
+        request,
+        maneuver,
+        &end,
+        surface.size,
+        vec![],
         optimality,
         iterations,
-        ..direct_plan(
-            request,
-            maneuver,
-            PlannerKind::Shortest,
-            Field::G1,
-            vec![],
-            errors,
-        )
-    })
+    )
 }

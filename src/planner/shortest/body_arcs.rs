@@ -500,21 +500,7 @@ mod tests {
     use std::sync::Arc;
 
     fn shapes() -> Vec<Shape> {
-        vec![
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 2.0,
-            },
-            Shape::Spheroid {
-                equatorial: 1.0,
-                polar: 0.5,
-            },
-            Shape::Egg {
-                equatorial: 1.0,
-                polar: 1.3,
-                taper: 0.2,
-            },
-        ]
+        crate::shape::test_bodies().to_vec()
     }
 
     fn sample(surface: &Surface) -> (Vec<f64>, BodyTarget) {

@@ -359,10 +359,31 @@ fn assemble(
     optimality: Option<Optimality>,
     iterations: usize,
 ) -> Option<Plan> {
-    let r = request.radius;
-    let maneuver = Maneuver::ball(r, request.start, segments);
+    let maneuver = Maneuver::ball(request.radius, request.start, segments);
     let end = maneuver.end_closed()?;
-    let errors = accept(&end, &request.goal, r, request.options.tolerance)?;
+    accepted(
+        request,
+        maneuver,
+        &end,
+        request.radius,
+        pieces,
+        optimality,
+        iterations,
+    )
+}
+
+/// A shortest plan of `maneuver`, whose execution ends at `end`, if that is
+/// within the tolerance of the goal (positions in units of `size`).
+fn accepted(
+    request: &PlanRequest,
+    maneuver: Maneuver,
+    end: &Configuration,
+    size: f64,
+    pieces: Vec<Piece>,
+    optimality: Option<Optimality>,
+    iterations: usize,
+) -> Option<Plan> {
+    let errors = accept(end, &request.goal, size, request.options.tolerance)?;
     Some(Plan {
         optimality,
         iterations,
